@@ -1,0 +1,3 @@
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/corridor/CMakeLists.txt)
+  add_subdirectory(corridor)
+endif()

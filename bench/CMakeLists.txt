@@ -1,0 +1,1 @@
+# Google Benchmark targets are added by the modules they measure.

@@ -1,0 +1,97 @@
+// Where each navigation and guidance mode can be used (paper Table 1, MODEL.md section 2).
+//
+// Availability is precomputed once per map, node by node:
+//  - GPS: the sky-view angle, the narrowest opening of the sky over 36 vertical planes, must
+//    exceed a threshold (a canyon of width W whose walls rise H above the node: 2 atan(W / 2H));
+//  - optical flow: the ground in view of the downward camera must be flat (elevation variance of
+//    the tops of the columns in the footprint at most a threshold);
+//  - landmark: a known landmark inside the downward camera's field of view, in line of sight;
+//  - wall following: a building face within range in the node's own layer; it also depends on
+//    the direction of the edge, so it is answered per edge by `wall_for_edge`.
+// INS-only and waypoint tracking are available everywhere.
+//
+// Thread safety: immutable after `compute`; all queries may run concurrently.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "corridor/core/modes.h"
+#include "corridor/core/types.h"
+#include "corridor/core/wall.h"
+#include "corridor/map/lattice.h"
+
+namespace corridor {
+
+struct AvailabilityParams {
+  double gps_sky_view_deg = 90.0;                     // GPS needs a sky-view angle above this
+  std::array<double, 2> camera_fov_deg = {60.0, 60.0};  // full field of view, image x and y
+  double optical_flow_max_elevation_variance = 0.0;   // m^2
+  double wall_range = 15.0;                           // m, range sensor reach
+  double wall_angle_deg = 30.0;                       // |u . n| <= sin(this)
+};
+
+class AvailabilityMaps {
+ public:
+  // Computes every map; `threads` > 1 splits the work by layers (same result for any count).
+  static AvailabilityMaps compute(const OccupancyMap& map, std::span<const Vec3> landmarks,
+                                  const AvailabilityParams& params, int threads = 1);
+
+  // Bit mask over NavigationMode (see core/modes.h) of the modes available at `node`. Occupied
+  // nodes have no mode.
+  std::uint8_t navigation_mask(NodeId node) const { return navigation_mask_[node]; }
+  bool available(NodeId node, NavigationMode mode) const {
+    return (navigation_mask_[node] & bit(mode)) != 0;
+  }
+
+  // Sky-view angle at `node`, radians (0 for occupied nodes).
+  double sky_view_angle(NodeId node) const { return sky_view_[node]; }
+
+  // Indices into the scenario's landmark list of the landmarks visible from `node`.
+  std::span<const std::uint32_t> visible_landmarks(NodeId node) const;
+
+  // The wall an edge of unit direction `u` arriving at `node` follows, or nullopt when wall
+  // following is not available for it (MODEL.md section 2, with its tie-break rule).
+  std::optional<Wall> wall_for_edge(NodeId node, const Vec3& u) const;
+  // Whether some edge direction at `node` can follow a wall (any face in range).
+  bool wall_in_range(NodeId node) const;
+
+  const AvailabilityParams& params() const { return params_; }
+  const LatticeGeometry& geometry() const { return geometry_; }
+
+  // Share of free nodes of layer k where `mode` is available (for reports).
+  double layer_share(int k, NavigationMode mode, const OccupancyMap& map) const;
+  double layer_share_wall(int k, const OccupancyMap& map) const;
+
+ private:
+  // Per node and per wall normal (+x, -x, +y, -y): the nearest face in range, if any.
+  struct FaceCandidate {
+    float distance = -1.0f;   // perpendicular distance d; < 0 when none
+    float range = 0.0f;       // |X - c|, the ordering key
+    Vec3 centre = Vec3::Zero();
+  };
+
+  AvailabilityParams params_;
+  LatticeGeometry geometry_;
+  std::vector<std::uint8_t> navigation_mask_;
+  std::vector<double> sky_view_;
+  std::vector<std::uint32_t> landmark_offsets_;  // CSR: node -> [offsets[n], offsets[n+1])
+  std::vector<std::uint32_t> landmark_indices_;
+  std::vector<std::array<FaceCandidate, 4>> faces_;
+};
+
+// Building blocks, public so that tests and reports can use them on their own.
+
+// Sky-view angle (radians) at position `p` over `map` (MODEL.md section 2).
+double sky_view_angle(const OccupancyMap& map, const Vec3& p);
+// Whether the downward camera at node `n` sees flat ground by the optical-flow rule.
+bool optical_flow_available(const OccupancyMap& map, const NodeIndex& n,
+                            const AvailabilityParams& params);
+// Whether landmark `l` is visible from position `p` (field of view and line of sight).
+bool landmark_visible(const OccupancyMap& map, const Vec3& p, const Vec3& l,
+                      const AvailabilityParams& params);
+
+}  // namespace corridor

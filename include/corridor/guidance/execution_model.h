@@ -1,0 +1,100 @@
+// Guidance modes: how the flown-path error covariance E evolves along an edge (paper section IV,
+// MODEL.md sections 3 and 5).
+//
+// E is the covariance of e = [X - X*; V - V*], the flown path against the edge's reference. Under
+// waypoint tracking the guidance law acts on the navigation estimate, so the estimation error
+// drives e; under wall following it acts on range and optical-flow readings of the wall, so e no
+// longer depends on the localization error.
+//
+// Two execution models are provided (`ExecutionModelKind`):
+//  - kPaper: the paper's equations 12 and 19, an Euler step of a Lyapunov equation that treats
+//    the estimation error as white noise of covariance P. Known to be optimistic in INS-only
+//    flight, where the estimation error is strongly correlated in time.
+//  - kJoint: the exact linear-Gaussian closed loop at the sub-step, carrying the cross-covariance
+//    C = Cov(e, x~) of flown error and estimation error (the default).
+//
+// `EdgePropagator` advances the whole belief (P, E and C) along one straight edge, interleaving
+// the guidance step and the navigation filter exactly as MODEL.md section 5 orders them.
+//
+// Thread safety: all classes here are immutable after construction; the scratch buffer passed to
+// `propagate` must not be shared between threads.
+#pragma once
+
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "corridor/core/modes.h"
+#include "corridor/core/types.h"
+#include "corridor/core/wall.h"
+#include "corridor/navigation/navigation_model.h"
+
+namespace corridor {
+
+class OccupancyMap;
+
+enum class ExecutionModelKind { kPaper, kJoint };
+std::string_view to_string(ExecutionModelKind kind);  // "paper", "joint"
+std::optional<ExecutionModelKind> parse_execution_model(std::string_view name);
+
+struct GuidanceParams {
+  double kp = 0.1;                   // 1/s^2, proportional gain
+  std::optional<double> kd;          // 1/s, derivative gain; default 1.4 sqrt(kp)
+  double range_std = 0.1;            // m, wall range sensor (r_d = range_std^2)
+  double process_std = 0.0;          // m/s^2, Qg = process_std^2 I (0 in the benchmark)
+  ExecutionModelKind execution_model = ExecutionModelKind::kJoint;
+
+  double derivative_gain() const;
+};
+
+template <int N>
+struct Belief {
+  NavMatrix<N> P = NavMatrix<N>::Zero();                        // localization covariance
+  Mat6 E = Mat6::Zero();                                        // flown-path error covariance
+  Eigen::Matrix<double, 6, N> C = Eigen::Matrix<double, 6, N>::Zero();  // Cov(e, x~), joint only
+};
+
+// One straight edge flown at constant speed with one pair of modes (MODEL.md section 3).
+struct EdgeSpec {
+  Vec3 from = Vec3::Zero();
+  Vec3 to = Vec3::Zero();
+  double speed = 3.5;                       // V0, m/s
+  NavigationMode navigation = NavigationMode::kIns;
+  GuidanceMode guidance = GuidanceMode::kWaypoint;
+  std::optional<Wall> wall;                 // required under wall following
+  std::span<const Vec3> landmarks;          // landmarks visible from the end node
+};
+
+// Number of sub-steps n = ceil(T / h_max), never fewer than one, and their length T / n.
+int substep_count(double duration_s, double max_substep_s);
+
+template <int N>
+class EdgePropagator {
+ public:
+  EdgePropagator(const NavigationParams& navigation, const GuidanceParams& guidance,
+                 ExecutionModelKind kind);
+
+  // The belief at the start: P from the standard deviations, E = P's [X; V] block, C = -P's
+  // [X; V] rows (the vehicle starts on its own estimate of the start).
+  Belief<N> initial_belief(const Vec3& position_std, const Vec3& velocity_std) const;
+
+  // Advances `belief` from edge.from to edge.to. Heights above terrain are read from `terrain`.
+  // When `trace` is given, the belief after every sub-step is appended to it.
+  void propagate(const EdgeSpec& edge, const OccupancyMap& terrain, Belief<N>& belief,
+                 std::vector<ScalarMeasurement>& scratch,
+                 std::vector<Belief<N>>* trace = nullptr) const;
+
+  ExecutionModelKind kind() const { return kind_; }
+  const NavigationFilter<N>& filter() const { return filter_; }
+  const GuidanceParams& guidance() const { return guidance_; }
+
+ private:
+  NavigationFilter<N> filter_;
+  GuidanceParams guidance_;
+  ExecutionModelKind kind_;
+};
+
+extern template class EdgePropagator<6>;
+extern template class EdgePropagator<9>;
+
+}  // namespace corridor

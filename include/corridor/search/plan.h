@@ -1,0 +1,58 @@
+// A plan: the path, the modes flown on each edge, and the predicted uncertainty at every node
+// (paper section V.E; the file format is FORMATS.md's corridor-plan/1).
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "corridor/core/modes.h"
+#include "corridor/core/types.h"
+#include "corridor/core/wall.h"
+
+namespace corridor {
+
+enum class PlanStatus { kFound, kNoPath, kBudgetExceeded };
+std::string_view to_string(PlanStatus status);  // "found", "no_path", "budget_exceeded"
+
+struct PlanNode {
+  NodeIndex index;
+  Vec3 position = Vec3::Zero();
+  double t_s = 0.0;                          // nominal time of arrival
+  std::optional<NavigationMode> navigation;  // modes of the edge into this node; none at start
+  std::optional<GuidanceMode> guidance;
+  Mat6 P = Mat6::Zero();                     // localization covariance, state [X, V]
+  Mat6 E = Mat6::Zero();                     // flown-path error covariance, state [X, V]
+  std::optional<Wall> wall;                  // under wall following
+};
+
+struct PlanPath {
+  double cost_m3 = 0.0;
+  double length_m = 0.0;
+  std::vector<PlanNode> nodes;
+
+  bool empty() const { return nodes.empty(); }
+  double flight_time_s() const { return nodes.empty() ? 0.0 : nodes.back().t_s; }
+};
+
+struct PlanStats {
+  std::uint64_t expanded = 0;
+  std::uint64_t generated = 0;
+  std::uint64_t edges_evaluated = 0;
+  double time_ms = 0.0;
+  std::uint64_t peak_bytes = 0;
+};
+
+struct Plan {
+  std::string scenario;
+  std::string modes;            // mode-set name, e.g. "TEST4"
+  std::string execution_model;  // "paper" or "joint"
+  PlanStatus status = PlanStatus::kNoPath;
+  std::string message;          // why, when not found
+  PlanPath raw;
+  PlanPath smoothed;
+  PlanStats stats;
+};
+
+}  // namespace corridor

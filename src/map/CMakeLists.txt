@@ -1,0 +1,3 @@
+corridor_add_library(map
+  SOURCES lattice.cc
+  DEPENDS corridor::core)

@@ -1,0 +1,5 @@
+foreach(module core map availability navigation guidance safety search smoothing io apps)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
+    add_subdirectory(${module})
+  endif()
+endforeach()
