@@ -1,1 +1,12 @@
 # Google Benchmark targets are added by the modules they measure.
+
+# corridor_add_benchmark(NAME SOURCES ... DEPENDS ...): a Google Benchmark binary in bench/.
+function(corridor_add_benchmark name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPENDS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_compile_options(${name} PRIVATE ${CORRIDOR_WARNINGS})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPENDS} benchmark::benchmark_main)
+endfunction()
+
+corridor_add_benchmark(safety_benchmark SOURCES safety_benchmark.cc DEPENDS corridor::safety)
+corridor_add_benchmark(edge_propagation_benchmark SOURCES edge_propagation_benchmark.cc DEPENDS corridor::guidance)

@@ -46,9 +46,10 @@ double boundary_tolerance(const LatticeGeometry& g) { return 1e-9 * g.resolution
 // Index range [lo, hi] of the nodes whose coordinate lies in [a, b] on one axis.
 std::pair<int, int> index_range(double a, double b, double origin, double res, int size,
                                 double tol) {
-  const double lo = std::ceil((a - tol - origin) / res);
-  const double hi = std::floor((b + tol - origin) / res);
-  return {int(std::max(lo, 0.0)), int(std::min(hi, double(size - 1)))};
+  // Clamp in floating point before converting: a far-away box must not overflow int.
+  const double lo = std::clamp(std::ceil((a - tol - origin) / res), 0.0, double(size));
+  const double hi = std::clamp(std::floor((b + tol - origin) / res), -1.0, double(size - 1));
+  return {int(lo), int(hi)};
 }
 
 }  // namespace

@@ -20,13 +20,17 @@
 // `propagate` must not be shared between threads.
 #pragma once
 
+#include <array>
+#include <memory>
 #include <optional>
 #include <span>
+#include <string_view>
 #include <vector>
 
 #include "corridor/core/modes.h"
 #include "corridor/core/types.h"
 #include "corridor/core/wall.h"
+#include "corridor/guidance/guidance_model.h"
 #include "corridor/navigation/navigation_model.h"
 
 namespace corridor {
@@ -38,10 +42,10 @@ std::string_view to_string(ExecutionModelKind kind);  // "paper", "joint"
 std::optional<ExecutionModelKind> parse_execution_model(std::string_view name);
 
 struct GuidanceParams {
-  double kp = 0.1;                   // 1/s^2, proportional gain
-  std::optional<double> kd;          // 1/s, derivative gain; default 1.4 sqrt(kp)
-  double range_std = 0.1;            // m, wall range sensor (r_d = range_std^2)
-  double process_std = 0.0;          // m/s^2, Qg = process_std^2 I (0 in the benchmark)
+  double kp = 0.1;           // 1/s^2, proportional gain
+  std::optional<double> kd;  // 1/s, derivative gain; default 1.4 sqrt(kp)
+  double range_std = 0.1;    // m, wall range sensor (r_d = range_std^2)
+  double process_std = 0.0;  // m/s^2, Qg = process_std^2 I (0 in the benchmark)
   ExecutionModelKind execution_model = ExecutionModelKind::kJoint;
 
   double derivative_gain() const;
@@ -49,8 +53,8 @@ struct GuidanceParams {
 
 template <int N>
 struct Belief {
-  NavMatrix<N> P = NavMatrix<N>::Zero();                        // localization covariance
-  Mat6 E = Mat6::Zero();                                        // flown-path error covariance
+  NavMatrix<N> P = NavMatrix<N>::Zero();  // localization covariance
+  Mat6 E = Mat6::Zero();                  // flown-path error covariance
   Eigen::Matrix<double, 6, N> C = Eigen::Matrix<double, 6, N>::Zero();  // Cov(e, x~), joint only
 };
 
@@ -58,14 +62,16 @@ struct Belief {
 struct EdgeSpec {
   Vec3 from = Vec3::Zero();
   Vec3 to = Vec3::Zero();
-  double speed = 3.5;                       // V0, m/s
+  double speed = 3.5;  // V0, m/s
   NavigationMode navigation = NavigationMode::kIns;
   GuidanceMode guidance = GuidanceMode::kWaypoint;
-  std::optional<Wall> wall;                 // required under wall following
-  std::span<const Vec3> landmarks;          // landmarks visible from the end node
+  std::optional<Wall> wall;         // required under wall following
+  std::span<const Vec3> landmarks;  // landmarks visible from the end node
 };
 
-// Number of sub-steps n = ceil(T / h_max), never fewer than one, and their length T / n.
+// Number of sub-steps n = ceil(T / h_max), never fewer than one (also for T <= 0); their length
+// is T / n. A ratio within 1e-9 (relative) above an integer counts as that integer, so that an
+// edge of exactly 0.5 s at 0.1 s sub-steps has 5 sub-steps despite floating-point division.
 int substep_count(double duration_s, double max_substep_s);
 
 template <int N>
@@ -75,11 +81,16 @@ class EdgePropagator {
                  ExecutionModelKind kind);
 
   // The belief at the start: P from the standard deviations, E = P's [X; V] block, C = -P's
-  // [X; V] rows (the vehicle starts on its own estimate of the start).
+  // [X; V] rows (the vehicle starts on its own estimate of the start). Under kPaper C is not
+  // part of the model and stays zero.
   Belief<N> initial_belief(const Vec3& position_std, const Vec3& velocity_std) const;
 
-  // Advances `belief` from edge.from to edge.to. Heights above terrain are read from `terrain`.
-  // When `trace` is given, the belief after every sub-step is appended to it.
+  // Advances `belief` from edge.from to edge.to. Heights above terrain are read from `terrain`
+  // (optical flow only). When `trace` is given, the belief after every sub-step is appended to
+  // it. A zero-duration edge (from == to, or speed <= 0) takes no time and leaves the belief
+  // unchanged with nothing traced. Per-edge constants (guidance matrices, sub-step length) are
+  // formed once; the sub-step loop does not allocate (besides `trace`) once `scratch` has grown.
+  // Precondition: under wall following edge.wall is set (checked: a missing wall aborts).
   void propagate(const EdgeSpec& edge, const OccupancyMap& terrain, Belief<N>& belief,
                  std::vector<ScalarMeasurement>& scratch,
                  std::vector<Belief<N>>* trace = nullptr) const;
@@ -89,9 +100,16 @@ class EdgePropagator {
   const GuidanceParams& guidance() const { return guidance_; }
 
  private:
+  void paper_substep(const ClosedLoopStep& loop, const Mat6& drift, NavigationMode navigation,
+                     const SubStep& s, Belief<N>& belief,
+                     std::vector<ScalarMeasurement>& scratch) const;
+  void joint_substep(const ClosedLoopStep& loop, NavigationMode navigation, const SubStep& s,
+                     Belief<N>& belief, std::vector<ScalarMeasurement>& scratch) const;
+
   NavigationFilter<N> filter_;
   GuidanceParams guidance_;
   ExecutionModelKind kind_;
+  std::array<std::shared_ptr<const GuidanceModel>, kGuidanceModeCount> guidance_models_;
 };
 
 extern template class EdgePropagator<6>;

@@ -4,8 +4,33 @@
 // Every key but `name`, `map`, `start` and `goal` has MODEL.md's benchmark value as default.
 // The reader refuses anything it does not understand with one message naming the file, the key
 // and its line, and what was expected; it never plans on a guess.
+//
+// Keys beyond FORMATS.md's example (all optional):
+//   description: "..."            free text: what the scenario is meant to show
+//   terrain: none                 no terrain at all (the default is flat ground at elevation 0)
+//   noise:
+//     bias_walk_std: 0.6          m/s^2/sqrt(s), acceleration-bias random walk (bias state only)
+//   guidance:
+//     process_std: 0              m/s^2, guidance process noise, Qg = process_std^2 I
+//   filter:
+//     bias_state: false           estimate the acceleration bias (9-state filter)
+//     initial_bias_std: 0         m/s^2, prior standard deviation of the bias (bias state only)
+//     substep_s: 0.1              s, longest integration sub-step h_max
+//     gps_period_substeps: 5      GPS corrects every this many sub-steps
+// Accepted values: resolution, speed, safety_distance, every noise std but bias_walk_std, kp, kd,
+// wall_range and substep_s > 0; initial_std, bias_walk_std, initial_bias_std, process_std and
+// the elevation-variance threshold >= 0; size and gps_period_substeps integers >= 1;
+// camera_fov_deg in (0, 180), gps_sky_view_deg in [0, 180], wall_angle_deg in [0, 90]; box
+// min <= max on every axis; start and goal with a nearest node inside the lattice; at most
+// ScenarioLimits::max_nodes nodes. No NaN or infinity anywhere; quoted numbers are text, not
+// numbers; unknown and repeated keys are refused at every level.
+// Degrees stay degrees in AvailabilityParams (it stores them so); everything else is SI.
+// `obstacles: [{occupancy: file}]` (occupancy files) is refused: this version reads box
+// obstacles only.
 #pragma once
 
+#include <cstddef>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -26,6 +51,12 @@ struct VehicleParams {
   Vec3 initial_velocity_std = Vec3(0.4, 0.4, 0.4);     // m/s, >= 0
 };
 
+// Where a value was written in the scenario file, 1-based; line 0 when unknown (built in code).
+struct SourceMark {
+  int line = 0;
+  int column = 0;
+};
+
 struct Scenario {
   std::string name;
   std::string source;          // the file it was read from (for messages), or "<string>"
@@ -38,6 +69,8 @@ struct Scenario {
 
   Vec3 start = Vec3::Zero();
   Vec3 goal = Vec3::Zero();
+  SourceMark start_mark;  // for messages about the endpoints found after reading (occupied...)
+  SourceMark goal_mark;
 
   VehicleParams vehicle;
   ModeSet modes = ModeSet::all();  // the modes the vehicle has
@@ -48,7 +81,19 @@ struct Scenario {
 
 struct ScenarioLimits {
   std::size_t max_nodes = 200'000'000;  // refuse larger lattices (memory), see --max-nodes
+  // Refuse larger files unread. yaml-cpp needs about 0.6 s per MB and 120 bytes of memory per
+  // byte of YAML (measured: 1.6 MB of landmark lists, 1 s and 195 MB), so 16 MiB bounds a
+  // hostile file to ~10 s and ~2 GB while leaving room for 100,000 box obstacles.
+  std::size_t max_file_bytes = std::size_t(16) << 20;
+  // Refuse YAML nested deeper than this before yaml-cpp sees it (its node builder recurses per
+  // level); a scenario needs about 5.
+  int max_nesting_depth = 64;
 };
+
+// Approximate memory per lattice node of a planning run before the search: the label (1 byte),
+// the availability maps' navigation mask (1), sky-view angle (8), landmark offset (4) and the
+// four wall-face candidates (4 x 24). Used to say what a refused map would have cost.
+inline constexpr std::size_t kApproxBytesPerNode = 110;
 
 // Reads and validates a scenario file.
 Result<Scenario> load_scenario(const std::string& path, const ScenarioLimits& limits = {});
@@ -58,5 +103,9 @@ Result<Scenario> parse_scenario(const std::string& yaml_text, const std::string&
 
 // Builds the labelled lattice: terrain first, then the boxes in file order.
 OccupancyMap build_occupancy_map(const Scenario& scenario);
+
+// Refuses a start or goal whose nearest node is outside the lattice or occupied, naming the
+// endpoint, the node and its label (with the file position of the key when known).
+Status check_endpoints(const Scenario& scenario, const OccupancyMap& map);
 
 }  // namespace corridor

@@ -27,25 +27,25 @@ namespace corridor {
 
 // Noise and timing of the navigation filter; defaults are MODEL.md's benchmark values.
 struct NavigationParams {
-  double substep_s = 0.1;            // h_max: edges are split into ceil(T / substep_s) sub-steps
-  double accel_std = 1.0;            // m/s^2, the INS acceleration noise (Qa = accel_std^2 I)
-  bool bias_state = false;           // estimate the acceleration bias (9 states)
-  double bias_walk_std = 0.6;        // m/s^2 per sqrt(s), bias random walk (only with bias_state)
-  double initial_bias_std = 0.0;     // m/s^2, prior on the bias (only with bias_state)
-  int gps_period_substeps = 5;       // GPS update when the sub-step index is a multiple of this
+  double substep_s = 0.1;         // h_max: edges are split into ceil(T / substep_s) sub-steps
+  double accel_std = 1.0;         // m/s^2, the INS acceleration noise (Qa = accel_std^2 I)
+  bool bias_state = false;        // estimate the acceleration bias (9 states)
+  double bias_walk_std = 0.6;     // m/s^2 per sqrt(s), bias random walk (only with bias_state)
+  double initial_bias_std = 0.0;  // m/s^2, prior on the bias (only with bias_state)
+  int gps_period_substeps = 5;    // GPS update when the sub-step index is a multiple of this
   std::array<double, 6> gps_std = {0.2, 0.2, 0.5, 0.1, 0.1, 0.2};  // m, m, m, m/s, m/s, m/s
   std::array<double, 3> optical_flow_std = {0.02, 0.02, 0.04};     // 1/s
-  double landmark_std = 0.03;        // normalized image coordinates (focal length 1)
+  double landmark_std = 0.03;  // normalized image coordinates (focal length 1)
 };
 
 // Where the vehicle nominally is during one sub-step of an edge (MODEL.md section 3).
 struct SubStep {
-  int index = 1;                        // i = 1..n within the edge
-  double h = 0.1;                       // sub-step length, s
-  Vec3 position = Vec3::Zero();         // nominal position at the end of the sub-step, m
-  Vec3 velocity = Vec3::Zero();         // nominal velocity V0 u, m/s
-  double height_above_terrain = 0.0;    // h_g at `position`, m (optical flow)
-  std::span<const Vec3> landmarks;      // landmarks visible from the edge's end node (landmark)
+  int index = 1;                      // i = 1..n within the edge
+  double h = 0.1;                     // sub-step length, s
+  Vec3 position = Vec3::Zero();       // nominal position at the end of the sub-step, m
+  Vec3 velocity = Vec3::Zero();       // nominal velocity V0 u, m/s
+  double height_above_terrain = 0.0;  // h_g at `position`, m (optical flow)
+  std::span<const Vec3> landmarks;    // landmarks visible from the edge's end node (landmark)
 };
 
 // One scalar measurement z = h [X; V] + v, Var(v) = variance.
@@ -64,6 +64,15 @@ class MeasurementModel {
   virtual void append_measurements(const SubStep& s, std::vector<ScalarMeasurement>& out) const = 0;
 };
 
+// The model of each mode (MODEL.md section 4), one class per mode:
+//  - kIns: no measurement.
+//  - kGps: the six rows of H = I6 when s.index % gps_period_substeps == 0 (a period < 1 counts as
+//    1), variances gps_std^2.
+//  - kOpticalFlow: three rows (1/h_g) [0 0 -V_k/h_g | e_k^T], variances optical_flow_std^2,
+//    every sub-step. None when h_g = s.height_above_terrain is <= 0 or not finite (the flow of
+//    a camera at or below the terrain is undefined).
+//  - kLandmark: two rows per landmark of s.landmarks, every sub-step; a landmark with c_z <= 0
+//    (level with or above the nadir camera, no image) is skipped, the others still count.
 std::unique_ptr<MeasurementModel> make_measurement_model(NavigationMode mode,
                                                          const NavigationParams& params);
 
@@ -72,11 +81,21 @@ using NavMatrix = Eigen::Matrix<double, N, N>;
 
 // What one filter sub-step does to the estimation error x~ = x-hat - x:
 // x~_after = transition * x~_before + (zero-mean noise independent of x~_before), so that
-// P_after = transition P_before transition^T + noise. The joint execution model needs
-// `transition` to carry the cross-covariance of flown error and estimation error.
+// P_after = transition P_before transition^T + noise, with
+// transition = (I - K_m h_m) ... (I - K_1 h_1) Phi over the predict and the m scalar updates.
+// The joint execution model needs it to carry the cross-covariance of flown error and
+// estimation error.
+//
+// `transition` is accumulated when `track_transition` is set (the default). When `cross` is set,
+// the filter also right-multiplies that 6 x N cross-covariance Cov(y, x~) by each factor's
+// transpose as it goes (Phi^T, then (I - K h)^T: O(N) work per scalar update instead of a final
+// N x N product), leaving Cov(y, x~_after) = cross_before transition^T for any y independent of
+// the step's noises. Both may be used together.
 template <int N>
 struct FilterTransfer {
   NavMatrix<N> transition = NavMatrix<N>::Identity();
+  bool track_transition = true;
+  Eigen::Matrix<double, 6, N>* cross = nullptr;
 };
 
 // The EKF of MODEL.md section 4 for a state of dimension N (6 or 9).

@@ -25,7 +25,8 @@ double frustum_volume(double length, const Vec2& axes_a, const Vec2& axes_b);
 class CostObjective {
  public:
   virtual ~CostObjective() = default;
-  virtual double edge_cost(const Vec3& a, const Mat3& M_a, const Vec3& b, const Mat3& M_b) const = 0;
+  virtual double edge_cost(const Vec3& a, const Mat3& M_a, const Vec3& b,
+                           const Mat3& M_b) const = 0;
   virtual double heuristic(const Vec3& x, const Vec3& goal) const = 0;
 };
 

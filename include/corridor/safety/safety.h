@@ -11,8 +11,10 @@
 // Thread safety: a SafetyTest is immutable after construction; queries may run concurrently.
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <optional>
+#include <vector>
 
 #include "corridor/core/types.h"
 #include "corridor/map/lattice.h"
@@ -21,19 +23,60 @@ namespace corridor {
 
 // Shape of the augmented ellipsoid for position covariance E_X (3 x 3) and safety shape
 // S = diag(s^2): M = (1 + 1/p) 4 E_X + (1 + p) S, p = sqrt(tr(4 E_X) / tr(S)); M = S at E_X = 0.
+// Every p > 0 gives an ellipsoid containing the Minkowski sum (its support function
+// sqrt(v^T M v) >= sqrt(v^T 4 E_X v) + sqrt(v^T S v)); this p is the trace-optimal one.
+// p is formed as sqrt(tr 4E_X) / sqrt(tr S), so a tiny E_X can neither underflow p to 0 nor
+// overflow 4 E_X / p (|4E_X / p| <= sqrt(tr 4E_X tr S)); M -> S continuously as E_X -> 0, and
+// tr(4 E_X) <= 0 (E_X = 0) returns S exactly.
 Mat3 augmented_shape(const Mat3& E_X, const Mat3& S);
 Mat3 safety_shape(const Vec3& safety_distance);
 
 // min over t in [0, 1] of (x - c(t))^T M(t)^-1 (x - c(t)), c and M interpolated linearly from
 // (a, M_a) to (b, M_b). The function of t is convex (matrix-fractional), so the minimum is found
-// to machine precision. A point is swept when this is <= 1.
+// to machine precision. A point is swept when this is <= 1. For many points of one edge use
+// EdgeSweep, which does the per-edge work once.
 double swept_quadratic_min(const Vec3& x, const Vec3& a, const Mat3& M_a, const Vec3& b,
                            const Mat3& M_b);
 
+// The swept set of one edge, prepared for many point queries.
+//
+// M_a and M_b are diagonalized simultaneously once (M_a = W W^T, M_b = W diag(lambda) W^T, from a
+// Cholesky factor L of M_a and cyclic Jacobi on L^-1 M_b L^-T, accurate even when M_b ~ M_a
+// makes the eigenvalues cluster), so that
+// M(t) = W diag(1 - t + t lambda_i) W^T and, with y(t) = W^-1 (x - c(t)) linear in t,
+//   f(t) = sum_i y_i(t)^2 / (1 - t + t lambda_i),
+// whose second derivative 2 sum_i (g_i + (lambda_i - 1) y_i(0))^2 / (1 - t + t lambda_i)^3
+// (g = W^-1 (b - a)) is >= 0. A query costs a 3 x 3 product and a few safeguarded Newton steps.
+//
+// Preconditions: finite inputs, M_a and M_b symmetric positive definite. When they are not,
+// valid() is false and every point is reported swept (min_quadratic 0): conservative.
+class EdgeSweep {
+ public:
+  EdgeSweep(const Vec3& a, const Mat3& M_a, const Vec3& b, const Mat3& M_b);
+
+  // min over t in [0, 1] of f(t), to machine precision (an upper bound of the true minimum
+  // within a few ulps).
+  double min_quadratic(const Vec3& x) const;
+  // min_quadratic(x) <= 1, with early exits: a value <= 1 seen on the way proves it swept; a
+  // convexity (tangent) lower bound above 1 proves it clear.
+  bool contains(const Vec3& x) const;
+  bool valid() const { return valid_; }
+
+ private:
+  double minimize(const Vec3& x, bool classify_only) const;
+
+  Vec3 a_ = Vec3::Zero();
+  Mat3 to_diagonal_ = Mat3::Identity();  // W^-1
+  Vec3 g_ = Vec3::Zero();                // W^-1 (b - a)
+  Vec3 lambda_ = Vec3::Ones();           // generalized eigenvalues of (M_b, M_a)
+  Vec3 mu_ = Vec3::Zero();               // lambda - 1: d/dt of the diagonal of M(t)
+  bool valid_ = false;
+};
+
 // Why a node is not posable, for messages a person can act on.
 struct PosabilityViolation {
-  NodeIndex obstacle;         // the occupied node deepest inside the ellipsoid
-  double clearance_missing;   // m: how far that node would have to move out along its direction
+  NodeIndex obstacle;        // the occupied node deepest inside the ellipsoid
+  double clearance_missing;  // m: how far that node would have to move out along its direction
 };
 
 // The safety test: an extension point (exact, or faster with the same answers).
@@ -51,21 +94,42 @@ class SafetyTest {
 };
 
 // Visits every occupied node of the bounding box of the set: the reference implementation.
+// Posable: the box has half-extent sqrt(M_ii) per axis. Swept: per axis
+// [min(a, b) - r, max(a, b) + r], r_i = sqrt(max(M_a,ii, M_b,ii)) (M(t)_ii is linear in t);
+// nodes farther from the segment than the largest semi-axis bound are skipped without changing
+// the answer. Shapes that are not finite and positive definite are answered "not safe".
+//
+// Construction indexes the map once (O(nodes), 4 bytes a node): for every node, the next
+// occupied node of its x row, so that a scan costs a lookup per row of the box plus the work on
+// the occupied nodes, not a byte test per node. The map must outlive the test and not change.
 class ExactSafetyTest final : public SafetyTest {
  public:
-  explicit ExactSafetyTest(const OccupancyMap& map) : map_(map) {}
+  explicit ExactSafetyTest(const OccupancyMap& map);
   bool posable(const Vec3& c, const Mat3& M) const override;
   bool traversable(const Vec3& a, const Mat3& M_a, const Vec3& b, const Mat3& M_b) const override;
   bool sweep_clear(const Vec3& a, const Mat3& M_a, const Vec3& b, const Mat3& M_b) const override;
-  // The deepest violation at c, or nullopt when posable.
+  // The deepest violation at c (the occupied node with the smallest quadratic form q <= 1), or
+  // nullopt when posable. clearance_missing = |x - c| (1 / sqrt(q) - 1); for a node at the
+  // centre (q = 0) it is the smallest semi-axis sqrt(lambda_min(M)), the shortest way out. For a
+  // shape that is not finite and positive definite: the node nearest c (clamped into the
+  // lattice) with clearance_missing = +infinity.
   std::optional<PosabilityViolation> posability_violation(const Vec3& c, const Mat3& M) const;
 
  private:
   const OccupancyMap& map_;
+  // next_occupied_[id]: x index of the first occupied node at or after node id in its x row;
+  // size.i when there is none.
+  std::vector<std::uint32_t> next_occupied_;
 };
 
 // First asks a Euclidean distance field of the occupied nodes whether the set is certainly clear
-// (its largest semi-axis shorter than the clearance), and only otherwise runs the exact test.
+// (its largest semi-axis shorter than the clearance) or, for a pose, certainly hit (the nearest
+// occupied node closer than its smallest semi-axis), and only otherwise runs the exact test, so
+// its answers are the exact test's answers.
+//
+// The field is the exact Euclidean distance transform of the occupied node positions
+// (Felzenszwalb-Huttenlocher, separable, anisotropic resolution; O(nodes)), stored as float
+// rounded toward zero so that it never overstates a clearance.
 class DistanceFieldSafetyTest final : public SafetyTest {
  public:
   explicit DistanceFieldSafetyTest(const OccupancyMap& map);
@@ -74,13 +138,32 @@ class DistanceFieldSafetyTest final : public SafetyTest {
   bool sweep_clear(const Vec3& a, const Mat3& M_a, const Vec3& b, const Mat3& M_b) const override;
   // Distance (m) from node position to the nearest occupied node; +infinity when none.
   double clearance(NodeId node) const { return clearance_[node]; }
-  double clearance_at(const Vec3& p) const;  // lower bound of the clearance at any point p
+  // Lower bound of the clearance at any point p: the clearance of the nearest node (clamped into
+  // the lattice) minus the distance from p to it (triangle inequality). -infinity for a
+  // non-finite p.
+  double clearance_at(const Vec3& p) const;
+  // Upper bound of the clearance at p: that of the nearest node plus the distance to it.
+  double clearance_upper_at(const Vec3& p) const;
+  // Lower bound of the clearance of every point of the segment [a, b]: the segment is sampled
+  // at spacing <= twice the largest resolution (a lattice edge: its two ends), and between two
+  // samples with bounds c0, c1 at distance h no point has less than
+  // min over s of max(c0 - s, c1 - (h - s)).
+  double segment_clearance(const Vec3& a, const Vec3& b) const;
+
+  // The fast paths alone: true only when the field proves the answer; false means "ask the
+  // exact test". Exposed so that tests can check they never contradict it.
+  // Safe: lambda_max(M) < clearance^2 (and along an edge lambda_max(M(t)) <= the endpoints').
+  bool certainly_posable(const Vec3& c, const Mat3& M) const;
+  bool certainly_sweep_clear(const Vec3& a, const Mat3& M_a, const Vec3& b, const Mat3& M_b) const;
+  // Unsafe: the nearest occupied node is closer than sqrt(lambda_min(M)), so it is inside.
+  // (The sweep has no such test: its callers have checked both ends, and an interior hit the
+  // field could prove is too rare to pay for the look-ups.)
+  bool certainly_not_posable(const Vec3& c, const Mat3& M) const;
 
  private:
   const OccupancyMap& map_;
   ExactSafetyTest exact_;
   std::vector<float> clearance_;
-  double max_cell_half_diagonal_ = 0.0;
 };
 
 }  // namespace corridor

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "corridor/core/modes.h"
@@ -14,7 +15,16 @@
 namespace corridor {
 
 enum class PlanStatus { kFound, kNoPath, kBudgetExceeded };
-std::string_view to_string(PlanStatus status);  // "found", "no_path", "budget_exceeded"
+
+// "found", "no_path", "budget_exceeded"
+inline std::string_view to_string(PlanStatus status) {
+  switch (status) {
+    case PlanStatus::kFound: return "found";
+    case PlanStatus::kNoPath: return "no_path";
+    case PlanStatus::kBudgetExceeded: return "budget_exceeded";
+  }
+  return "no_path";
+}
 
 struct PlanNode {
   NodeIndex index;

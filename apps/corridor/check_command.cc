@@ -1,0 +1,79 @@
+// `corridor check SCENARIO`: validates a scenario and shows what the planner will see.
+#include <cstdio>
+
+#include "commands.h"
+#include "corridor/pipeline/planning_session.h"
+#include "report_text.h"
+
+namespace corridor::app {
+namespace {
+
+const char* label_name(Label label) {
+  switch (label) {
+    case Label::kFree: return "free";
+    case Label::kBuilding: return "building";
+    case Label::kOther: return "other";
+    case Label::kGround: return "ground";
+  }
+  return "?";
+}
+
+void print_endpoint(const char* name, const Vec3& p, const OccupancyMap& map) {
+  const auto n = map.geometry().nearest(p);
+  std::printf("%-11s(%.1f, %.1f, %.1f) m -> node (%d,%d,%d), %s\n", name, p.x(), p.y(), p.z(),
+              n->i, n->j, n->k, label_name(map.label(*n)));
+}
+
+int run_check(const std::string& path, int threads, std::size_t max_nodes) {
+  auto scenario = load_scenario(path, {max_nodes});
+  if (!scenario) {
+    std::fprintf(stderr, "%s\n", scenario.error().message.c_str());
+    return kExitBadInput;
+  }
+  const PlanningSession session(std::move(*scenario), {threads});
+  const Scenario& s = session.scenario();
+  const OccupancyMap& map = session.map();
+  const LatticeGeometry& g = map.geometry();
+  const Vec3 far = g.position(NodeIndex{g.size.i - 1, g.size.j - 1, g.size.k - 1});
+
+  std::printf("scenario   %s (%s)\n", s.name.c_str(), path.c_str());
+  if (!s.description.empty()) std::printf("purpose    %s\n", s.description.c_str());
+  std::printf("map        %d x %d x %d nodes (%zu), resolution %g x %g x %g m\n", g.size.i,
+              g.size.j, g.size.k, g.node_count(), g.resolution.x(), g.resolution.y(),
+              g.resolution.z());
+  std::printf("           from (%g, %g, %g) m to (%g, %g, %g) m\n", g.origin.x(), g.origin.y(),
+              g.origin.z(), far.x(), far.y(), far.z());
+  std::size_t counts[4] = {0, 0, 0, 0};
+  for (Label l : map.labels()) ++counts[int(l)];
+  std::printf("labels     free %zu, building %zu, other %zu, ground %zu\n", counts[0], counts[1],
+              counts[2], counts[3]);
+  std::printf("obstacles  %zu boxes; %zu landmarks\n", s.boxes.size(), s.landmarks.size());
+  print_endpoint("start", s.start, map);
+  print_endpoint("goal", s.goal, map);
+  std::printf("modes      %s\n", describe_modes(s.modes).c_str());
+  std::printf("setup      %.1f ms (map, availability maps, distance field)\n\n", session.setup_ms());
+  print_availability_table(session, stdout);
+  return kExitOk;
+}
+
+}  // namespace
+
+void add_check_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand(
+      "check", "Validate a scenario and print its map, labels and, per altitude layer, the share "
+               "of free nodes where each mode is available.");
+  auto path = std::make_shared<std::string>();
+  auto threads = std::make_shared<int>(1);
+  auto max_nodes = std::make_shared<std::size_t>(default_max_nodes());
+  cmd->add_option("scenario", *path, "Scenario file (YAML, see FORMATS.md)")->required();
+  cmd->add_option("--threads", *threads, "Threads for the availability maps")
+      ->check(CLI::Range(1, 256))
+      ->capture_default_str();
+  cmd->add_option("--max-nodes", *max_nodes,
+                  "Refuse maps with more nodes than this (default: what half this machine's "
+                  "memory holds)")
+      ->capture_default_str();
+  cmd->callback([=] { command_exit_code() = run_check(*path, *threads, *max_nodes); });
+}
+
+}  // namespace corridor::app

@@ -1,0 +1,34 @@
+// The `corridor` command line: one function per subcommand, each returning the process exit code.
+// The app is a thin layer: it parses flags, calls the library and prints.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <atomic>
+#include <cstddef>
+#include <string>
+
+namespace corridor::app {
+
+// Exit codes, documented in `corridor --help` and docs/cli.md.
+enum ExitCode : int {
+  kExitOk = 0,              // done; for plan: a path was found
+  kExitBadInput = 1,        // bad flags, unreadable or invalid file
+  kExitNoPath = 2,          // the planner proved there is no path (or start/goal unusable)
+  kExitBudget = 3,          // a time, expansion or memory limit ran out (partial result written)
+  kExitIo = 4,              // a file could not be written
+  kExitInterrupted = 130,   // Ctrl-C (partial result written)
+  kExitInternal = 70,       // a bug: please report
+};
+
+// Set by the SIGINT handler; long commands poll it.
+std::atomic<bool>& interrupted();
+// The exit code the subcommand that ran chose.
+int& command_exit_code();
+// Default for --max-nodes: what fits in a share of this machine's memory.
+std::size_t default_max_nodes();
+
+void add_check_command(CLI::App& app);
+void add_plan_command(CLI::App& app);
+void add_bench_command(CLI::App& app);
+
+}  // namespace corridor::app

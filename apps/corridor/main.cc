@@ -1,0 +1,72 @@
+// corridor: plans a UAV's path through a city together with its navigation and guidance modes.
+#include <csignal>
+#include <cstdio>
+#include <exception>
+#include <new>
+
+#include <unistd.h>
+
+#include "commands.h"
+
+namespace corridor::app {
+
+std::atomic<bool>& interrupted() {
+  static std::atomic<bool> flag{false};
+  return flag;
+}
+
+int& command_exit_code() {
+  static int code = kExitOk;
+  return code;
+}
+
+std::size_t default_max_nodes() {
+  // A planned node costs about 100 bytes of maps and search state; allow half the memory.
+  const long pages = sysconf(_SC_PHYS_PAGES);
+  const long page_size = sysconf(_SC_PAGE_SIZE);
+  if (pages <= 0 || page_size <= 0) return 200'000'000;
+  return std::size_t(pages) * std::size_t(page_size) / 2 / 100;
+}
+
+}  // namespace corridor::app
+
+namespace {
+
+void on_sigint(int) {
+  auto& flag = corridor::app::interrupted();
+  if (flag.load()) std::_Exit(corridor::app::kExitInterrupted);  // second Ctrl-C: stop now
+  flag.store(true);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace corridor::app;
+  CLI::App app{
+      "corridor: navigation and guidance strategy planning for a UAV in a city.\n"
+      "Plans the path and, per segment, the navigation mode (ins, gps, optical_flow, landmark)\n"
+      "and guidance mode (waypoint, wall_following) so that the predicted flown-path uncertainty\n"
+      "never touches an obstacle and the swept uncertainty volume is smallest.\n\n"
+      "Exit codes: 0 ok, 1 bad input, 2 no path, 3 budget exceeded, 4 I/O error,\n"
+      "70 internal error, 130 interrupted.",
+      "corridor"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "corridor 0.1.0");
+  add_check_command(app);
+  add_plan_command(app);
+  add_bench_command(app);
+  std::signal(SIGINT, on_sigint);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? kExitOk : kExitBadInput;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "corridor: out of memory (try --max-nodes or --memory-limit)\n");
+    return kExitBudget;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "corridor: internal error: %s\n", e.what());
+    return kExitInternal;
+  }
+  return command_exit_code();
+}

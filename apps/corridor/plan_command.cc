@@ -1,0 +1,110 @@
+// `corridor plan SCENARIO`: plans one mode set and writes the plan file.
+#include <cstdio>
+
+#include "commands.h"
+#include "corridor/io/plan_io.h"
+#include "corridor/pipeline/planning_session.h"
+#include "report_text.h"
+
+namespace corridor::app {
+namespace {
+
+struct PlanFlags {
+  std::string scenario;
+  std::string modes = "TEST4";
+  std::string execution_model;  // empty: the scenario's
+  std::string output;
+  std::uint64_t max_expansions = 0;
+  double time_limit_s = 0.0;
+  std::uint64_t memory_limit_mib = 0;
+  bool no_smooth = false;
+  int threads = 1;
+  std::size_t max_nodes = default_max_nodes();
+};
+
+int run_plan(const PlanFlags& flags) {
+  auto modes = parse_mode_set(flags.modes);
+  if (!modes) {
+    std::fprintf(stderr, "corridor plan: --modes: %s\n", modes.error().message.c_str());
+    return kExitBadInput;
+  }
+  auto scenario = load_scenario(flags.scenario, {flags.max_nodes});
+  if (!scenario) {
+    std::fprintf(stderr, "%s\n", scenario.error().message.c_str());
+    return kExitBadInput;
+  }
+  PlannerOptions options;
+  options.modes = *modes;
+  options.execution_model = scenario->guidance.execution_model;
+  if (!flags.execution_model.empty()) {
+    const auto kind = parse_execution_model(flags.execution_model);
+    if (!kind) {
+      std::fprintf(stderr, "corridor plan: --execution-model: expected paper or joint, got '%s'\n",
+                   flags.execution_model.c_str());
+      return kExitBadInput;
+    }
+    options.execution_model = *kind;
+  }
+  options.max_expansions = flags.max_expansions;
+  options.time_limit_s = flags.time_limit_s;
+  options.memory_limit_bytes = flags.memory_limit_mib << 20;
+  options.smooth = !flags.no_smooth;
+  options.cancel = &interrupted();
+
+  const PlanningSession session(std::move(*scenario), {flags.threads});
+  const Plan plan = session.plan(options);
+  print_plan_summary(plan, stdout);
+  if (!flags.output.empty()) {
+    if (Status written = write_plan(plan, flags.output); !written) {
+      std::fprintf(stderr, "%s\n", written.error().message.c_str());
+      return kExitIo;
+    }
+    std::printf("wrote      %s\n", flags.output.c_str());
+  }
+  switch (plan.status) {
+    case PlanStatus::kFound: return kExitOk;
+    case PlanStatus::kNoPath: return kExitNoPath;
+    case PlanStatus::kBudgetExceeded:
+      return interrupted().load() ? kExitInterrupted : kExitBudget;
+  }
+  return kExitInternal;
+}
+
+}  // namespace
+
+void add_plan_command(CLI::App& app) {
+  auto flags = std::make_shared<PlanFlags>();
+  auto* cmd = app.add_subcommand(
+      "plan", "Plan a path with its navigation and guidance modes and print a summary; "
+              "exit 0 found, 2 no path, 3 budget exceeded.");
+  cmd->add_option("scenario", flags->scenario, "Scenario file (YAML, see FORMATS.md)")->required();
+  cmd->add_option("--modes", flags->modes,
+                  "Mode set: TEST1 (ins,gps; waypoint), TEST2 (+optical_flow), TEST3 (TEST1 + "
+                  "wall_following), TEST4 (all), or nav=ins,gps;guid=waypoint")
+      ->capture_default_str();
+  cmd->add_option("--execution-model", flags->execution_model,
+                  "How the flown-path covariance E is propagated: joint (exact closed loop) or "
+                  "paper (the paper's equations 12 and 19); default: the scenario's");
+  cmd->add_option("-o,--output", flags->output, "Write the plan (corridor-plan/1 JSON) here");
+  cmd->add_option("--max-expansions", flags->max_expansions,
+                  "Stop after this many expansions with budget_exceeded (0: no limit)")
+      ->capture_default_str();
+  cmd->add_option("--time-limit", flags->time_limit_s,
+                  "Stop after this many seconds of search with budget_exceeded (0: no limit)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  cmd->add_option("--memory-limit", flags->memory_limit_mib,
+                  "Stop when the search holds more than this many MiB (0: no limit)")
+      ->capture_default_str();
+  cmd->add_flag("--no-smooth", flags->no_smooth, "Skip the Theta*-like smoothing");
+  cmd->add_option("--threads", flags->threads, "Threads for the availability maps")
+      ->check(CLI::Range(1, 256))
+      ->capture_default_str();
+  cmd->add_option("--max-nodes", flags->max_nodes,
+                  "Refuse maps with more nodes than this (default: what half this machine's "
+                  "memory holds)")
+      ->capture_default_str();
+  cmd->callback([flags] { command_exit_code() = run_plan(*flags); });
+}
+
+}  // namespace corridor::app

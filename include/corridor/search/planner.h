@@ -1,0 +1,57 @@
+// The navigation and guidance strategy planner: A* over (node, navigation mode, guidance mode)
+// with uncertainty propagated along every edge (paper section V.E, MODEL.md section 8).
+//
+// Each search state is a lattice node with the pair of modes of the edge into it; it has up to
+// 26 x 4 x 2 = 208 successors, limited to the run's mode set and to the modes available at the
+// successor. An edge is kept only when it is traversable under the propagated flown-path
+// covariance E; its cost is the volume of the uncertainty tube. As in the paper, each state
+// keeps the single best label (cost, P, E) found so far; the result is therefore the paper's
+// planner, which is optimal only when cost-to-come fully orders the beliefs.
+//
+// Outcomes are values: a `SearchResult` whose status is found, no_path (with a reason a person can
+// act on) or budget_exceeded (with the path to the state closest to the goal). Ties in the open list
+// are broken by (f, h, state id), so the same input always gives the same plan.
+//
+// Thread safety: `solve` is const and may run concurrently on the same planner.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+
+#include "corridor/core/modes.h"
+#include "corridor/guidance/execution_model.h"
+#include "corridor/search/path_evaluation.h"
+#include "corridor/search/plan.h"
+#include "corridor/search/planning_context.h"
+
+namespace corridor {
+
+struct PlannerOptions {
+  ModeSet modes = ModeSet::all();  // intersected with the vehicle's modes of the scenario
+  ExecutionModelKind execution_model = ExecutionModelKind::kJoint;
+  std::uint64_t max_expansions = 0;      // 0: no limit
+  double time_limit_s = 0.0;             // 0: no limit (wall clock)
+  std::uint64_t memory_limit_bytes = 0;  // 0: no limit (search labels and open list)
+  bool smooth = true;                    // run the Theta*-like post-processing (pipeline)
+  const std::atomic<bool>* cancel = nullptr;  // set to true to stop (treated as a budget)
+};
+
+struct SearchResult {
+  PlanStatus status = PlanStatus::kNoPath;
+  std::string message;           // why, when not found
+  ModeSet modes;                 // the modes searched: the run's set within the vehicle's
+  std::vector<PathStep> path;    // start to goal (found), or to the closest state (budget)
+  PlanStats stats;
+};
+
+class StrategyPlanner {
+ public:
+  explicit StrategyPlanner(const PlanningContext& context) : context_(context) {}
+
+  SearchResult solve(const PlannerOptions& options) const;
+
+ private:
+  const PlanningContext& context_;
+};
+
+}  // namespace corridor

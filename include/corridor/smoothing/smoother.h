@@ -1,0 +1,35 @@
+// Post-processing of a lattice path into sparse waypoints: the Theta*-like shortcutting of the
+// paper's section V.F (MODEL.md section 9).
+//
+// Walking the raw path, a node is dropped whenever the straight segment from the last kept node
+// to the node after it can be flown with one pair of modes available all along it, and is
+// traversable with P and E re-propagated from the last kept node. Two guards go beyond the
+// paper: the rest of the raw path must still fly from the belief the shortcut arrives with (so
+// the greedy walk never strands itself), and the total cost may rise by at most
+// `max_cost_increase` (a long segment's tube interpolates its cross-section linearly). Every
+// shortcut is checked by `evaluate_path`'s rules, so the smoothed path never holds a segment
+// that those checks reject; when no valid continuation exists the raw path is returned.
+#pragma once
+
+#include "corridor/guidance/execution_model.h"
+#include "corridor/search/path_evaluation.h"
+#include "corridor/search/planning_context.h"
+
+namespace corridor {
+
+struct SmoothingOptions {
+  double max_cost_increase = 0.01;  // relative to the raw path's cost
+};
+
+struct SmoothingResult {
+  std::vector<PathStep> steps;
+  PathEvaluation evaluation;  // of `steps`, from the start
+  std::size_t shortcuts = 0;  // nodes dropped
+  std::string fallback;       // why the raw path was kept unchanged, when it was
+};
+
+SmoothingResult smooth_path(const PlanningContext& context, std::span<const PathStep> raw,
+                            const ModeSet& modes, ExecutionModelKind execution_model,
+                            const SmoothingOptions& options = {});
+
+}  // namespace corridor

@@ -1,0 +1,3 @@
+corridor_add_library(availability
+  SOURCES availability_maps.cc sky_view.cc optical_flow.cc landmark.cc walls.cc
+  DEPENDS corridor::map Threads::Threads)

@@ -1,0 +1,175 @@
+#include "corridor/availability/availability_maps.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <functional>
+#include <numbers>
+#include <thread>
+
+#include "availability_detail.h"
+
+namespace corridor {
+
+namespace {
+
+// Runs `task(t)` for t in [0, tasks) on `threads` threads. Tasks are handed out one at a time
+// (the low layers, among the buildings, cost more than the open sky above), and each task writes
+// only its own nodes, so the result does not depend on the thread count.
+void parallel_for(int tasks, int threads, const std::function<void(int)>& task) {
+  const int count = std::clamp(threads, 1, std::max(tasks, 1));
+  if (count == 1) {
+    for (int t = 0; t < tasks; ++t) task(t);
+    return;
+  }
+  std::atomic<int> next{0};
+  std::vector<std::thread> pool;
+  pool.reserve(std::size_t(count));
+  for (int worker = 0; worker < count; ++worker) {
+    pool.emplace_back([&] {
+      for (int i = next.fetch_add(1); i < tasks; i = next.fetch_add(1)) task(i);
+    });
+  }
+  for (std::thread& thread : pool) thread.join();
+}
+
+}  // namespace
+
+AvailabilityMaps AvailabilityMaps::compute(const OccupancyMap& map, std::span<const Vec3> landmarks,
+                                           const AvailabilityParams& params, int threads) {
+  using namespace availability_detail;
+  const LatticeGeometry& g = map.geometry();
+  AvailabilityMaps out;
+  out.params_ = params;
+  out.geometry_ = g;
+  out.wall_sin_max_ = std::sin(params.wall_angle_deg * std::numbers::pi / 180.0);
+  out.navigation_mask_.assign(g.node_count(), 0);
+  out.sky_view_.assign(g.node_count(), 0.0);
+  out.faces_.assign(g.node_count(), {});
+
+  const SkyViewField sky(map);
+  const OpticalFlowField optical_flow(map, params.camera_fov_deg,
+                                      params.optical_flow_max_elevation_variance);
+  const LandmarkCamera camera(params.camera_fov_deg);
+  const double gps_threshold = params.gps_sky_view_deg * std::numbers::pi / 180.0;
+  const std::size_t layer_nodes = std::size_t(g.size.i) * std::size_t(g.size.j);
+  // Visible landmarks per layer, concatenated in node order afterwards.
+  std::vector<std::vector<std::uint32_t>> layer_counts(std::size_t(g.size.k));
+  std::vector<std::vector<std::uint32_t>> layer_indices(std::size_t(g.size.k));
+
+  // The sky view runs by rows of columns (one obstacle look-up then serves every layer of a
+  // column); everything else by layers.
+  parallel_for(g.size.j, threads, [&](int j) { sky.compute_row(j, out.sky_view_); });
+  parallel_for(g.size.k, threads, [&](int k) {
+    const WallFaceLayer faces(map, k);
+    std::vector<std::uint32_t>& counts = layer_counts[std::size_t(k)];
+    std::vector<std::uint32_t>& indices = layer_indices[std::size_t(k)];
+    counts.assign(layer_nodes, 0);
+    for (int j = 0; j < g.size.j; ++j) {
+      for (int i = 0; i < g.size.i; ++i) {
+        const NodeIndex n{i, j, k};
+        const NodeId id = g.id(n);
+        if (map.occupied(id)) continue;
+        std::uint8_t mask = bit(NavigationMode::kIns);
+        if (out.sky_view_[id] > gps_threshold) mask |= bit(NavigationMode::kGps);
+        if (optical_flow.available(n)) mask |= bit(NavigationMode::kOpticalFlow);
+        const Vec3 p = g.position(n);
+        std::uint32_t visible = 0;
+        for (std::size_t l = 0; l < landmarks.size(); ++l) {
+          if (camera.in_view(p, landmarks[l]) && line_of_sight(map, p, landmarks[l])) {
+            indices.push_back(std::uint32_t(l));
+            ++visible;
+          }
+        }
+        counts[id - layer_nodes * std::size_t(k)] = visible;
+        if (visible > 0) mask |= bit(NavigationMode::kLandmark);
+        out.navigation_mask_[id] = mask;
+        if (!faces.empty()) {
+          const std::array<FaceChoice, 4> nearest = faces.nearest(n, params.wall_range);
+          for (std::size_t q = 0; q < 4; ++q) {
+            out.faces_[id][q] = {nearest[q].distance, nearest[q].range_sq, nearest[q].building};
+          }
+        }
+      }
+    }
+  });
+
+  out.landmark_offsets_.assign(g.node_count() + 1, 0);
+  std::uint32_t total = 0;
+  for (int k = 0; k < g.size.k; ++k) {
+    const std::vector<std::uint32_t>& counts = layer_counts[std::size_t(k)];
+    for (std::size_t c = 0; c < layer_nodes; ++c) {
+      out.landmark_offsets_[layer_nodes * std::size_t(k) + c] = total;
+      total += counts[c];
+    }
+    const std::vector<std::uint32_t>& indices = layer_indices[std::size_t(k)];
+    out.landmark_indices_.insert(out.landmark_indices_.end(), indices.begin(), indices.end());
+  }
+  out.landmark_offsets_[g.node_count()] = total;
+  return out;
+}
+
+std::span<const std::uint32_t> AvailabilityMaps::visible_landmarks(NodeId node) const {
+  const std::uint32_t begin = landmark_offsets_[node];
+  const std::uint32_t end = landmark_offsets_[node + 1];
+  return std::span<const std::uint32_t>(landmark_indices_).subspan(begin, end - begin);
+}
+
+std::optional<Wall> AvailabilityMaps::wall_for_edge(NodeId node, const Vec3& u) const {
+  using availability_detail::FaceChoice;
+  const std::array<Vec3, 4>& normals = availability_detail::wall_normals();
+  const double sin_max = wall_sin_max_ * (1.0 + 1e-12);  // inclusive despite rounding of sin
+  int best = -1;
+  FaceChoice best_face;
+  // Normals in the tie-break order +x, -x, +y, -y: a later one must be strictly better.
+  for (int q = 0; q < 4; ++q) {
+    const FaceCandidate& f = faces_[node][std::size_t(q)];
+    if (f.distance < 0.0 || std::abs(u.dot(normals[std::size_t(q)])) > sin_max) continue;
+    const FaceChoice face{f.distance, f.range_sq, f.building};
+    if (best < 0 || availability_detail::face_preferred(face, best_face)) {
+      best = q;
+      best_face = face;
+    }
+  }
+  if (best < 0) return std::nullopt;
+  const Vec3& n = normals[std::size_t(best)];
+  const Vec3 centre =
+      geometry_.position(best_face.building) + 0.5 * geometry_.resolution.cwiseProduct(n);
+  return Wall{n, best_face.distance, centre};
+}
+
+bool AvailabilityMaps::wall_in_range(NodeId node) const {
+  const std::array<FaceCandidate, 4>& faces = faces_[node];
+  return std::any_of(faces.begin(), faces.end(),
+                     [](const FaceCandidate& f) { return f.distance >= 0.0; });
+}
+
+namespace {
+
+template <class Predicate>
+double share_of_free_nodes(int k, const OccupancyMap& map, Predicate available) {
+  const LatticeGeometry& g = map.geometry();
+  std::size_t free_nodes = 0;
+  std::size_t hits = 0;
+  for (int j = 0; j < g.size.j; ++j) {
+    for (int i = 0; i < g.size.i; ++i) {
+      const NodeId id = g.id({i, j, k});
+      if (map.occupied(id)) continue;
+      ++free_nodes;
+      if (available(id)) ++hits;
+    }
+  }
+  return free_nodes == 0 ? 0.0 : double(hits) / double(free_nodes);
+}
+
+}  // namespace
+
+double AvailabilityMaps::layer_share(int k, NavigationMode mode, const OccupancyMap& map) const {
+  return share_of_free_nodes(k, map, [&](NodeId id) { return available(id, mode); });
+}
+
+double AvailabilityMaps::layer_share_wall(int k, const OccupancyMap& map) const {
+  return share_of_free_nodes(k, map, [&](NodeId id) { return wall_in_range(id); });
+}
+
+}  // namespace corridor

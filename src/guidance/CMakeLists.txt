@@ -1,0 +1,3 @@
+corridor_add_library(guidance
+  SOURCES guidance_model.cc execution_model.cc
+  DEPENDS corridor::navigation corridor::map)

@@ -1,0 +1,203 @@
+#include "corridor/guidance/execution_model.h"
+
+#include <climits>
+#include <cmath>
+
+#include "corridor/map/lattice.h"
+
+// The two execution models of MODEL.md section 5 over the sub-steps of an edge.
+
+namespace corridor {
+namespace {
+
+void symmetrize(Mat6& m) {
+  for (int r = 0; r < 6; ++r) {
+    for (int c = r + 1; c < 6; ++c) {
+      const double mean = 0.5 * (m(r, c) + m(c, r));
+      m(r, c) = mean;
+      m(c, r) = mean;
+    }
+  }
+}
+
+}  // namespace
+
+std::string_view to_string(ExecutionModelKind kind) {
+  return kind == ExecutionModelKind::kPaper ? "paper" : "joint";
+}
+
+std::optional<ExecutionModelKind> parse_execution_model(std::string_view name) {
+  if (name == "paper") return ExecutionModelKind::kPaper;
+  if (name == "joint") return ExecutionModelKind::kJoint;
+  return std::nullopt;
+}
+
+double GuidanceParams::derivative_gain() const { return kd ? *kd : 1.4 * std::sqrt(kp); }
+
+int substep_count(double duration_s, double max_substep_s) {
+  if (!(duration_s > 0.0) || !(max_substep_s > 0.0)) return 1;
+  const double ratio = duration_s / max_substep_s;
+  if (!(ratio < double(INT_MAX / 2))) return INT_MAX / 2;
+  const double n = std::ceil(ratio * (1.0 - 1e-9));
+  return n < 1.0 ? 1 : int(n);
+}
+
+template <int N>
+EdgePropagator<N>::EdgePropagator(const NavigationParams& navigation,
+                                  const GuidanceParams& guidance, ExecutionModelKind kind)
+    : filter_(navigation), guidance_(guidance), kind_(kind) {
+  for (int g = 0; g < kGuidanceModeCount; ++g) {
+    guidance_models_[std::size_t(g)] =
+        make_guidance_model(GuidanceMode(g), guidance_, navigation.optical_flow_std);
+  }
+}
+
+template <int N>
+Belief<N> EdgePropagator<N>::initial_belief(const Vec3& position_std,
+                                            const Vec3& velocity_std) const {
+  Belief<N> belief;
+  belief.P = filter_.initial_covariance(position_std, velocity_std);
+  belief.E = belief.P.template topLeftCorner<6, 6>();
+  if (kind_ == ExecutionModelKind::kJoint) belief.C = -belief.P.template topRows<6>();
+  return belief;
+}
+
+template <int N>
+void EdgePropagator<N>::propagate(const EdgeSpec& edge, const OccupancyMap& terrain,
+                                  Belief<N>& belief, std::vector<ScalarMeasurement>& scratch,
+                                  std::vector<Belief<N>>* trace) const {
+  const Vec3 delta = edge.to - edge.from;
+  const double length = delta.norm();
+  if (!(length > 0.0) || !(edge.speed > 0.0)) return;
+  const double duration = length / edge.speed;
+  const int n = substep_count(duration, filter_.params().substep_s);
+  const double h = duration / double(n);
+
+  SubStep s;
+  s.h = h;
+  s.velocity = (edge.speed / length) * delta;
+  s.landmarks = edge.landmarks;
+
+  GuidanceEdge guidance_edge;
+  guidance_edge.h = h;
+  guidance_edge.nominal_velocity = s.velocity;
+  guidance_edge.wall = edge.wall ? &*edge.wall : nullptr;
+  const ClosedLoopStep loop =
+      guidance_models_[std::size_t(edge.guidance)]->closed_loop(guidance_edge);
+  const Mat6 drift = loop.transition - Mat6::Identity();  // h A~
+
+  const bool needs_height = edge.navigation == NavigationMode::kOpticalFlow;
+  for (int i = 1; i <= n; ++i) {
+    s.index = i;
+    s.position = edge.from + (double(i) / double(n)) * delta;
+    if (needs_height) s.height_above_terrain = terrain.height_above_terrain(s.position);
+    if (kind_ == ExecutionModelKind::kPaper) {
+      paper_substep(loop, drift, edge.navigation, s, belief, scratch);
+    } else {
+      joint_substep(loop, edge.navigation, s, belief, scratch);
+    }
+    if (trace != nullptr) trace->push_back(belief);
+  }
+}
+
+// Both models exploit the kinematic structure every guidance law shares (guidance_model.h):
+// transition = [I hI; G_e] and coupling = [0; G_x], with G_e and G_x their 3 x 6 bottom rows (the
+// law acts on the acceleration only). So for any matrix M with six rows,
+//   transition M = [M_X + h M_V; G_e M],   coupling M = [0; G_x M],
+// which halves the work of dense 6 x 6 products.
+
+// E <- E + h (A~ E + E A~^T + B~ P B~^T) + noise with P from the start of the sub-step (paper
+// eqs 12 and 19), then the filter's own step. With M = h A~ E = [h E_V,:; D_r E], D_r the bottom
+// rows of h A~, and W = E D_r^T = (D_r E)^T (E symmetric), E + M + M^T is
+//   [E_XX + h (E_XV + E_VX), E_XV + h E_VV + W_X; ..., E_VV + W_V + W_V^T].
+template <int N>
+void EdgePropagator<N>::paper_substep(const ClosedLoopStep& loop, const Mat6& drift,
+                                      NavigationMode navigation, const SubStep& s,
+                                      Belief<N>& belief,
+                                      std::vector<ScalarMeasurement>& scratch) const {
+  const double h = loop.h;
+  const Mat6& e = belief.E;
+  Eigen::Matrix<double, 6, 3> w;
+  w.noalias() = e * drift.template bottomRows<3>().transpose();
+
+  Mat6 next = loop.paper_noise;
+  next.template topLeftCorner<3, 3>() +=
+      e.template topLeftCorner<3, 3>() +
+      h * (e.template topRightCorner<3, 3>() + e.template bottomLeftCorner<3, 3>());
+  const Mat3 top_right = e.template topRightCorner<3, 3>() +
+                         h * e.template bottomRightCorner<3, 3>() + w.template topRows<3>();
+  next.template topRightCorner<3, 3>() += top_right;
+  next.template bottomLeftCorner<3, 3>() += top_right.transpose();
+  next.template bottomRightCorner<3, 3>() += e.template bottomRightCorner<3, 3>() +
+                                             w.template bottomRows<3>() +
+                                             w.template bottomRows<3>().transpose();
+  if (loop.reads_estimate) {
+    // h B~ P B~^T has only a velocity block: h F P_xv F^T, F the 3 x 6 bottom rows of B~.
+    const auto feedback = loop.feedback.template bottomRows<3>();
+    Eigen::Matrix<double, 6, 3> p_ft;
+    p_ft.noalias() = belief.P.template topLeftCorner<6, 6>() * feedback.transpose();
+    next.template bottomRightCorner<3, 3>().noalias() += h * (feedback * p_ft);
+  }
+  symmetrize(next);
+  belief.E = next;
+  filter_.step(navigation, s, belief.P, scratch);
+}
+
+// The joint covariance of [e; x~] through e <- Ad e + D x~ + noise (Ad = [T1; G_e] with
+// T1 = [I hI], D = [0; G_x]), then x~ <- transition x~ + noise from the filter.
+// With W = E G_e^T + C_xv G_x^T (6 x 3) and V = C^T G_e^T + P_:,xv G_x^T (N x 3):
+//   E_next = [T1 E T1^T, T1 W; W^T T1^T, G_e W + G_x V_xv] + noise,
+//   C_next (before the filter) = [T1 C; V^T].
+// Every product then has 6- or N-row columns, which vectorize better than 3-row blocks.
+template <int N>
+void EdgePropagator<N>::joint_substep(const ClosedLoopStep& loop, NavigationMode navigation,
+                                      const SubStep& s, Belief<N>& belief,
+                                      std::vector<ScalarMeasurement>& scratch) const {
+  const double h = loop.h;
+  const Eigen::Matrix<double, 6, 3> g_e_t = loop.transition.template bottomRows<3>().transpose();
+  const Mat6& e = belief.E;
+  const Eigen::Matrix<double, 6, N>& c = belief.C;
+
+  Eigen::Matrix<double, 6, 3> w;
+  w.noalias() = e * g_e_t;
+  Eigen::Matrix<double, N, 3> v;
+  v.noalias() = c.transpose() * g_e_t;
+  if (loop.reads_estimate) {
+    const Eigen::Matrix<double, 6, 3> g_x_t = loop.coupling.template bottomRows<3>().transpose();
+    w.noalias() += c.template leftCols<6>() * g_x_t;
+    v.noalias() += belief.P.template leftCols<6>() * g_x_t;  // P symmetric: P_:,xv = P_xv,:^T
+  }
+
+  Mat6 next = loop.joint_noise;
+  next.template topLeftCorner<3, 3>() +=
+      e.template topLeftCorner<3, 3>() +
+      h * (e.template topRightCorner<3, 3>() + e.template bottomLeftCorner<3, 3>()) +
+      (h * h) * e.template bottomRightCorner<3, 3>();
+  const Mat3 top_right = w.template topRows<3>() + h * w.template bottomRows<3>();
+  next.template topRightCorner<3, 3>() += top_right;
+  next.template bottomLeftCorner<3, 3>() += top_right.transpose();
+  next.template bottomRightCorner<3, 3>().noalias() += g_e_t.transpose() * w;
+  if (loop.reads_estimate) {
+    next.template bottomRightCorner<3, 3>().noalias() +=
+        loop.coupling.template bottomRows<3>() * v.template topRows<6>();
+  }
+  symmetrize(next);
+  belief.E = next;
+
+  Eigen::Matrix<double, 6, N> cross;
+  cross.template topRows<3>() = c.template topRows<3>() + h * c.template bottomRows<3>();
+  cross.template bottomRows<3>() = v.transpose();
+
+  // The filter's noises (acceleration, measurement) are independent of e_next, so the
+  // cross-covariance only sees the filter's transition.
+  FilterTransfer<N> transfer;
+  transfer.track_transition = false;
+  transfer.cross = &cross;
+  filter_.step(navigation, s, belief.P, scratch, &transfer);
+  belief.C = cross;
+}
+
+template class EdgePropagator<6>;
+template class EdgePropagator<9>;
+
+}  // namespace corridor

@@ -1,0 +1,333 @@
+#include "corridor/io/plan_io.h"
+
+#include <cmath>
+#include <fstream>
+#include <initializer_list>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string_view>
+
+namespace corridor {
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+Json matrix_json(const Mat6& m) {
+  Json rows = Json::array();
+  for (int r = 0; r < 6; ++r) {
+    Json row = Json::array();
+    for (int c = 0; c < 6; ++c) row.push_back(m(r, c));
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
+Json vec3_json(const Vec3& v) { return Json::array({v.x(), v.y(), v.z()}); }
+
+Json node_json(const PlanNode& node) {
+  Json j;
+  j["index"] = Json::array({node.index.i, node.index.j, node.index.k});
+  j["position"] = vec3_json(node.position);
+  j["t_s"] = node.t_s;
+  j["navigation"] = node.navigation ? Json(std::string(to_string(*node.navigation))) : Json();
+  j["guidance"] = node.guidance ? Json(std::string(to_string(*node.guidance))) : Json();
+  j["P"] = matrix_json(node.P);
+  j["E"] = matrix_json(node.E);
+  if (node.wall) {
+    j["wall"] = {{"normal", vec3_json(node.wall->normal)},
+                 {"distance", node.wall->distance},
+                 {"face_centre", vec3_json(node.wall->face_centre)}};
+  }
+  return j;
+}
+
+Json path_json(const PlanPath& path) {
+  Json nodes = Json::array();
+  for (const PlanNode& node : path.nodes) nodes.push_back(node_json(node));
+  return {{"cost_m3", path.cost_m3}, {"length_m", path.length_m}, {"nodes", std::move(nodes)}};
+}
+
+// Strict reading: each accessor checks the type and reports the key path.
+class Reader {
+ public:
+  explicit Reader(std::string source) : source_(std::move(source)) {}
+
+  [[nodiscard]] bool failed() const { return !error_.empty(); }
+  const std::string& error() const { return error_; }
+
+  void fail(const std::string& key, const std::string& expected) {
+    if (error_.empty()) error_ = source_ + ": key '" + key + "': expected " + expected;
+  }
+
+  // Refuses keys of `object` outside `allowed`.
+  void only_keys(const Json& object, const std::string& where,
+                 std::initializer_list<std::string_view> allowed) {
+    for (const auto& item : object.items()) {
+      bool known = false;
+      for (std::string_view a : allowed) known = known || item.key() == a;
+      if (!known) fail(join(where, item.key()), "no such key (unknown key)");
+    }
+  }
+
+  const Json* member(const Json& object, const std::string& where, const char* key,
+                     bool required = true) {
+    const auto it = object.find(key);
+    if (it == object.end()) {
+      if (required) fail(join(where, key), "a value (missing required key)");
+      return nullptr;
+    }
+    return &*it;
+  }
+
+  double number(const Json* v, const std::string& key) {
+    if (v == nullptr) return 0.0;
+    if (!v->is_number()) {
+      fail(key, "a number");
+      return 0.0;
+    }
+    const double x = v->get<double>();
+    if (!std::isfinite(x)) fail(key, "a finite number");
+    return x;
+  }
+
+  std::uint64_t count(const Json* v, const std::string& key) {
+    if (v == nullptr) return 0;
+    if (!v->is_number_unsigned()) {
+      fail(key, "a non-negative integer");
+      return 0;
+    }
+    return v->get<std::uint64_t>();
+  }
+
+  std::string text(const Json* v, const std::string& key) {
+    if (v == nullptr) return {};
+    if (!v->is_string()) {
+      fail(key, "a string");
+      return {};
+    }
+    return v->get<std::string>();
+  }
+
+  Vec3 vec3(const Json* v, const std::string& key) {
+    Vec3 out = Vec3::Zero();
+    if (v == nullptr) return out;
+    if (!v->is_array() || v->size() != 3) {
+      fail(key, "a list of 3 numbers");
+      return out;
+    }
+    for (int i = 0; i < 3; ++i) out[i] = number(&(*v)[std::size_t(i)], key + "[" + std::to_string(i) + "]");
+    return out;
+  }
+
+  Mat6 matrix(const Json* v, const std::string& key) {
+    Mat6 out = Mat6::Zero();
+    if (v == nullptr) return out;
+    if (!v->is_array() || v->size() != 6) {
+      fail(key, "a 6 x 6 matrix (list of 6 rows)");
+      return out;
+    }
+    for (int r = 0; r < 6; ++r) {
+      const Json& row = (*v)[std::size_t(r)];
+      if (!row.is_array() || row.size() != 6) {
+        fail(key + "[" + std::to_string(r) + "]", "a row of 6 numbers");
+        return out;
+      }
+      for (int c = 0; c < 6; ++c) {
+        out(r, c) = number(&row[std::size_t(c)], key + "[" + std::to_string(r) + "][" +
+                                                     std::to_string(c) + "]");
+      }
+    }
+    return out;
+  }
+
+  template <class Mode, class Parse>
+  std::optional<Mode> mode(const Json* v, const std::string& key, Parse parse, bool first) {
+    if (v == nullptr || v->is_null()) {
+      if (!first) fail(key, "a mode name (only the first node has none)");
+      return std::nullopt;
+    }
+    const std::string name = text(v, key);
+    if (failed()) return std::nullopt;
+    const auto m = parse(name);
+    if (!m) fail(key, "a known mode name, got '" + name + "'");
+    return m;
+  }
+
+  PlanNode node(const Json& j, const std::string& where, bool first) {
+    PlanNode n;
+    if (!j.is_object()) {
+      fail(where, "an object");
+      return n;
+    }
+    only_keys(j, where, {"index", "position", "t_s", "navigation", "guidance", "P", "E", "wall"});
+    const Json* index = member(j, where, "index");
+    if (index != nullptr) {
+      if (!index->is_array() || index->size() != 3 || !(*index)[0].is_number_integer() ||
+          !(*index)[1].is_number_integer() || !(*index)[2].is_number_integer()) {
+        fail(join(where, "index"), "a list of 3 integers");
+      } else {
+        n.index = {(*index)[0].get<int>(), (*index)[1].get<int>(), (*index)[2].get<int>()};
+      }
+    }
+    n.position = vec3(member(j, where, "position"), join(where, "position"));
+    n.t_s = number(member(j, where, "t_s"), join(where, "t_s"));
+    n.navigation = mode<NavigationMode>(member(j, where, "navigation", !first),
+                                        join(where, "navigation"), parse_navigation_mode, first);
+    n.guidance = mode<GuidanceMode>(member(j, where, "guidance", !first), join(where, "guidance"),
+                                    parse_guidance_mode, first);
+    n.P = matrix(member(j, where, "P"), join(where, "P"));
+    n.E = matrix(member(j, where, "E"), join(where, "E"));
+    if (const Json* wall = member(j, where, "wall", false)) {
+      const std::string w = join(where, "wall");
+      if (!wall->is_object()) {
+        fail(w, "an object");
+      } else {
+        only_keys(*wall, w, {"normal", "distance", "face_centre"});
+        Wall parsed;
+        parsed.normal = vec3(member(*wall, w, "normal"), join(w, "normal"));
+        parsed.distance = number(member(*wall, w, "distance"), join(w, "distance"));
+        if (const Json* c = member(*wall, w, "face_centre", false)) {
+          parsed.face_centre = vec3(c, join(w, "face_centre"));
+        }
+        n.wall = parsed;
+      }
+    }
+    return n;
+  }
+
+  PlanPath path(const Json* j, const std::string& where) {
+    PlanPath p;
+    if (j == nullptr) return p;
+    if (!j->is_object()) {
+      fail(where, "an object");
+      return p;
+    }
+    only_keys(*j, where, {"cost_m3", "length_m", "nodes"});
+    p.cost_m3 = number(member(*j, where, "cost_m3"), join(where, "cost_m3"));
+    p.length_m = number(member(*j, where, "length_m"), join(where, "length_m"));
+    const Json* nodes = member(*j, where, "nodes");
+    if (nodes == nullptr) return p;
+    if (!nodes->is_array()) {
+      fail(join(where, "nodes"), "a list of nodes");
+      return p;
+    }
+    for (std::size_t i = 0; i < nodes->size() && !failed(); ++i) {
+      p.nodes.push_back(node((*nodes)[i], join(where, "nodes") + "[" + std::to_string(i) + "]", i == 0));
+    }
+    return p;
+  }
+
+  static std::string join(const std::string& where, const std::string& key) {
+    return where.empty() ? key : where + "." + key;
+  }
+
+ private:
+  std::string source_;
+  std::string error_;
+};
+
+}  // namespace
+
+std::string plan_to_json(const Plan& plan) {
+  Json j;
+  j["format"] = kPlanFormat;
+  j["scenario"] = plan.scenario;
+  j["modes"] = plan.modes;
+  j["execution_model"] = plan.execution_model;
+  j["status"] = std::string(to_string(plan.status));
+  if (!plan.message.empty()) j["message"] = plan.message;
+  j["cost_m3"] = plan.smoothed.cost_m3;
+  j["length_m"] = plan.smoothed.length_m;
+  j["raw"] = path_json(plan.raw);
+  j["smoothed"] = path_json(plan.smoothed);
+  j["stats"] = {{"expanded", plan.stats.expanded},
+                {"generated", plan.stats.generated},
+                {"edges_evaluated", plan.stats.edges_evaluated},
+                {"time_ms", plan.stats.time_ms},
+                {"peak_bytes", plan.stats.peak_bytes}};
+  return j.dump(2) + "\n";
+}
+
+Status write_plan(const Plan& plan, const std::string& path) {
+  const std::string text = plan_to_json(plan);
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  if (!out) return make_error(ErrorCode::kIo, path + ": cannot open for writing");
+  out << text;
+  out.close();
+  if (!out) return make_error(ErrorCode::kIo, path + ": write failed");
+  return Ok{};
+}
+
+Result<Plan> parse_plan(const std::string& json_text, const std::string& source) {
+  Json j;
+  try {
+    j = Json::parse(json_text);
+  } catch (const Json::parse_error& e) {
+    return make_error(ErrorCode::kInvalidInput,
+                      source + ": not valid JSON (byte " + std::to_string(e.byte) + "): " +
+                          std::string(e.what()).substr(std::string(e.what()).rfind(':') + 1));
+  }
+  Reader r(source);
+  if (!j.is_object()) {
+    return make_error(ErrorCode::kInvalidInput, source + ": expected a JSON object at top level");
+  }
+  r.only_keys(j, "", {"format", "scenario", "modes", "execution_model", "status", "message",
+                      "cost_m3", "length_m", "raw", "smoothed", "stats"});
+  Plan plan;
+  const std::string format = r.text(r.member(j, "", "format"), "format");
+  if (!r.failed() && format != kPlanFormat) {
+    r.fail("format", std::string("\"") + kPlanFormat + "\", got \"" + format + "\"");
+  }
+  plan.scenario = r.text(r.member(j, "", "scenario"), "scenario");
+  plan.modes = r.text(r.member(j, "", "modes"), "modes");
+  plan.execution_model = r.text(r.member(j, "", "execution_model"), "execution_model");
+  const std::string status = r.text(r.member(j, "", "status"), "status");
+  if (status == "found") {
+    plan.status = PlanStatus::kFound;
+  } else if (status == "no_path") {
+    plan.status = PlanStatus::kNoPath;
+  } else if (status == "budget_exceeded") {
+    plan.status = PlanStatus::kBudgetExceeded;
+  } else if (!r.failed()) {
+    r.fail("status", "found, no_path or budget_exceeded, got '" + status + "'");
+  }
+  plan.message = r.text(r.member(j, "", "message", false), "message");
+  r.number(r.member(j, "", "cost_m3"), "cost_m3");
+  r.number(r.member(j, "", "length_m"), "length_m");
+  plan.raw = r.path(r.member(j, "", "raw"), "raw");
+  plan.smoothed = r.path(r.member(j, "", "smoothed"), "smoothed");
+  if (const Json* stats = r.member(j, "", "stats")) {
+    if (!stats->is_object()) {
+      r.fail("stats", "an object");
+    } else {
+      r.only_keys(*stats, "stats", {"expanded", "generated", "edges_evaluated", "time_ms", "peak_bytes"});
+      plan.stats.expanded = r.count(r.member(*stats, "stats", "expanded"), "stats.expanded");
+      plan.stats.generated = r.count(r.member(*stats, "stats", "generated"), "stats.generated");
+      plan.stats.edges_evaluated =
+          r.count(r.member(*stats, "stats", "edges_evaluated", false), "stats.edges_evaluated");
+      plan.stats.time_ms = r.number(r.member(*stats, "stats", "time_ms"), "stats.time_ms");
+      plan.stats.peak_bytes = r.count(r.member(*stats, "stats", "peak_bytes"), "stats.peak_bytes");
+    }
+  }
+  if (r.failed()) return make_error(ErrorCode::kInvalidInput, r.error());
+  return plan;
+}
+
+Result<Plan> read_plan(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return make_error(ErrorCode::kIo, path + ": cannot open for reading");
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  constexpr std::streamoff kMaxBytes = std::streamoff(1) << 30;
+  if (size > kMaxBytes) {
+    return make_error(ErrorCode::kInvalidInput, path + ": larger than 1 GiB, refusing to read");
+  }
+  in.seekg(0, std::ios::beg);
+  std::string text(std::size_t(std::max<std::streamoff>(size, 0)), '\0');
+  in.read(text.data(), std::streamsize(text.size()));
+  if (!in) return make_error(ErrorCode::kIo, path + ": read failed");
+  if (text.empty()) return make_error(ErrorCode::kInvalidInput, path + ": the file is empty");
+  return parse_plan(text, path);
+}
+
+}  // namespace corridor

@@ -1,0 +1,3 @@
+corridor_add_library(navigation
+  SOURCES navigation_model.cc
+  DEPENDS corridor::core)

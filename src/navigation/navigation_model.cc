@@ -1,0 +1,251 @@
+#include "corridor/navigation/navigation_model.h"
+
+#include <cmath>
+#include <memory>
+
+// The measurement models and the EKF of MODEL.md section 4, on the nominal trajectory of an edge.
+//
+// Every measurement row is linearized on the edge's nominal trajectory (SubStep), never on an
+// estimate, so the covariance a plan predicts depends only on the plan. Rows are written over
+// [X; V]; the filter pads them with zeros for the bias state.
+//
+// Phi = I + F h is sparse (identity blocks times h), so Phi P Phi^T is applied as block
+// operations instead of N x N products, and the Joseph update of a scalar measurement is a few
+// rank-one corrections. Both are exact rewrites of the dense formulas, and the planner calls them
+// millions of times per plan.
+
+namespace corridor {
+namespace {
+
+// INS-only: the INS runs open loop.
+class InsOnlyModel final : public MeasurementModel {
+ public:
+  void append_measurements(const SubStep&, std::vector<ScalarMeasurement>&) const override {}
+};
+
+// GPS/INS: position and velocity, every `gps_period_substeps` sub-steps of an edge.
+class GpsModel final : public MeasurementModel {
+ public:
+  explicit GpsModel(const NavigationParams& params)
+      // A period below one would never divide the index; read it as "every sub-step".
+      : period_(params.gps_period_substeps < 1 ? 1 : params.gps_period_substeps) {
+    for (std::size_t k = 0; k < 6; ++k) variance_[k] = params.gps_std[k] * params.gps_std[k];
+  }
+
+  void append_measurements(const SubStep& s, std::vector<ScalarMeasurement>& out) const override {
+    if (s.index % period_ != 0) return;
+    for (int k = 0; k < 6; ++k) {
+      ScalarMeasurement m;
+      m.h(k) = 1.0;
+      m.variance = variance_[std::size_t(k)];
+      out.push_back(m);
+    }
+  }
+
+ private:
+  int period_;
+  std::array<double, 6> variance_{};
+};
+
+// Optical flow/INS: the downward camera measures V / h_g (1/s), h_g the height above terrain.
+// d(V/h_g)/dZ = -V/h_g^2 (h_g grows with Z), d(V/h_g)/dV = I/h_g.
+class OpticalFlowModel final : public MeasurementModel {
+ public:
+  explicit OpticalFlowModel(const NavigationParams& params) {
+    for (std::size_t k = 0; k < 3; ++k) {
+      variance_[k] = params.optical_flow_std[k] * params.optical_flow_std[k];
+    }
+  }
+
+  void append_measurements(const SubStep& s, std::vector<ScalarMeasurement>& out) const override {
+    const double height = s.height_above_terrain;
+    // At or below the terrain the flow is undefined (the model divides by h_g): no measurement.
+    if (!(height > 0.0) || !std::isfinite(height)) return;
+    const double inverse_height = 1.0 / height;
+    for (int k = 0; k < 3; ++k) {
+      ScalarMeasurement m;
+      m.h(2) = -s.velocity(k) * inverse_height * inverse_height;
+      m.h(3 + k) = inverse_height;
+      m.variance = variance_[std::size_t(k)];
+      out.push_back(m);
+    }
+  }
+
+ private:
+  std::array<double, 3> variance_{};
+};
+
+// Landmark/INS: normalized image coordinates of each landmark seen by the downward camera.
+class LandmarkModel final : public MeasurementModel {
+ public:
+  explicit LandmarkModel(const NavigationParams& params)
+      : variance_(params.landmark_std * params.landmark_std) {}
+
+  void append_measurements(const SubStep& s, std::vector<ScalarMeasurement>& out) const override {
+    for (const Vec3& landmark : s.landmarks) {
+      const Vec3 relative = landmark - s.position;
+      // Camera frame of a nadir camera: x along world x, y along -y, z (optical axis) down.
+      const Vec3 camera(relative.x(), -relative.y(), -relative.z());
+      // A landmark at or above the camera plane has no projection: skip it.
+      if (!(camera.z() > 0.0)) continue;
+      const double inverse_depth = 1.0 / camera.z();
+      const double px = camera.x() * inverse_depth;
+      const double py = camera.y() * inverse_depth;
+      // -(1/c_z) [1 0 -p_x; 0 1 -p_y] diag(1, -1, -1), written out.
+      ScalarMeasurement u;
+      u.h(0) = -inverse_depth;
+      u.h(2) = -inverse_depth * px;
+      u.variance = variance_;
+      out.push_back(u);
+      ScalarMeasurement v;
+      v.h(1) = inverse_depth;
+      v.h(2) = -inverse_depth * py;
+      v.variance = variance_;
+      out.push_back(v);
+    }
+  }
+
+ private:
+  double variance_;
+};
+
+}  // namespace
+
+std::unique_ptr<MeasurementModel> make_measurement_model(NavigationMode mode,
+                                                         const NavigationParams& params) {
+  switch (mode) {
+    case NavigationMode::kIns:
+      return std::make_unique<InsOnlyModel>();
+    case NavigationMode::kGps:
+      return std::make_unique<GpsModel>(params);
+    case NavigationMode::kOpticalFlow:
+      return std::make_unique<OpticalFlowModel>(params);
+    case NavigationMode::kLandmark:
+      return std::make_unique<LandmarkModel>(params);
+  }
+  return std::make_unique<InsOnlyModel>();
+}
+
+namespace {
+
+template <int N>
+void symmetrize(NavMatrix<N>& P) {
+  for (int r = 0; r < N; ++r) {
+    for (int c = r + 1; c < N; ++c) {
+      const double mean = 0.5 * (P(r, c) + P(c, r));
+      P(r, c) = mean;
+      P(c, r) = mean;
+    }
+  }
+}
+
+// M <- Phi M with Phi = [I hI 0; 0 I -hI; 0 0 I] (the last block row/column only when N = 9).
+// The position rows read the old velocity rows, so they are updated first.
+template <int N, class Derived>
+void apply_phi_rows(double h, Eigen::MatrixBase<Derived>& m) {
+  m.template middleRows<3>(0) += h * m.template middleRows<3>(3);
+  if constexpr (N == 9) m.template middleRows<3>(3) -= h * m.template middleRows<3>(6);
+}
+
+// M <- M Phi^T, the same operation on columns.
+template <int N, class Derived>
+void apply_phi_transpose_cols(double h, Eigen::MatrixBase<Derived>& m) {
+  m.template middleCols<3>(0) += h * m.template middleCols<3>(3);
+  if constexpr (N == 9) m.template middleCols<3>(3) -= h * m.template middleCols<3>(6);
+}
+
+}  // namespace
+
+template <int N>
+NavigationFilter<N>::NavigationFilter(const NavigationParams& params) : params_(params) {
+  for (int m = 0; m < kNavigationModeCount; ++m) {
+    models_[std::size_t(m)] = make_measurement_model(NavigationMode(m), params_);
+  }
+}
+
+template <int N>
+void NavigationFilter<N>::predict(double h, NavMatrix<N>& P, FilterTransfer<N>* transfer) const {
+  // Gw Q Gw^T h: the acceleration noise enters V (through -L_BI^T = -I, sign irrelevant for a
+  // covariance) and the bias random walk enters b.
+  const double accel_variance = params_.accel_std * params_.accel_std * h;
+  if constexpr (N == 6) {
+    // Phi P Phi^T in blocks: P_XX + h (P_XV + P_VX) + h^2 P_VV, P_XV + h P_VV, P_VV. Each block
+    // is formed from symmetric parts, so P stays exactly symmetric.
+    const Mat3 xv = P.template block<3, 3>(0, 3);
+    const Mat3 vv = P.template block<3, 3>(3, 3);
+    P.template block<3, 3>(0, 0) += h * (xv + xv.transpose()) + (h * h) * vv;
+    P.template block<3, 3>(0, 3) = xv + h * vv;
+    P.template block<3, 3>(3, 0) = P.template block<3, 3>(0, 3).transpose();
+  } else {
+    apply_phi_rows<N>(h, P);
+    apply_phi_transpose_cols<N>(h, P);
+    const double walk_variance = params_.bias_walk_std * params_.bias_walk_std * h;
+    P.template block<3, 3>(6, 6).diagonal().array() += walk_variance;
+    symmetrize<N>(P);
+  }
+  P.template block<3, 3>(3, 3).diagonal().array() += accel_variance;
+  if (transfer != nullptr) {
+    if (transfer->track_transition) apply_phi_rows<N>(h, transfer->transition);
+    if (transfer->cross != nullptr) apply_phi_transpose_cols<N>(h, *transfer->cross);
+  }
+}
+
+template <int N>
+void NavigationFilter<N>::update(std::span<const ScalarMeasurement> measurements, NavMatrix<N>& P,
+                                 FilterTransfer<N>* transfer) const {
+  using Vec = Eigen::Matrix<double, N, 1>;
+  for (const ScalarMeasurement& m : measurements) {
+    // The row is zero over the bias, so only the [X; V] columns of P take part.
+    const Vec p_ht = P.template leftCols<6>() * m.h.transpose();
+    const double innovation_variance = m.h.dot(p_ht.template head<6>()) + m.variance;
+    // Only reachable with a non-positive variance, which the MeasurementModel contract forbids.
+    if (!(innovation_variance > 0.0) || !std::isfinite(innovation_variance)) continue;
+    const Vec k = p_ht * (1.0 / innovation_variance);
+    // Joseph form (I - k h) P (I - k h)^T + r k k^T, expanded with h P = (P h^T)^T:
+    //   P - k p^T - p k^T + (h P h^T + r) k k^T.
+    // The expansion is an identity for any gain k, so it keeps the Joseph form's first-order
+    // insensitivity to errors in k. It is symmetric up to rounding, which is all the next
+    // measurement's h P = (P h^T)^T needs; the symmetrization after the last one makes it exact.
+    P.noalias() -= k * p_ht.transpose() + p_ht * k.transpose();
+    P.noalias() += (innovation_variance * k) * k.transpose();
+    if (transfer != nullptr) {
+      if (transfer->track_transition) {
+        const Eigen::Matrix<double, 1, N> h_t = m.h * transfer->transition.template topRows<6>();
+        transfer->transition.noalias() -= k * h_t;
+      }
+      if (transfer->cross != nullptr) {
+        Eigen::Matrix<double, 6, N>& cross = *transfer->cross;
+        const Vec6 cross_ht = cross.template leftCols<6>() * m.h.transpose();
+        cross.noalias() -= cross_ht * k.transpose();
+      }
+    }
+  }
+  if (!measurements.empty()) symmetrize<N>(P);
+}
+
+template <int N>
+void NavigationFilter<N>::step(NavigationMode mode, const SubStep& s, NavMatrix<N>& P,
+                               std::vector<ScalarMeasurement>& scratch,
+                               FilterTransfer<N>* transfer) const {
+  scratch.clear();
+  predict(s.h, P, transfer);
+  model(mode).append_measurements(s, scratch);
+  update(std::span<const ScalarMeasurement>(scratch), P, transfer);
+}
+
+template <int N>
+NavMatrix<N> NavigationFilter<N>::initial_covariance(const Vec3& position_std,
+                                                     const Vec3& velocity_std) const {
+  Eigen::Matrix<double, N, 1> variance;
+  variance.template head<3>() = position_std.cwiseProduct(position_std);
+  variance.template segment<3>(3) = velocity_std.cwiseProduct(velocity_std);
+  if constexpr (N == 9) {
+    variance.template tail<3>().setConstant(params_.initial_bias_std * params_.initial_bias_std);
+  }
+  return variance.asDiagonal();
+}
+
+template class NavigationFilter<6>;
+template class NavigationFilter<9>;
+
+}  // namespace corridor

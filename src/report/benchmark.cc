@@ -1,0 +1,175 @@
+#include "corridor/report/benchmark.h"
+
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <mutex>
+#include <optional>
+#include <thread>
+
+#include "corridor/io/plan_io.h"
+#include "corridor/io/scenario.h"
+#include "corridor/pipeline/planning_session.h"
+
+namespace corridor {
+
+ModeShares mode_shares(const PlanPath& path) {
+  ModeShares shares;
+  if (path.length_m <= 0.0) return shares;
+  for (std::size_t n = 1; n < path.nodes.size(); ++n) {
+    const PlanNode& node = path.nodes[n];
+    const double share = (node.position - path.nodes[n - 1].position).norm() / path.length_m;
+    if (node.navigation) shares.navigation[std::size_t(*node.navigation)] += share;
+    if (node.guidance) shares.guidance[std::size_t(*node.guidance)] += share;
+  }
+  return shares;
+}
+
+PathExposure path_exposure(const PlanningSession& session, const PlanPath& path) {
+  PathExposure exposure;
+  const LatticeGeometry& g = session.map().geometry();
+  if (path.nodes.size() < 2) return exposure;
+  const int flight_level = path.nodes.front().index.k;
+  const double spacing = 0.5 * g.resolution.minCoeff();
+  for (std::size_t n = 1; n < path.nodes.size(); ++n) {
+    const Vec3 a = path.nodes[n - 1].position, b = path.nodes[n].position;
+    const int samples = std::max(1, int(std::ceil((b - a).norm() / spacing)));
+    const double piece = (b - a).norm() / samples;
+    for (int s = 0; s < samples; ++s) {
+      const Vec3 p = a + ((s + 0.5) / samples) * (b - a);
+      const auto node = g.nearest(p);
+      if (node && node->k == flight_level &&
+          !session.availability().available(g.id(*node), NavigationMode::kGps)) {
+        exposure.gps_denied_at_flight_level_m += piece;
+      }
+      if (path.nodes[n].guidance == GuidanceMode::kWallFollowing) {
+        exposure.wall_following_m += piece;
+      }
+    }
+  }
+  return exposure;
+}
+
+namespace {
+
+std::string plan_file_name(const BenchmarkRow& row) {
+  return row.scenario + "-" + row.modes + "-" + std::string(to_string(row.execution_model)) +
+         ".json";
+}
+
+std::string fixed(double value, int decimals) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%.*f", decimals, value);
+  return text;
+}
+
+std::string progress_line(std::size_t done, std::size_t total, const BenchmarkRow& row) {
+  return "[" + std::to_string(done) + "/" + std::to_string(total) + "] " + row.scenario + " " +
+         row.modes + " " + std::string(to_string(row.execution_model)) + ": " +
+         std::string(to_string(row.plan.status)) + ", " + fixed(row.plan.smoothed.cost_m3, 0) +
+         " m^3, " + fixed(row.plan.smoothed.length_m, 1) + " m, " +
+         fixed(row.plan.stats.time_ms, 0) + " ms";
+}
+
+}  // namespace
+
+Result<BenchmarkResult> run_benchmark(const BenchmarkOptions& options,
+                                      const ScenarioDone& on_scenario) {
+  BenchmarkResult result;
+  const std::filesystem::path plans_dir = std::filesystem::path(options.output_dir) / "plans";
+  if (!options.output_dir.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(plans_dir, ec);
+    if (ec)
+      return make_error(ErrorCode::kIo, plans_dir.string() + ": cannot create: " + ec.message());
+  }
+  const std::size_t total =
+      options.mode_sets.size() * options.execution_models.size() * options.scenarios.size();
+  std::size_t done = 0;
+  std::mutex progress_mutex;
+
+  for (const std::string& file : options.scenarios) {
+    auto scenario = load_scenario(file, {options.max_nodes});
+    if (!scenario) return scenario.error();
+    const PlanningSession session(std::move(*scenario));
+    std::vector<BenchmarkRow> rows;
+    std::vector<PlannerOptions> runs;
+    for (ExecutionModelKind model : options.execution_models) {
+      for (const ModeSet& modes : options.mode_sets) {
+        BenchmarkRow row;
+        row.scenario = session.scenario().name;
+        row.scenario_file = file;
+        row.description = session.scenario().description;
+        row.modes = modes.name;
+        row.execution_model = model;
+        row.setup_ms = session.setup_ms();
+        rows.push_back(std::move(row));
+        PlannerOptions run = options.planner;
+        run.modes = modes;
+        run.execution_model = model;
+        runs.push_back(run);
+      }
+    }
+    // Each run writes only its own row, so the rows never depend on the thread count.
+    std::vector<std::optional<Error>> errors(rows.size());
+    std::atomic<std::size_t> next{0};
+    const auto worker = [&] {
+      for (std::size_t r = next++; r < rows.size(); r = next++) {
+        BenchmarkRow& row = rows[r];
+        row.plan = session.plan(runs[r]);
+        row.shares = mode_shares(row.plan.smoothed);
+        row.exposure = path_exposure(session, row.plan.smoothed);
+        if (!options.output_dir.empty()) {
+          row.plan_file = (plans_dir / plan_file_name(row)).string();
+          if (Status written = write_plan(row.plan, row.plan_file); !written) {
+            errors[r] = written.error();
+          }
+        }
+        if (options.progress) {
+          const std::lock_guard lock(progress_mutex);
+          options.progress(progress_line(++done, total, row));
+        }
+      }
+    };
+    const int jobs = std::max(1, std::min(options.jobs, int(rows.size())));
+    std::vector<std::thread> threads;
+    for (int t = 1; t < jobs; ++t) threads.emplace_back(worker);
+    worker();
+    for (std::thread& t : threads) t.join();
+    for (const auto& error : errors) {
+      if (error) return *error;
+    }
+    if (on_scenario) {
+      if (Status done_ok = on_scenario(session, rows); !done_ok) return done_ok.error();
+    }
+    for (BenchmarkRow& row : rows) result.rows.push_back(std::move(row));
+  }
+  return result;
+}
+
+std::string benchmark_table(const BenchmarkResult& result) {
+  std::string table =
+      "| scenario | modes | model | status | cost (m^3) | length (m) | flight (s) | ins | gps | "
+      "optical flow | landmark | waypoint | wall | expanded | planning (ms) |\n"
+      "|---|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  for (const BenchmarkRow& row : result.rows) {
+    const Plan& p = row.plan;
+    const bool found = p.status == PlanStatus::kFound;
+    const auto cell = [&](double value, int decimals) {
+      return found ? fixed(value, decimals) : std::string("-");
+    };
+    const auto pct = [&](double share) { return found ? fixed(100.0 * share, 0) + "%" : "-"; };
+    table += "| " + row.scenario + " | " + row.modes + " | " +
+             std::string(to_string(row.execution_model)) + " | " +
+             std::string(to_string(p.status)) + " | " + cell(p.smoothed.cost_m3, 0) + " | " +
+             cell(p.smoothed.length_m, 1) + " | " + cell(p.smoothed.flight_time_s(), 1) + " | " +
+             pct(row.shares.navigation[0]) + " | " + pct(row.shares.navigation[1]) + " | " +
+             pct(row.shares.navigation[2]) + " | " + pct(row.shares.navigation[3]) + " | " +
+             pct(row.shares.guidance[0]) + " | " + pct(row.shares.guidance[1]) + " | " +
+             std::to_string(p.stats.expanded) + " | " + fixed(p.stats.time_ms, 0) + " |\n";
+  }
+  return table;
+}
+
+}  // namespace corridor

@@ -1,0 +1,288 @@
+#include "corridor/report/benchmark_report.h"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <set>
+
+#include "corridor/pipeline/planning_session.h"
+#include "corridor/report/figures.h"
+
+namespace corridor {
+namespace {
+
+std::string fixed(double value, int decimals) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%.*f", decimals, value);
+  return text;
+}
+
+const BenchmarkRow* find_row(const BenchmarkResult& result, const std::string& scenario,
+                             const std::string& modes, ExecutionModelKind model) {
+  for (const BenchmarkRow& row : result.rows) {
+    if (row.scenario == scenario && row.modes == modes && row.execution_model == model) return &row;
+  }
+  return nullptr;
+}
+
+bool found(const BenchmarkRow* row) { return row && row->plan.status == PlanStatus::kFound; }
+
+std::vector<std::string> scenarios_in_order(const BenchmarkResult& result) {
+  std::vector<std::string> names;
+  for (const BenchmarkRow& row : result.rows) {
+    if (names.empty() || names.back() != row.scenario) names.push_back(row.scenario);
+  }
+  return names;
+}
+
+std::vector<ExecutionModelKind> models_in(const BenchmarkResult& result) {
+  std::vector<ExecutionModelKind> models;
+  for (const BenchmarkRow& row : result.rows) {
+    if (std::find(models.begin(), models.end(), row.execution_model) == models.end()) {
+      models.push_back(row.execution_model);
+    }
+  }
+  return models;
+}
+
+std::string model_name(ExecutionModelKind model) { return std::string(to_string(model)); }
+
+void nested_cost_findings(const BenchmarkResult& result, std::vector<Finding>& out) {
+  for (const std::string& scenario : scenarios_in_order(result)) {
+    for (ExecutionModelKind model : models_in(result)) {
+      const BenchmarkRow* t1 = find_row(result, scenario, "TEST1", model);
+      const BenchmarkRow* t4 = find_row(result, scenario, "TEST4", model);
+      if (!t1 || !t4) continue;
+      Finding f;
+      f.scenario = scenario;
+      f.claim = "TEST4 costs at most TEST1 (" + model_name(model) + ")";
+      if (!found(t1)) {
+        f.holds = true;
+        f.evidence = "TEST1 found no path (" + std::string(to_string(t1->plan.status)) +
+                     "); TEST4: " + std::string(to_string(t4->plan.status));
+      } else if (!found(t4)) {
+        f.holds = false;
+        f.evidence = "TEST1 found a path but TEST4 did not: " + t4->plan.message;
+      } else {
+        const double c1 = t1->plan.smoothed.cost_m3, c4 = t4->plan.smoothed.cost_m3;
+        const double r1 = t1->plan.raw.cost_m3, r4 = t4->plan.raw.cost_m3;
+        f.holds = c4 <= c1 * (1.0 + 1e-9);
+        f.evidence = "smoothed " + fixed(c4, 0) + " vs " + fixed(c1, 0) + " m^3; raw " +
+                     fixed(r4, 0) + " vs " + fixed(r1, 0) + " m^3";
+      }
+      out.push_back(std::move(f));
+    }
+  }
+}
+
+void canyon_findings(const BenchmarkResult& result, std::vector<Finding>& out) {
+  for (ExecutionModelKind model : models_in(result)) {
+    const BenchmarkRow* t[5] = {nullptr, find_row(result, "canyon", "TEST1", model),
+                                find_row(result, "canyon", "TEST2", model),
+                                find_row(result, "canyon", "TEST3", model),
+                                find_row(result, "canyon", "TEST4", model)};
+    for (int k = 1; k <= 2; ++k) {
+      if (!t[k]) continue;
+      Finding f;
+      f.scenario = "canyon";
+      f.claim = "TEST" + std::to_string(k) + " does not fly the GPS-denied canyon at the flight level (" +
+                model_name(model) + ")";
+      const double denied = t[k]->exposure.gps_denied_at_flight_level_m;
+      f.holds = found(t[k]) ? denied < 2.0 : true;
+      f.evidence = found(t[k]) ? fixed(denied, 1) + " m GPS-denied at the flight level, length " +
+                                     fixed(t[k]->plan.smoothed.length_m, 1) + " m"
+                               : std::string(to_string(t[k]->plan.status));
+      out.push_back(std::move(f));
+    }
+    for (int k = 3; k <= 4; ++k) {
+      if (!t[k]) continue;
+      Finding f;
+      f.scenario = "canyon";
+      f.claim = "TEST" + std::to_string(k) +
+                " flies the canyon at the flight level with wall following, on a shorter path "
+                "than TEST1 and TEST2 (" + model_name(model) + ")";
+      if (!found(t[k])) {
+        f.evidence = std::string(to_string(t[k]->plan.status));
+        out.push_back(std::move(f));
+        continue;
+      }
+      const PathExposure& e = t[k]->exposure;
+      const double length = t[k]->plan.smoothed.length_m;
+      bool shorter = true;
+      for (int j = 1; j <= 2; ++j) {
+        if (found(t[j])) shorter = shorter && length < t[j]->plan.smoothed.length_m;
+      }
+      f.holds = e.gps_denied_at_flight_level_m >= 40.0 && e.wall_following_m >= 40.0 && shorter;
+      f.evidence = fixed(e.gps_denied_at_flight_level_m, 1) + " m GPS-denied at the flight level, " +
+                   fixed(e.wall_following_m, 1) + " m wall following, length " + fixed(length, 1) +
+                   " m";
+      out.push_back(std::move(f));
+    }
+  }
+}
+
+void field_findings(const BenchmarkResult& result, std::vector<Finding>& out) {
+  for (ExecutionModelKind model : models_in(result)) {
+    const BenchmarkRow* t4 = find_row(result, "field", "TEST4", model);
+    if (!t4) continue;
+    Finding f;
+    f.scenario = "field";
+    f.claim = "TEST4 uses landmark navigation somewhere (" + model_name(model) + ")";
+    const double share = t4->shares.navigation[std::size_t(NavigationMode::kLandmark)];
+    f.holds = found(t4) && share > 0.0;
+    f.evidence = found(t4) ? fixed(100.0 * share, 1) + " % of the path on landmark/INS"
+                           : std::string(to_string(t4->plan.status));
+    out.push_back(std::move(f));
+  }
+}
+
+}  // namespace
+
+std::vector<Finding> check_findings(const BenchmarkResult& result) {
+  std::vector<Finding> findings;
+  nested_cost_findings(result, findings);
+  canyon_findings(result, findings);
+  field_findings(result, findings);
+  return findings;
+}
+
+std::string plan_figure_name(const std::string& scenario, ExecutionModelKind model) {
+  return scenario + "-" + model_name(model) + ".png";
+}
+
+std::string availability_figure_name(const std::string& scenario) {
+  return scenario + "-availability.png";
+}
+
+Status write_scenario_figures(const PlanningSession& session, std::span<const BenchmarkRow> rows,
+                              const std::string& figures_dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(figures_dir, ec);
+  if (ec) return make_error(ErrorCode::kIo, figures_dir + ": cannot create: " + ec.message());
+  std::set<ExecutionModelKind> models;
+  for (const BenchmarkRow& row : rows) models.insert(row.execution_model);
+  for (ExecutionModelKind model : models) {
+    std::vector<PlanPanel> panels;
+    for (const BenchmarkRow& row : rows) {
+      if (row.execution_model == model) panels.push_back({row.modes, &row.plan});
+    }
+    const std::string path =
+        (std::filesystem::path(figures_dir) / plan_figure_name(session.scenario().name, model))
+            .string();
+    if (Status s = render_plan_figure(session, panels, path); !s) return s;
+  }
+  const auto start = session.map().geometry().nearest(session.scenario().start);
+  const std::string path =
+      (std::filesystem::path(figures_dir) / availability_figure_name(session.scenario().name))
+          .string();
+  return render_availability_figure(session, start ? start->k : 0, path);
+}
+
+namespace {
+
+std::string paper_versus_joint(const BenchmarkResult& result, const std::string& scenario) {
+  const BenchmarkRow* pairs[2][5] = {};
+  for (int k = 1; k <= 4; ++k) {
+    pairs[0][k] = find_row(result, scenario, "TEST" + std::to_string(k), ExecutionModelKind::kPaper);
+    pairs[1][k] = find_row(result, scenario, "TEST" + std::to_string(k), ExecutionModelKind::kJoint);
+  }
+  std::string text;
+  for (int k = 1; k <= 4; ++k) {
+    const BenchmarkRow* paper = pairs[0][k];
+    const BenchmarkRow* joint = pairs[1][k];
+    if (!paper || !joint) continue;
+    text += "- TEST" + std::to_string(k) + ": ";
+    if (!found(paper) || !found(joint)) {
+      text += "paper " + std::string(to_string(paper->plan.status)) + ", joint " +
+              std::string(to_string(joint->plan.status)) + ".\n";
+      continue;
+    }
+    const double ratio = joint->plan.smoothed.cost_m3 / paper->plan.smoothed.cost_m3;
+    const double ins_paper = paper->shares.navigation[0], ins_joint = joint->shares.navigation[0];
+    text += "joint costs " + fixed(ratio, 3) + " x paper (" + fixed(joint->plan.smoothed.cost_m3, 0) +
+            " vs " + fixed(paper->plan.smoothed.cost_m3, 0) + " m^3), length " +
+            fixed(joint->plan.smoothed.length_m, 1) + " vs " + fixed(paper->plan.smoothed.length_m, 1) +
+            " m, INS-only share " + fixed(100 * ins_joint, 0) + " % vs " + fixed(100 * ins_paper, 0) +
+            " %.\n";
+  }
+  return text;
+}
+
+}  // namespace
+
+std::string benchmark_report(const BenchmarkResult& result) {
+  std::string md;
+  md += "# corridor benchmark: the paper's experiment (section VI)\n\n";
+  md += "Every scenario of the suite planned with the four mode sets of the paper (TEST1: INS and "
+        "GPS with waypoint tracking; TEST2: + optical flow; TEST3: TEST1 + wall following; TEST4: "
+        "all four navigation and both guidance modes) and with both execution models of the "
+        "flown-path covariance E (`paper`: the paper's equations 12 and 19; `joint`: the exact "
+        "closed loop). Costs are the volume of the uncertainty corridor of the smoothed plan; "
+        "shares are of the smoothed path's length. See docs/benchmark.md for how to rerun a row.\n\n";
+
+  const std::vector<Finding> findings = check_findings(result);
+  md += "## What the experiment shows\n\n| scenario | claim | verdict | evidence |\n|---|---|---|---|\n";
+  for (const Finding& f : findings) {
+    md += "| " + f.scenario + " | " + f.claim + " | " + (f.holds ? "holds" : "**does not hold**") +
+          " | " + f.evidence + " |\n";
+  }
+  bool any_broken = false;
+  for (const Finding& f : findings) any_broken = any_broken || !f.holds;
+  if (any_broken) {
+    md += "\nWhere TEST4 costs more than TEST1 the cause is the paper's search itself: it keeps one "
+          "label (cost, P, E) per node and mode pair, so a cheaper but more uncertain label can "
+          "displace the one from which the rest of the cheapest TEST1 path was reachable; with more "
+          "modes there are more such displacements. The mode sets are nested, so a search that "
+          "kept every non-dominated label would never return a costlier TEST4 plan.\n";
+  }
+  md += "\n## All runs\n\n" + benchmark_table(result) + "\n";
+  md += "Columns: cost of the smoothed plan (m^3), its length and flight time, the share of its "
+        "length flown in each navigation and guidance mode, states expanded by A*, and planning "
+        "time (search, re-evaluation and smoothing; one thread).\n\n";
+
+  for (const std::string& scenario : scenarios_in_order(result)) {
+    const BenchmarkRow* first = nullptr;
+    for (const BenchmarkRow& row : result.rows) {
+      if (row.scenario == scenario) {
+        first = &row;
+        break;
+      }
+    }
+    md += "## " + scenario + "\n\n";
+    if (first && !first->description.empty()) md += first->description + "\n\n";
+    md += "Scenario file: `" + (first ? first->scenario_file : std::string()) + "`.\n\n";
+    for (ExecutionModelKind model : models_in(result)) {
+      md += "![" + scenario + ", " + model_name(model) + " model](figures/" +
+            plan_figure_name(scenario, model) + ")\n\n";
+      md += "*" + scenario + ", `" + model_name(model) +
+            "` execution model: one panel per mode set; top view above, vertical section through "
+            "start and goal below. Lines are coloured by navigation mode and dashed under wall "
+            "following; the shaded band is the 2-sigma execution corridor, its thin outline the "
+            "augmented (safety) corridor; yellow marks GPS-denied nodes at the flight level.*\n\n";
+    }
+    md += "![" + scenario + " availability](figures/" + availability_figure_name(scenario) + ")\n\n";
+    md += "*Where each mode is available at the flight level.*\n\n";
+    const std::string comparison = paper_versus_joint(result, scenario);
+    if (!comparison.empty()) {
+      md += "`paper` versus `joint`:\n\n" + comparison + "\n";
+    }
+  }
+  md += "## Why `paper` and `joint` differ\n\n"
+        "The paper's model propagates E with the localization error entering as white noise of "
+        "covariance P. The estimation error is in fact strongly correlated in time (INS drift is a "
+        "random walk of a random walk), and the guidance law, acting on the estimate, steers the "
+        "vehicle along that slowly wandering error; `joint` carries the cross-covariance of flown "
+        "error and estimation error and is exact for the linear model. Where GPS, landmarks or "
+        "optical flow keep P small the two agree closely; in INS-only flight the paper's E is "
+        "optimistic (about 6 m of position sigma after 10 s from the benchmark's initial "
+        "covariance, where the closed loop gives about 16 m), so `paper` accepts INS-only "
+        "stretches and narrow passages that `joint` refuses, and reports lower costs. Under wall "
+        "following both models ignore P but treat the wall measurement noise differently: `paper` "
+        "integrates it as continuous white noise (B~ R B~^T h per sub-step), `joint` as the "
+        "independent error of each 0.1 s sample (h^2 B~ R B~^T, MODEL.md section 5), so `joint` "
+        "predicts a tighter corridor along walls.\n";
+  return md;
+}
+
+}  // namespace corridor

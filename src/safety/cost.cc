@@ -1,0 +1,56 @@
+#include "corridor/safety/cost.h"
+
+#include <Eigen/Geometry>  // cross
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace corridor {
+
+Vec2 projected_semi_axes(const Mat3& M, const Vec3& u) {
+  const double norm = u.norm();
+  // A zero direction has no normal plane; the horizontal plane (looking down) is as good as any.
+  const Vec3 n = norm > 0.0 && std::isfinite(norm) ? Vec3(u / norm) : Vec3::UnitZ();
+  // Cross with the axis least aligned with n, so the basis is well conditioned.
+  int axis = 0;
+  n.cwiseAbs().minCoeff(&axis);
+  const Vec3 q1 = n.cross(Vec3::Unit(axis)).normalized();
+  const Vec3 q2 = n.cross(q1);
+  // The shadow of {L y : |y| <= 1} (L L^T = M) on span(q1, q2) is {Q^T L y}: shape Q^T M Q.
+  const double p11 = q1.dot(M * q1);
+  const double p22 = q2.dot(M * q2);
+  const double p12 = q1.dot(M * q2);
+  const double mean = 0.5 * (p11 + p22);
+  const double radius = std::hypot(0.5 * (p11 - p22), p12);
+  return {std::sqrt(std::max(mean + radius, 0.0)), std::sqrt(std::max(mean - radius, 0.0))};
+}
+
+double frustum_volume(double length, const Vec2& axes_a, const Vec2& axes_b) {
+  // Integral over the length of pi a(s) b(s) with a and b linear in s.
+  return std::numbers::pi * length / 6.0 *
+         (axes_a.x() * axes_b.y() + axes_b.x() * axes_a.y() +
+          2.0 * (axes_a.x() * axes_a.y() + axes_b.x() * axes_b.y()));
+}
+
+TubeVolumeCost::TubeVolumeCost(const Vec3& safety_distance) {
+  Vec3 s = safety_distance.cwiseAbs();
+  std::sort(s.data(), s.data() + 3);
+  // By Cauchy interlacing, every shadow of S has semi-axes >= (s_2, s_1) (middle, smallest), and
+  // a shape M >= S casts a shadow at least as large: the cheapest tube per metre.
+  smallest_cross_section_ = std::numbers::pi * s(0) * s(1);
+}
+
+double TubeVolumeCost::edge_cost(const Vec3& a, const Mat3& M_a, const Vec3& b,
+                                 const Mat3& M_b) const {
+  const Vec3 d = b - a;
+  const double length = d.norm();
+  if (!(length > 0.0)) return 0.0;
+  const Vec3 u = d / length;
+  return frustum_volume(length, projected_semi_axes(M_a, u), projected_semi_axes(M_b, u));
+}
+
+double TubeVolumeCost::heuristic(const Vec3& x, const Vec3& goal) const {
+  return smallest_cross_section_ * (x - goal).norm();
+}
+
+}  // namespace corridor

@@ -1,0 +1,112 @@
+// Private to the search and smoothing modules: one edge of the strategy graph, propagated and
+// checked with the scenario's models. The planner, the path evaluator and the smoother all go
+// through this class, so an edge means the same thing to each of them.
+//
+// Not thread-safe: it owns scratch buffers that make propagation allocation-free. Use one per
+// thread.
+#pragma once
+
+#include <optional>
+#include <vector>
+
+#include "corridor/guidance/execution_model.h"
+#include "corridor/safety/safety.h"
+#include "corridor/search/path_evaluation.h"
+#include "corridor/search/planning_context.h"
+
+namespace corridor::internal {
+
+// The outcome of flying one segment of a path from a known belief.
+template <int N>
+struct SegmentOutcome {
+  std::string problem;  // empty when the segment may be flown
+  Belief<N> belief;     // at the end of the segment
+  Mat3 shape;           // augmented ellipsoid at the end
+  double cost = 0.0;    // tube volume, m^3
+  std::optional<Wall> wall;
+  bool ok() const { return problem.empty(); }
+};
+
+template <int N>
+class EdgeEvaluator {
+ public:
+  EdgeEvaluator(const PlanningContext& context, ExecutionModelKind kind)
+      : context_(context),
+        propagator_(context.scenario.navigation, context.scenario.guidance, kind),
+        safety_shape_(safety_shape(context.scenario.vehicle.safety_distance)) {}
+
+  Belief<N> initial_belief() const {
+    return propagator_.initial_belief(context_.scenario.vehicle.initial_position_std,
+                                      context_.scenario.vehicle.initial_velocity_std);
+  }
+
+  // Augmented ellipsoid of a belief (MODEL.md section 6).
+  Mat3 shape(const Belief<N>& belief) const {
+    return augmented_shape(belief.E.template topLeftCorner<3, 3>(), safety_shape_);
+  }
+  const Mat3& safety_shape_matrix() const { return safety_shape_; }
+
+  // Propagates `belief` along the straight segment from node a to node b with the given modes.
+  // The wall (under wall following) and the landmarks are those seen from b with the segment's
+  // direction. Returns false, leaving `belief` untouched, when wall following has no wall at b.
+  bool propagate(NodeId a, NodeId b, NavigationMode navigation, GuidanceMode guidance,
+                 Belief<N>& belief, std::optional<Wall>* wall_out = nullptr) {
+    const LatticeGeometry& g = context_.geometry();
+    EdgeSpec edge;
+    edge.from = g.position(a);
+    edge.to = g.position(b);
+    edge.speed = context_.scenario.vehicle.speed;
+    edge.navigation = navigation;
+    edge.guidance = guidance;
+    if (guidance == GuidanceMode::kWallFollowing) {
+      edge.wall = context_.availability.wall_for_edge(b, (edge.to - edge.from).normalized());
+      if (!edge.wall) return false;
+    }
+    if (navigation == NavigationMode::kLandmark) {
+      landmarks_.clear();
+      for (std::uint32_t l : context_.availability.visible_landmarks(b)) {
+        landmarks_.push_back(context_.scenario.landmarks[l]);
+      }
+      edge.landmarks = landmarks_;
+    }
+    propagator_.propagate(edge, context_.map, belief, measurements_);
+    if (wall_out != nullptr) *wall_out = edge.wall;
+    return true;
+  }
+
+  // Every check of one segment of a path (availability along it, propagation, traversability
+  // from `shape` at `from`, which must be posable) and its cost.
+  SegmentOutcome<N> fly(const PathStep& from, const Belief<N>& belief, const Mat3& shape,
+                        const PathStep& to) {
+    SegmentOutcome<N> out;
+    const LatticeGeometry& g = context_.geometry();
+    out.problem = segment_availability_problem(context_, from, to);
+    if (!out.ok()) return out;
+    const NodeId a = g.id(from.node), b = g.id(to.node);
+    out.belief = belief;
+    if (!propagate(a, b, to.navigation, to.guidance, out.belief, &out.wall)) {
+      out.problem = "no wall to follow";
+      return out;
+    }
+    out.shape = this->shape(out.belief);
+    const Vec3 pa = g.position(a), pb = g.position(b);
+    if (!context_.safety.posable(pb, out.shape) ||
+        !context_.safety.sweep_clear(pa, shape, pb, out.shape)) {
+      out.problem = "not traversable: the uncertainty corridor touches an obstacle";
+      return out;
+    }
+    out.cost = context_.cost.edge_cost(pa, shape, pb, out.shape);
+    return out;
+  }
+
+  const EdgePropagator<N>& propagator() const { return propagator_; }
+
+ private:
+  const PlanningContext& context_;
+  EdgePropagator<N> propagator_;
+  Mat3 safety_shape_;
+  std::vector<Vec3> landmarks_;
+  std::vector<ScalarMeasurement> measurements_;
+};
+
+}  // namespace corridor::internal

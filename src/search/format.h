@@ -1,0 +1,27 @@
+// Private: how messages name nodes and positions, so that every message reads the same.
+#pragma once
+
+#include <cstdio>
+#include <string>
+
+#include "corridor/core/types.h"
+
+namespace corridor::internal {
+
+inline std::string format_index(const NodeIndex& n) {
+  return "(" + std::to_string(n.i) + "," + std::to_string(n.j) + "," + std::to_string(n.k) + ")";
+}
+
+inline std::string format_position(const Vec3& p) {
+  char buffer[96];
+  std::snprintf(buffer, sizeof buffer, "(%.1f, %.1f, %.1f) m", p.x(), p.y(), p.z());
+  return buffer;
+}
+
+inline std::string format_number(double value, int decimals = 1) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.*f", decimals, value);
+  return buffer;
+}
+
+}  // namespace corridor::internal

@@ -1,0 +1,480 @@
+#include "corridor/search/planner.h"
+
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <queue>
+#include <unordered_map>
+#include <vector>
+
+#include "corridor/search/cost_to_go.h"
+#include "search/edge_evaluator.h"
+#include "search/format.h"
+
+namespace corridor {
+
+namespace {
+
+using internal::format_index;
+using internal::format_number;
+using internal::format_position;
+
+// The 26 moves of the lattice, with their offsets and direction vectors in metres.
+struct Move {
+  int di, dj, dk;
+  Vec3 delta_m;
+  double length_m;
+  double min_cost;  // the move's cost with S alone: a lower bound for any belief
+};
+
+std::array<Move, 26> make_moves(const LatticeGeometry& g, const CostObjective& cost,
+                                const Mat3& S) {
+  std::array<Move, 26> moves{};
+  int m = 0;
+  for (int dk = -1; dk <= 1; ++dk) {
+    for (int dj = -1; dj <= 1; ++dj) {
+      for (int di = -1; di <= 1; ++di) {
+        if (di == 0 && dj == 0 && dk == 0) continue;
+        const Vec3 delta(di * g.resolution.x(), dj * g.resolution.y(), dk * g.resolution.z());
+        moves[std::size_t(m++)] = {di, dj, dk, delta, delta.norm(),
+                                   cost.edge_cost(Vec3::Zero(), S, delta, S)};
+      }
+    }
+  }
+  return moves;
+}
+
+// What the map alone says about a node and its 26 edges, with the safety ellipsoid S and no
+// uncertainty: since every augmented ellipsoid contains S, an edge blocked here is blocked for
+// every belief. Computed lazily, two bits per question.
+class StaticClearance {
+ public:
+  StaticClearance(const PlanningContext& context, const Mat3& S, const std::array<Move, 26>& moves)
+      : context_(context), S_(S), moves_(moves), bits_(context.geometry().node_count(), 0) {}
+
+  bool posable(NodeId node) {
+    return answer(node, kPosableBit, [&] {
+      return context_.safety.posable(context_.geometry().position(node), S_);
+    });
+  }
+  bool edge_clear(NodeId from, int move, NodeId to) {
+    return answer(from, move, [&] {
+      const LatticeGeometry& g = context_.geometry();
+      return posable(to) &&
+             context_.safety.sweep_clear(g.position(from), S_, g.position(to), S_);
+    });
+  }
+  std::size_t bytes() const { return bits_.size() * sizeof(std::uint64_t); }
+
+ private:
+  static constexpr int kPosableBit = 26;
+  template <class Compute>
+  bool answer(NodeId node, int slot, Compute compute) {
+    const std::uint64_t known = std::uint64_t(1) << (2 * slot);
+    const std::uint64_t yes = known << 1;
+    std::uint64_t& word = bits_[node];
+    if ((word & known) == 0) word |= known | (compute() ? yes : 0);
+    return (word & yes) != 0;
+  }
+
+  const PlanningContext& context_;
+  Mat3 S_;
+  const std::array<Move, 26>& moves_;
+  std::vector<std::uint64_t> bits_;
+};
+
+// Search state id: node, navigation mode and guidance mode of the edge into it.
+using StateId = std::uint64_t;
+StateId state_id(NodeId node, NavigationMode nav, GuidanceMode guid) {
+  return (StateId(node) * kNavigationModeCount + StateId(nav)) * kGuidanceModeCount + StateId(guid);
+}
+
+// state id -> label index; a flat table when it fits, a hash map on very large maps.
+class StateTable {
+ public:
+  static constexpr std::int32_t kNone = -1;
+  explicit StateTable(std::size_t states) {
+    if (states <= kFlatLimit) flat_.assign(states, kNone);
+  }
+  std::int32_t find(StateId s) const {
+    if (!flat_.empty()) return flat_[s];
+    const auto it = hashed_.find(s);
+    return it == hashed_.end() ? kNone : it->second;
+  }
+  void set(StateId s, std::int32_t label) {
+    if (!flat_.empty()) {
+      flat_[s] = label;
+    } else {
+      hashed_[s] = label;
+    }
+  }
+  std::size_t bytes() const {
+    return flat_.size() * sizeof(std::int32_t) + hashed_.size() * (sizeof(StateId) + 32);
+  }
+
+ private:
+  static constexpr std::size_t kFlatLimit = std::size_t(1) << 27;  // 512 MiB of int32
+  std::vector<std::int32_t> flat_;
+  std::unordered_map<StateId, std::int32_t> hashed_;
+};
+
+template <int N>
+struct SearchLabel {
+  Belief<N> belief;
+  Mat3 shape;  // augmented ellipsoid of belief.E
+  double g = 0.0;
+  double h = 0.0;
+  std::int32_t parent = -1;
+  NodeId node = 0;
+  NavigationMode navigation = NavigationMode::kIns;
+  GuidanceMode guidance = GuidanceMode::kWaypoint;
+  bool closed = false;
+};
+
+struct OpenEntry {
+  double f;
+  double h;
+  StateId state;
+  std::int32_t label;
+  double g;
+};
+// std::priority_queue pops the largest: "a after b" means a has lower priority.
+struct LowerPriority {
+  bool operator()(const OpenEntry& a, const OpenEntry& b) const {
+    if (a.f != b.f) return a.f > b.f;
+    if (a.h != b.h) return a.h > b.h;
+    return a.state > b.state;
+  }
+};
+
+template <int N>
+class Search {
+ public:
+  Search(const PlanningContext& context, const PlannerOptions& options, const ModeSet& modes,
+         const CostToGo& cost_to_go)
+      : context_(context),
+        options_(options),
+        modes_(modes),
+        g_(context.geometry()),
+        evaluator_(context, options.execution_model),
+        cost_to_go_(cost_to_go),
+        moves_(make_moves(g_, context.cost, evaluator_.safety_shape_matrix())),
+        statics_(context, evaluator_.safety_shape_matrix(), moves_),
+        states_(g_.node_count() * kNavigationModeCount * kGuidanceModeCount) {}
+
+  // Runs A* from start to goal; fills `result` with status, path and stats.
+  void run(NodeId start, NodeId goal, SearchResult& result) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const Vec3 goal_position = g_.position(goal);
+
+    SearchLabel<N> root;
+    root.belief = evaluator_.initial_belief();
+    root.shape = evaluator_.shape(root.belief);
+    root.node = start;
+    root.h = heuristic(start, g_.position(start), goal_position);
+    labels_.push_back(root);
+    const StateId root_state = state_id(start, root.navigation, root.guidance);
+    states_.set(root_state, 0);
+    open_.push({root.h, root.h, root_state, 0, 0.0});
+
+    std::int32_t reached_goal = -1;
+    std::int32_t closest = 0;
+    std::optional<std::string> budget;
+    std::uint64_t expansions = 0;
+    while (!open_.empty()) {
+      const OpenEntry top = open_.top();
+      open_.pop();
+      SearchLabel<N>& label = labels_[std::size_t(top.label)];
+      if (label.closed || label.g != top.g) continue;  // stale entry
+      label.closed = true;
+      if (label.h < labels_[std::size_t(closest)].h) closest = top.label;
+      if (label.node == goal) {
+        reached_goal = top.label;
+        break;
+      }
+      if ((budget = check_budget(expansions, t0))) break;
+      ++expansions;
+      expand(top.label, goal_position);
+      peak_bytes_ = std::max(peak_bytes_, bytes_in_use());
+    }
+
+    result.stats.expanded = expansions;
+    result.stats.generated = generated_;
+    result.stats.edges_evaluated = edges_evaluated_;
+    result.stats.peak_bytes = peak_bytes_;
+    result.stats.time_ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+
+    if (reached_goal >= 0) {
+      result.status = PlanStatus::kFound;
+      result.path = trace(reached_goal);
+      return;
+    }
+    const SearchLabel<N>& near = labels_[std::size_t(closest)];
+    const double distance = (g_.position(near.node) - goal_position).norm();
+    const std::string approach = "the closest state reached is node " +
+                                 format_index(g_.index(near.node)) + ", " +
+                                 format_number(distance) + " m from the goal";
+    if (budget) {
+      result.status = PlanStatus::kBudgetExceeded;
+      result.message = *budget + " after " + std::to_string(expansions) + " expansions; " +
+                     approach + " (the raw path below leads there)";
+      result.path = trace(closest);
+      return;
+    }
+    result.status = PlanStatus::kNoPath;
+    result.message = diagnose(start, goal) + "; " + std::to_string(expansions) +
+                   " states expanded, " + approach;
+  }
+
+ private:
+  // Both bounds are admissible and consistent, so is their maximum; the table is the tighter
+  // one wherever obstacles force a detour.
+  double heuristic(NodeId node, const Vec3& position, const Vec3& goal_position) const {
+    return std::max(context_.cost.heuristic(position, goal_position), cost_to_go_.at(node));
+  }
+
+  std::optional<std::string> check_budget(std::uint64_t expansions,
+                                          std::chrono::steady_clock::time_point t0) const {
+    if (options_.max_expansions > 0 && expansions >= options_.max_expansions) {
+      return "expansion limit of " + std::to_string(options_.max_expansions) + " reached";
+    }
+    if ((expansions & 63) != 0) return std::nullopt;
+    if (options_.cancel != nullptr && options_.cancel->load(std::memory_order_relaxed)) {
+      return std::string("interrupted");
+    }
+    if (options_.time_limit_s > 0.0) {
+      const double elapsed =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      if (elapsed > options_.time_limit_s) {
+        return "time limit of " + format_number(options_.time_limit_s, 3) + " s reached";
+      }
+    }
+    if (options_.memory_limit_bytes > 0 && bytes_in_use() > options_.memory_limit_bytes) {
+      return "memory limit of " + std::to_string(options_.memory_limit_bytes >> 20) +
+             " MiB reached";
+    }
+    return std::nullopt;
+  }
+
+  std::uint64_t bytes_in_use() const {
+    return labels_.capacity() * sizeof(SearchLabel<N>) + open_.size() * sizeof(OpenEntry) +
+           states_.bytes() + statics_.bytes();
+  }
+
+  void expand(std::int32_t from_label, const Vec3& goal_position) {
+    // Copy: labels_ may reallocate while successors are added.
+    const SearchLabel<N> from = labels_[std::size_t(from_label)];
+    const NodeIndex a = g_.index(from.node);
+    const Vec3 pa = g_.position(a);
+    for (int m = 0; m < 26; ++m) {
+      const Move& move = moves_[std::size_t(m)];
+      const NodeIndex b{a.i + move.di, a.j + move.dj, a.k + move.dk};
+      if (!g_.contains(b)) continue;
+      const NodeId nb = g_.id(b);
+      if (context_.map.occupied(nb)) continue;
+      if (!statics_.edge_clear(from.node, m, nb)) continue;
+      const Vec3 pb = pa + move.delta_m;
+      const double h = heuristic(nb, pb, goal_position);
+      if (!std::isfinite(h)) continue;  // the goal cannot be reached from there even with S alone
+      // No belief makes the edge cheaper than S alone: skip it before propagating anything when
+      // even that cannot improve the successor's label.
+      const double g_floor = from.g + move.min_cost;
+      const std::uint8_t navigation = context_.availability.navigation_mask(nb) & modes_.navigation;
+      for (int nav = 0; nav < kNavigationModeCount; ++nav) {
+        if ((navigation & (1u << nav)) == 0) continue;
+        for (int guid = 0; guid < kGuidanceModeCount; ++guid) {
+          if (!modes_.has(GuidanceMode(guid))) continue;
+          const StateId state = state_id(nb, NavigationMode(nav), GuidanceMode(guid));
+          const std::int32_t existing = states_.find(state);
+          if (existing != StateTable::kNone) {
+            const SearchLabel<N>& old = labels_[std::size_t(existing)];
+            if (old.closed || old.g <= g_floor) continue;
+          }
+          Belief<N> belief = from.belief;
+          ++edges_evaluated_;
+          if (!evaluator_.propagate(from.node, nb, NavigationMode(nav), GuidanceMode(guid),
+                                    belief)) {
+            continue;  // no wall to follow in this direction
+          }
+          const Mat3 shape = evaluator_.shape(belief);
+          if (!context_.safety.posable(pb, shape)) continue;
+          if (!context_.safety.sweep_clear(pa, from.shape, pb, shape)) continue;
+          const double g = from.g + context_.cost.edge_cost(pa, from.shape, pb, shape);
+          if (existing != StateTable::kNone && labels_[std::size_t(existing)].g <= g) continue;
+
+          SearchLabel<N> label;
+          label.belief = belief;
+          label.shape = shape;
+          label.g = g;
+          label.h = h;
+          label.parent = from_label;
+          label.node = nb;
+          label.navigation = NavigationMode(nav);
+          label.guidance = GuidanceMode(guid);
+          std::int32_t index = existing;
+          if (index == StateTable::kNone) {
+            index = std::int32_t(labels_.size());
+            labels_.push_back(label);
+            states_.set(state, index);
+          } else {
+            labels_[std::size_t(index)] = label;
+          }
+          ++generated_;
+          open_.push({g + h, h, state, index, g});
+        }
+      }
+    }
+  }
+
+  std::vector<PathStep> trace(std::int32_t label) const {
+    std::vector<PathStep> steps;
+    for (std::int32_t l = label; l >= 0; l = labels_[std::size_t(l)].parent) {
+      const SearchLabel<N>& x = labels_[std::size_t(l)];
+      steps.push_back({g_.index(x.node), x.navigation, x.guidance});
+    }
+    std::reverse(steps.begin(), steps.end());
+    return steps;
+  }
+
+  // Why the search found nothing, in words a user can act on.
+  std::string diagnose(NodeId start, NodeId goal) {
+    // Is the goal reachable at all with the safety ellipsoid alone (no uncertainty)?
+    std::vector<bool> seen(g_.node_count(), false);
+    std::vector<NodeId> frontier{start};
+    seen[start] = true;
+    bool reachable = false;
+    while (!frontier.empty() && !reachable) {
+      const NodeId n = frontier.back();
+      frontier.pop_back();
+      const NodeIndex a = g_.index(n);
+      for (int m = 0; m < 26; ++m) {
+        const Move& move = moves_[std::size_t(m)];
+        const NodeIndex b{a.i + move.di, a.j + move.dj, a.k + move.dk};
+        if (!g_.contains(b)) continue;
+        const NodeId nb = g_.id(b);
+        if (seen[nb] || context_.map.occupied(nb) || !statics_.edge_clear(n, m, nb)) continue;
+        seen[nb] = true;
+        if (nb == goal) reachable = true;
+        frontier.push_back(nb);
+      }
+    }
+    if (!reachable) {
+      return "the goal is unreachable even with no uncertainty: the safety distance alone blocks "
+             "every route (reduce vehicle.safety_distance or move the start or goal)";
+    }
+    return "the goal is unreachable with modes " + modes_.name +
+           ": every route either needs a mode this set lacks where it is available, or "
+           "accumulates more uncertainty than its passages allow (try a larger mode set, e.g. "
+           "TEST4)";
+  }
+
+  const PlanningContext& context_;
+  const PlannerOptions& options_;
+  ModeSet modes_;
+  const LatticeGeometry& g_;
+  internal::EdgeEvaluator<N> evaluator_;
+  const CostToGo& cost_to_go_;
+  std::array<Move, 26> moves_;
+  StaticClearance statics_;
+  StateTable states_;
+  std::vector<SearchLabel<N>> labels_;
+  std::priority_queue<OpenEntry, std::vector<OpenEntry>, LowerPriority> open_;
+  std::uint64_t generated_ = 0;
+  std::uint64_t edges_evaluated_ = 0;
+  std::uint64_t peak_bytes_ = 0;
+};
+
+// Checks of start and goal that must pass before searching; empty when they do.
+template <int N>
+std::string endpoint_problem(const PlanningContext& context, const ExecutionModelKind kind,
+                             NodeId start, NodeId goal) {
+  const LatticeGeometry& g = context.geometry();
+  const auto label_name = [](Label l) {
+    switch (l) {
+      case Label::kBuilding: return "a building";
+      case Label::kOther: return "an obstacle";
+      case Label::kGround: return "ground";
+      case Label::kFree: break;
+    }
+    return "free";
+  };
+  for (const auto& [name, node] : {std::pair{"start", start}, std::pair{"goal", goal}}) {
+    if (context.map.occupied(node)) {
+      return std::string(name) + " node " + format_index(g.index(node)) + " at " +
+             format_position(g.position(node)) + " is inside " + label_name(context.map.label(node));
+    }
+  }
+  internal::EdgeEvaluator<N> evaluator(context, kind);
+  const ExactSafetyTest exact(context.map);
+  const auto not_posable = [&](const char* name, NodeId node, const Mat3& shape,
+                               const char* with) -> std::string {
+    const auto violation = exact.posability_violation(g.position(node), shape);
+    std::string text = std::string(name) + " node " + format_index(g.index(node)) + " at " +
+                       format_position(g.position(node)) + " is not posable " + with;
+    if (violation) {
+      text += ": occupied node " + format_index(violation->obstacle) + " lies inside the " +
+              "augmented ellipsoid, " + format_number(violation->clearance_missing, 2) +
+              " m of clearance missing";
+    }
+    return text;
+  };
+  const Mat3 start_shape = evaluator.shape(evaluator.initial_belief());
+  if (!context.safety.posable(g.position(start), start_shape)) {
+    return not_posable("start", start, start_shape, "with the initial covariance");
+  }
+  const Mat3& S = evaluator.safety_shape_matrix();
+  if (!context.safety.posable(g.position(goal), S)) {
+    return not_posable("goal", goal, S, "even with no uncertainty");
+  }
+  return {};
+}
+
+template <int N>
+void solve_with(const PlanningContext& context, const PlannerOptions& options,
+                SearchResult& result) {
+  const LatticeGeometry& g = context.geometry();
+  const auto start_index = g.nearest(context.scenario.start);
+  const auto goal_index = g.nearest(context.scenario.goal);
+  if (!start_index || !goal_index) {
+    result.message = std::string(!start_index ? "start" : "goal") + " lies outside the map";
+    return;
+  }
+  const NodeId start = g.id(*start_index), goal = g.id(*goal_index);
+  if (std::string problem = endpoint_problem<N>(context, options.execution_model, start, goal);
+      !problem.empty()) {
+    result.message = problem;
+    return;
+  }
+  if (result.modes.empty()) {
+    result.message = "mode set " + options.modes.name + " shares no navigation or no guidance " +
+                     "mode with the vehicle's modes of the scenario";
+    return;
+  }
+  std::optional<CostToGo> own_table;
+  const CostToGo* table = context.cost_to_go;
+  if (table == nullptr || table->goal() != goal) {
+    own_table = CostToGo::compute(context, goal);
+    table = &*own_table;
+  }
+  Search<N> search(context, options, result.modes, *table);
+  search.run(start, goal, result);
+}
+
+}  // namespace
+
+SearchResult StrategyPlanner::solve(const PlannerOptions& options) const {
+  SearchResult result;
+  result.modes = options.modes.intersect(context_.scenario.modes);
+  if (context_.scenario.navigation.bias_state) {
+    solve_with<9>(context_, options, result);
+  } else {
+    solve_with<6>(context_, options, result);
+  }
+  return result;
+}
+
+}  // namespace corridor

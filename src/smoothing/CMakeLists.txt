@@ -1,0 +1,3 @@
+corridor_add_library(smoothing
+  SOURCES smoother.cc
+  DEPENDS corridor::search)

@@ -1,0 +1,153 @@
+#include "corridor/smoothing/smoother.h"
+
+#include <optional>
+
+#include "search/edge_evaluator.h"
+
+namespace corridor {
+namespace {
+
+// Mode pairs to try on a segment whose raw end has `preferred` modes: those first, then every
+// other pair of the run's set in enum order (a fixed order keeps smoothing deterministic).
+std::vector<PathStep> candidate_pairs(const PathStep& preferred, const ModeSet& modes) {
+  std::vector<PathStep> pairs{preferred};
+  for (int nav = 0; nav < kNavigationModeCount; ++nav) {
+    for (int guid = 0; guid < kGuidanceModeCount; ++guid) {
+      const PathStep pair{preferred.node, NavigationMode(nav), GuidanceMode(guid)};
+      if (!modes.has(pair.navigation) || !modes.has(pair.guidance)) continue;
+      if (pair.navigation == preferred.navigation && pair.guidance == preferred.guidance) continue;
+      pairs.push_back(pair);
+    }
+  }
+  return pairs;
+}
+
+// A node kept by the smoother with the belief the smoothed path reaches it with.
+template <int N>
+struct Anchor {
+  PathStep step;
+  Belief<N> belief;
+  Mat3 shape;
+};
+
+template <int N>
+class Smoother {
+ public:
+  Smoother(const PlanningContext& context, std::span<const PathStep> raw, const ModeSet& modes,
+           ExecutionModelKind kind, double max_cost_increase)
+      : raw_(raw), modes_(modes), evaluator_(context, kind), max_cost_increase_(max_cost_increase) {}
+
+  // Greedy Theta*-like walk. From each kept node, the farthest raw node j (and, for it, the
+  // cheapest pair of modes) whose segment is valid AND from which the rest of the raw path still
+  // flies, with a total cost within `max_cost_increase` of the raw path's. The second condition
+  // matters: a shortcut changes the belief it arrives with, and a later edge that was safe from
+  // the raw belief (say, leaving a wall with an INS estimate that the raw path had first
+  // corrected by GPS) may not be safe from the new one. The cost bound matters because one long
+  // segment's tube interpolates its cross-section linearly, so where the uncertainty grows
+  // faster than linearly a shortcut costs a little more than the lattice path it replaces.
+  std::optional<std::vector<PathStep>> run(std::string& fallback) {
+    Anchor<N> anchor{raw_.front(), evaluator_.initial_belief(), Mat3::Zero()};
+    anchor.shape = evaluator_.shape(anchor.belief);
+    const std::optional<double> raw_cost = rest_cost(anchor, 0);
+    if (!raw_cost) {
+      fallback = "the raw path does not re-evaluate";
+      return std::nullopt;
+    }
+    const double cost_bound = *raw_cost * (1.0 + max_cost_increase_);
+    double prefix_cost = 0.0;
+    std::vector<PathStep> kept{raw_.front()};
+    std::size_t a = 0;
+    while (a + 1 < raw_.size()) {
+      std::optional<Anchor<N>> best;
+      std::size_t best_j = 0;
+      double best_segment = 0.0;
+      double best_total = 0.0;
+      for (std::size_t j = a + 1; j < raw_.size(); ++j) {
+        bool any_segment = false;
+        for (const PathStep& pair : candidate_pairs(raw_[j], modes_)) {
+          internal::SegmentOutcome<N> flown = evaluator_.fly(anchor.step, anchor.belief,
+                                                             anchor.shape, pair);
+          if (!flown.ok()) continue;
+          any_segment = true;
+          const Anchor<N> end{pair, flown.belief, flown.shape};
+          const std::optional<double> rest = rest_cost(end, j);
+          if (!rest) continue;
+          const double total = prefix_cost + flown.cost + *rest;
+          if (total > cost_bound) continue;
+          if (!best || j > best_j || (j == best_j && total < best_total)) {
+            best = end;
+            best_j = j;
+            best_segment = flown.cost;
+            best_total = total;
+          }
+        }
+        // Theta*'s line of sight: once no pair can fly the segment at all, stop extending it.
+        if (!any_segment && j > a + 1) break;
+      }
+      if (!best) {
+        fallback = "no valid continuation from raw node " + std::to_string(a);
+        return std::nullopt;
+      }
+      kept.push_back(best->step);
+      prefix_cost += best_segment;
+      anchor = std::move(*best);
+      a = best_j;
+    }
+    return kept;
+  }
+
+ private:
+  // Cost of flying the raw path from its node `j`, reached with `from`, to its end; nullopt when
+  // some edge of it fails from that belief.
+  std::optional<double> rest_cost(const Anchor<N>& from, std::size_t j) {
+    double cost = 0.0;
+    Anchor<N> at = from;
+    for (std::size_t e = j + 1; e < raw_.size(); ++e) {
+      internal::SegmentOutcome<N> flown = evaluator_.fly(at.step, at.belief, at.shape, raw_[e]);
+      if (!flown.ok()) return std::nullopt;
+      cost += flown.cost;
+      at = {raw_[e], flown.belief, flown.shape};
+    }
+    return cost;
+  }
+
+  std::span<const PathStep> raw_;
+  ModeSet modes_;
+  internal::EdgeEvaluator<N> evaluator_;
+  double max_cost_increase_;
+};
+
+template <int N>
+SmoothingResult smooth(const PlanningContext& context, std::span<const PathStep> raw,
+                       const ModeSet& modes, ExecutionModelKind kind,
+                       const SmoothingOptions& options) {
+  SmoothingResult result;
+  const auto keep_raw = [&](std::string why) {
+    result.fallback = std::move(why);
+    result.steps.assign(raw.begin(), raw.end());
+    result.shortcuts = 0;
+    result.evaluation = evaluate_path(context, result.steps, kind);
+    return result;
+  };
+  if (raw.size() <= 2) return keep_raw("nothing to shorten");
+  std::string fallback;
+  std::optional<std::vector<PathStep>> kept = Smoother<N>(context, raw, modes, kind, options.max_cost_increase).run(fallback);
+  if (!kept) return keep_raw(fallback);
+  result.steps = std::move(*kept);
+  result.shortcuts = raw.size() - result.steps.size();
+  result.evaluation = evaluate_path(context, result.steps, kind);
+  if (!result.evaluation.valid) return keep_raw("re-evaluation failed: " + result.evaluation.problem);
+  return result;
+}
+
+}  // namespace
+
+SmoothingResult smooth_path(const PlanningContext& context, std::span<const PathStep> raw,
+                            const ModeSet& modes, ExecutionModelKind execution_model,
+                            const SmoothingOptions& options) {
+  return context.scenario.navigation.bias_state
+             ? smooth<9>(context, raw, modes, execution_model, options)
+             : smooth<6>(context, raw, modes, execution_model, options);
+}
+
+}  // namespace corridor

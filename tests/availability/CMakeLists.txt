@@ -1,0 +1,3 @@
+corridor_add_test(availability_test
+  SOURCES availability_test.cc
+  DEPENDS corridor::availability)

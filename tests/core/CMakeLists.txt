@@ -1,0 +1,3 @@
+corridor_add_test(core_test
+  SOURCES modes_test.cc
+  DEPENDS corridor::core)

@@ -1,0 +1,10 @@
+corridor_add_test(io_test
+  SOURCES
+    scenario_reader_test.cc
+  DEPENDS corridor::io)
+# The scenario tests also check the private YAML helpers (src/io/yaml_fields.h) directly.
+target_include_directories(io_test PRIVATE ${PROJECT_SOURCE_DIR}/src)
+
+corridor_add_test(plan_io_test
+  SOURCES plan_io_test.cc
+  DEPENDS corridor::plan_io)

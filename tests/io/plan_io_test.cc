@@ -1,0 +1,121 @@
+#include "corridor/io/plan_io.h"
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <random>
+
+namespace corridor {
+namespace {
+
+Plan sample_plan() {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-1e3, 1e3);
+  Plan plan;
+  plan.scenario = "canyon";
+  plan.modes = "TEST3";
+  plan.execution_model = "joint";
+  plan.status = PlanStatus::kFound;
+  for (PlanPath* path : {&plan.raw, &plan.smoothed}) {
+    for (int n = 0; n < 4; ++n) {
+      PlanNode node;
+      node.index = {n, 2 * n, 3};
+      node.position = Vec3(u(rng), 1.0 / 3.0, 1e-300);
+      node.t_s = 0.1 * n;
+      node.P = Mat6::NullaryExpr([&](Eigen::Index, Eigen::Index) { return u(rng) * 1e-7; });
+      node.E = Mat6::NullaryExpr([&](Eigen::Index, Eigen::Index) { return u(rng); });
+      if (n > 0) {
+        node.navigation = NavigationMode(n % 4);
+        node.guidance = GuidanceMode(n % 2);
+        if (node.guidance == GuidanceMode::kWallFollowing) {
+          node.wall = Wall{Vec3(0, -1, 0), 9.0, Vec3(1, 2, 3)};
+        }
+      }
+      path->nodes.push_back(node);
+    }
+    path->cost_m3 = 123456.789012345678;
+    path->length_m = std::nextafter(187.2, 200.0);
+  }
+  plan.stats = {12, 34, 56, 7.25, 1u << 20};
+  return plan;
+}
+
+TEST(PlanIo, RoundTripIsExact) {
+  const Plan plan = sample_plan();
+  const std::string text = plan_to_json(plan);
+  const auto back = parse_plan(text, "<plan>");
+  ASSERT_TRUE(back.ok()) << back.error().message;
+  EXPECT_EQ(plan_to_json(*back), text);
+  for (std::size_t n = 0; n < plan.raw.nodes.size(); ++n) {
+    const PlanNode& a = plan.raw.nodes[n];
+    const PlanNode& b = back->raw.nodes[n];
+    EXPECT_EQ(std::memcmp(a.E.data(), b.E.data(), sizeof(double) * 36), 0);
+    EXPECT_EQ(std::memcmp(a.P.data(), b.P.data(), sizeof(double) * 36), 0);
+    EXPECT_EQ(a.position, b.position);
+    EXPECT_EQ(a.navigation, b.navigation);
+    EXPECT_EQ(a.guidance, b.guidance);
+    EXPECT_EQ(a.wall.has_value(), b.wall.has_value());
+  }
+  EXPECT_EQ(back->raw.length_m, plan.raw.length_m);
+}
+
+TEST(PlanIo, FirstNodeHasNoModes) {
+  const std::string text = plan_to_json(sample_plan());
+  EXPECT_NE(text.find("\"navigation\": null"), std::string::npos);
+}
+
+struct BadPlan {
+  const char* find;
+  const char* replace;
+  const char* message;
+};
+
+TEST(PlanIo, RefusesBadFilesNamingTheKey) {
+  const std::string good = plan_to_json(sample_plan());
+  const BadPlan cases[] = {
+      {"\"format\": \"corridor-plan/1\"", "\"format\": \"corridor-plan/9\"", "key 'format'"},
+      {"\"status\": \"found\"", "\"status\": \"lost\"", "key 'status'"},
+      {"\"modes\": \"TEST3\"", "\"modes\": 3", "key 'modes': expected a string"},
+      {"\"scenario\"", "\"scenery\"", "key 'scenery': expected no such key"},
+      {"\"navigation\": \"gps\"", "\"navigation\": \"radar\"", "raw.nodes[1].navigation"},
+      {"\"t_s\": 0.1", "\"t_s\": \"soon\"", "raw.nodes[1].t_s"},
+      {"\"expanded\": 12", "\"expanded\": -12", "stats.expanded"},
+  };
+  for (const BadPlan& c : cases) {
+    std::string text = good;
+    const auto at = text.find(c.find);
+    ASSERT_NE(at, std::string::npos) << c.find;
+    text.replace(at, std::strlen(c.find), c.replace);
+    const auto plan = parse_plan(text, "bad.json");
+    ASSERT_FALSE(plan.ok()) << c.replace;
+    EXPECT_NE(plan.error().message.find(c.message), std::string::npos) << plan.error().message;
+    EXPECT_EQ(plan.error().message.rfind("bad.json", 0), 0u) << plan.error().message;
+  }
+}
+
+TEST(PlanIo, RefusesGarbageTruncationAndWrongShapes) {
+  const std::string good = plan_to_json(sample_plan());
+  for (const std::string& text :
+       {std::string(""),
+        std::string("\x7f"
+                    "ELF\x01\x02",
+                    6),
+        good.substr(0, good.size() / 2), std::string("[1, 2, 3]"), std::string(100000, '[')}) {
+    EXPECT_FALSE(parse_plan(text, "bad.json").ok());
+  }
+  std::string row5 = good;
+  const auto at = row5.find("\"E\": [");
+  row5.insert(at + 6, "[1, 2, 3, 4, 5, 6],");  // seven rows
+  const auto plan = parse_plan(row5, "bad.json");
+  ASSERT_FALSE(plan.ok());
+  EXPECT_NE(plan.error().message.find("6 x 6"), std::string::npos) << plan.error().message;
+}
+
+TEST(PlanIo, ReadingAMissingFileSaysSo) {
+  const auto plan = read_plan("/nonexistent/plan.json");
+  ASSERT_FALSE(plan.ok());
+  EXPECT_NE(plan.error().message.find("cannot open"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace corridor

@@ -1,0 +1,3 @@
+corridor_add_test(report_test
+  SOURCES figures_test.cc
+  DEPENDS corridor::report)
