@@ -17,8 +17,15 @@ configure: deps
 build: configure
 	@cmake --build $(BUILD) -j $(JOBS)
 
+SUITE := scenarios/wall.yaml scenarios/gap.yaml scenarios/canyon.yaml scenarios/field.yaml \
+	scenarios/downtown.yaml
+
+# The paper's experiment (section VI) on the suite: plans, tables and figures in results/.
 demo: build
-	$(CORRIDOR) check scenarios/example.yaml
+	$(CORRIDOR) check scenarios/canyon.yaml
+	$(CORRIDOR) bench $(SUITE) --modes TEST1,TEST2,TEST3,TEST4 --execution-model paper,joint \
+	  --jobs $(JOBS) --report -o results
+	@echo "report: results/report.md"
 
 test: build
 	@cd $(BUILD) && ctest --output-on-failure -j $(JOBS)

@@ -4,8 +4,10 @@
 # our own grid city in the same units. 25 blocks of 50 m x 50 m on an 80 m pitch leave 30 m
 # streets (walls 15 m from a street's centre line); heights vary from 18 m to 45 m, so a street
 # between two tall blocks is GPS-denied at the flight level (sky view 2 atan(15 / 33) = 48 deg)
-# while one between low blocks is not (2 atan(15 / 6) = 136 deg). The map is 440 m x 440 m x 48 m
-# (221 x 221 x 17 nodes, 830 297 nodes: 5.8 times the paper's).
+# while one between low blocks is not (2 atan(15 / 6) = 136 deg). The map is 440 m x 440 m x 48 m,
+# 4.8 times the paper's area, at a horizontal resolution of 4 m (111 x 111 x 17 = 209 457 nodes,
+# 1.5 times the paper's node count): a city-scale map at the paper's 2 m would have 830 297 nodes,
+# which this version plans in minutes rather than seconds (docs/performance.md).
 # What it shows: a diagonal crossing of the city (566 m straight line) where the plan has to
 # string together streets with open sky, wall following along tall blocks and detours, and the
 # planner's scaling beyond the paper's map.
@@ -16,8 +18,8 @@ description: >-
 
 map:
   origin: [-20, -20, 0]
-  resolution: [2, 2, 3]         # the paper's resolution
-  size: [221, 221, 17]          # x, y in [-20, 420], z in [0, 48] m
+  resolution: [4, 4, 3]         # m; the paper's vertical resolution, twice its horizontal one
+  size: [111, 111, 17]          # x, y in [-20, 420], z in [0, 48] m
 terrain: {elevation: 0}
 obstacles:
   - {box: {min: [10, 10, 0], max: [60, 60, 21]}, label: building}

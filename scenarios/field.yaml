@@ -2,17 +2,19 @@
 #
 # The obstacle fields of the benchmark the paper used are not published in a form we have; this
 # suite rebuilds configurations of the same kind in the paper's frame.
-# What it shows: buildings of 20 m (the paper's height) and 36 m (taller, to shadow GPS) are
-# scattered over the field. The direct line runs through a 38 m wide court between two 36 m
-# buildings (walls at x = -19 and x = 19): GPS-denied at the flight level (sky view
-# 2 atan(40 / 48) = 80 deg), too wide for wall following near its centre line (the walls are
-# more than 15 m away), with surveyed ground landmarks every 8 m along it. Landmark navigation
-# (TEST4) keeps the position fixed there where INS alone would drift. A row of trees (other:
-# occupied, no walls) stands south of the court.
+# What it shows: 20 m buildings (the paper's height) are scattered over the field, and the direct
+# line crosses a 26 m wide court between two 39 m glass towers (walls at x = -13 and x = 13).
+# They are labelled `other`: occupied, but their mirror facades give the wall-following camera and
+# range sensor nothing to track. The towers are taller than the paper's obstacles so that the
+# court is GPS-denied at the flight level (sky view 2 atan(14 / 27) = 55 deg) and up to z = 24 m;
+# two rows of 3 m planters (also `other`) make the ground in view uneven, so optical flow is
+# unavailable there; surveyed ground landmarks lie every 8 m along the court's centre line.
+# Landmark navigation (TEST4) holds the position through the court at the flight level, where
+# GPS and INS alone (TEST1) must climb to z = 27 m for open sky or go around the towers.
 name: field
 description: >-
-  Scattered buildings; the direct line crosses a wide GPS-denied court with ground landmarks,
-  where landmark navigation holds the position.
+  Scattered buildings; the direct line crosses a GPS-denied court between glass towers, with
+  ground landmarks: landmark navigation holds the position there.
 
 map:
   origin: [-100, -50, 0]        # the paper's benchmark frame (section VI.A)
@@ -20,13 +22,15 @@ map:
   size: [101, 101, 14]          # x in [-100, 100], y in [-50, 150], z in [0, 39] m
 terrain: {elevation: 0}         # flat ground: the k = 0 layer is ground
 obstacles:
-  - {box: {min: [-60, 30, 0], max: [-20, 70, 36]}, label: building}
-  - {box: {min: [20, 30, 0], max: [60, 70, 36]}, label: building}
+  - {box: {min: [-50, 30, 0], max: [-14, 70, 39]}, label: other}    # glass towers
+  - {box: {min: [14, 30, 0], max: [50, 70, 39]}, label: other}
   - {box: {min: [-90, 90, 0], max: [-60, 120, 20]}, label: building}
   - {box: {min: [50, 90, 0], max: [80, 110, 20]}, label: building}
   - {box: {min: [-80, -30, 0], max: [-50, 0, 20]}, label: building}
   - {box: {min: [40, -20, 0], max: [70, 10, 20]}, label: building}
   - {box: {min: [-40, 12, 0], max: [-24, 16, 9]}, label: other}
+  - {box: {min: [-6, 32, 0], max: [-4, 68, 3]}, label: other}      # planters
+  - {box: {min: [4, 32, 0], max: [6, 68, 3]}, label: other}
 landmarks:
   - [0, 30, 0]
   - [0, 38, 0]

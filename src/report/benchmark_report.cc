@@ -54,24 +54,27 @@ void nested_cost_findings(const BenchmarkResult& result, std::vector<Finding>& o
       const BenchmarkRow* t1 = find_row(result, scenario, "TEST1", model);
       const BenchmarkRow* t4 = find_row(result, scenario, "TEST4", model);
       if (!t1 || !t4) continue;
-      Finding f;
-      f.scenario = scenario;
-      f.claim = "TEST4 costs at most TEST1 (" + model_name(model) + ")";
-      if (!found(t1)) {
-        f.holds = true;
-        f.evidence = "TEST1 found no path (" + std::string(to_string(t1->plan.status)) +
-                     "); TEST4: " + std::string(to_string(t4->plan.status));
-      } else if (!found(t4)) {
-        f.holds = false;
-        f.evidence = "TEST1 found a path but TEST4 did not: " + t4->plan.message;
-      } else {
-        const double c1 = t1->plan.smoothed.cost_m3, c4 = t4->plan.smoothed.cost_m3;
-        const double r1 = t1->plan.raw.cost_m3, r4 = t4->plan.raw.cost_m3;
-        f.holds = c4 <= c1 * (1.0 + 1e-9);
-        f.evidence = "smoothed " + fixed(c4, 0) + " vs " + fixed(c1, 0) + " m^3; raw " +
-                     fixed(r4, 0) + " vs " + fixed(r1, 0) + " m^3";
+      // The search's own result (raw path) and the reported plan (smoothed) are claims of their
+      // own: the nesting argument covers the first; smoothing is a greedy pass over each raw path.
+      for (const bool smoothed : {false, true}) {
+        Finding f;
+        f.scenario = scenario;
+        f.claim = std::string(smoothed ? "smoothed plan" : "search (raw path)") +
+                  ": TEST4 costs at most TEST1 (" + model_name(model) + ")";
+        if (!found(t1)) {
+          f.holds = true;
+          f.evidence = "TEST1 found no path; TEST4: " + std::string(to_string(t4->plan.status));
+        } else if (!found(t4)) {
+          f.evidence = "TEST1 found a path but TEST4 did not: " + t4->plan.message;
+        } else {
+          const PlanPath& p1 = smoothed ? t1->plan.smoothed : t1->plan.raw;
+          const PlanPath& p4 = smoothed ? t4->plan.smoothed : t4->plan.raw;
+          f.holds = p4.cost_m3 <= p1.cost_m3 * (1.0 + 1e-9);
+          f.evidence = fixed(p4.cost_m3, 0) + " vs " + fixed(p1.cost_m3, 0) + " m^3 (" +
+                       fixed(100.0 * (p4.cost_m3 / p1.cost_m3 - 1.0), 2) + " %)";
+        }
+        out.push_back(std::move(f));
       }
-      out.push_back(std::move(f));
     }
   }
 }
@@ -227,14 +230,28 @@ std::string benchmark_report(const BenchmarkResult& result) {
     md += "| " + f.scenario + " | " + f.claim + " | " + (f.holds ? "holds" : "**does not hold**") +
           " | " + f.evidence + " |\n";
   }
-  bool any_broken = false;
-  for (const Finding& f : findings) any_broken = any_broken || !f.holds;
-  if (any_broken) {
-    md += "\nWhere TEST4 costs more than TEST1 the cause is the paper's search itself: it keeps one "
-          "label (cost, P, E) per node and mode pair, so a cheaper but more uncertain label can "
-          "displace the one from which the rest of the cheapest TEST1 path was reachable; with more "
-          "modes there are more such displacements. The mode sets are nested, so a search that "
-          "kept every non-dominated label would never return a costlier TEST4 plan.\n";
+  bool raw_broken = false, smoothed_broken = false;
+  for (const Finding& f : findings) {
+    if (f.holds) continue;
+    raw_broken = raw_broken || f.claim.rfind("search", 0) == 0;
+    smoothed_broken = smoothed_broken || f.claim.rfind("smoothed", 0) == 0;
+  }
+  if (raw_broken) {
+    md += "\nWhere the search's TEST4 path costs more than its TEST1 path the cause is the paper's "
+          "search itself: it keeps one label (cost, P, E) per node and mode pair and closes a "
+          "state when it is expanded. With more modes, a label that is cheaper so far but more "
+          "uncertain can take a state first, and the more certain label from which the rest of "
+          "TEST1's path was cheaper is never kept. Cost-to-come does not order beliefs, so A*'s "
+          "optimality argument does not hold here; a search keeping every non-dominated label per "
+          "state (MODEL.md section 8, the improvement beyond the paper) would never return a "
+          "costlier TEST4 path.\n";
+  }
+  if (smoothed_broken) {
+    md += "\nWhere only the smoothed TEST4 plan costs more, the search's TEST4 path was the "
+          "cheaper one but smoothing shortened the TEST1 path more: the Theta*-like pass can "
+          "only cut corners between nodes of its own raw path, and a raw path that detours "
+          "through a vision-navigated stretch has fewer long straight shortcuts than one that "
+          "stays on GPS.\n";
   }
   md += "\n## All runs\n\n" + benchmark_table(result) + "\n";
   md += "Columns: cost of the smoothed plan (m^3), its length and flight time, the share of its "

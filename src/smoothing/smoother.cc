@@ -34,17 +34,19 @@ template <int N>
 class Smoother {
  public:
   Smoother(const PlanningContext& context, std::span<const PathStep> raw, const ModeSet& modes,
-           ExecutionModelKind kind, double max_cost_increase)
-      : raw_(raw), modes_(modes), evaluator_(context, kind), max_cost_increase_(max_cost_increase) {}
+           ExecutionModelKind kind, const SmoothingOptions& options)
+      : raw_(raw), modes_(modes), evaluator_(context, kind), options_(options) {}
 
-  // Greedy Theta*-like walk. From each kept node, the farthest raw node j (and, for it, the
-  // cheapest pair of modes) whose segment is valid AND from which the rest of the raw path still
-  // flies, with a total cost within `max_cost_increase` of the raw path's. The second condition
-  // matters: a shortcut changes the belief it arrives with, and a later edge that was safe from
-  // the raw belief (say, leaving a wall with an INS estimate that the raw path had first
-  // corrected by GPS) may not be safe from the new one. The cost bound matters because one long
-  // segment's tube interpolates its cross-section linearly, so where the uncertainty grows
-  // faster than linearly a shortcut costs a little more than the lattice path it replaces.
+  // Greedy Theta*-like walk. From each kept node, every raw node j in line of sight (some pair
+  // of modes can fly the segment) is a candidate when the rest of the raw path still flies from
+  // the belief the shortcut arrives with: a shortcut changes that belief, and a later edge that
+  // was safe from the raw belief (say, leaving a wall with an INS estimate that the raw path had
+  // first corrected by GPS) may not be safe from the new one. Among the candidates, the farthest
+  // one whose total cost is within `step_tolerance` of the cheapest candidate's is kept: one
+  // long segment's tube interpolates its cross-section linearly, so where the uncertainty grows
+  // faster than linearly a shortcut costs a little more than the lattice path it replaces, and
+  // the tolerance trades that little for fewer waypoints. The total may never exceed the raw
+  // path's cost by more than `max_cost_increase`.
   std::optional<std::vector<PathStep>> run(std::string& fallback) {
     Anchor<N> anchor{raw_.front(), evaluator_.initial_belief(), Mat3::Zero()};
     anchor.shape = evaluator_.shape(anchor.belief);
@@ -53,17 +55,23 @@ class Smoother {
       fallback = "the raw path does not re-evaluate";
       return std::nullopt;
     }
-    const double cost_bound = *raw_cost * (1.0 + max_cost_increase_);
+    const double cost_bound = *raw_cost * (1.0 + options_.max_cost_increase);
+    const double step_tolerance = *raw_cost * options_.step_cost_tolerance;
     double prefix_cost = 0.0;
     std::vector<PathStep> kept{raw_.front()};
     std::size_t a = 0;
+    struct Candidate {
+      Anchor<N> end;
+      std::size_t j;
+      double segment_cost;
+      double total;
+    };
+    std::vector<Candidate> candidates;
     while (a + 1 < raw_.size()) {
-      std::optional<Anchor<N>> best;
-      std::size_t best_j = 0;
-      double best_segment = 0.0;
-      double best_total = 0.0;
+      candidates.clear();
       for (std::size_t j = a + 1; j < raw_.size(); ++j) {
         bool any_segment = false;
+        std::optional<Candidate> best_pair;
         for (const PathStep& pair : candidate_pairs(raw_[j], modes_)) {
           internal::SegmentOutcome<N> flown = evaluator_.fly(anchor.step, anchor.belief,
                                                              anchor.shape, pair);
@@ -74,24 +82,26 @@ class Smoother {
           if (!rest) continue;
           const double total = prefix_cost + flown.cost + *rest;
           if (total > cost_bound) continue;
-          if (!best || j > best_j || (j == best_j && total < best_total)) {
-            best = end;
-            best_j = j;
-            best_segment = flown.cost;
-            best_total = total;
-          }
+          if (!best_pair || total < best_pair->total) best_pair = Candidate{end, j, flown.cost, total};
         }
+        if (best_pair) candidates.push_back(std::move(*best_pair));
         // Theta*'s line of sight: once no pair can fly the segment at all, stop extending it.
         if (!any_segment && j > a + 1) break;
       }
-      if (!best) {
+      if (candidates.empty()) {
         fallback = "no valid continuation from raw node " + std::to_string(a);
         return std::nullopt;
       }
-      kept.push_back(best->step);
-      prefix_cost += best_segment;
-      anchor = std::move(*best);
-      a = best_j;
+      double cheapest = candidates.front().total;
+      for (const Candidate& c : candidates) cheapest = std::min(cheapest, c.total);
+      const Candidate* chosen = nullptr;
+      for (const Candidate& c : candidates) {
+        if (c.total <= cheapest + step_tolerance) chosen = &c;  // the farthest such
+      }
+      kept.push_back(chosen->end.step);
+      prefix_cost += chosen->segment_cost;
+      anchor = chosen->end;
+      a = chosen->j;
     }
     return kept;
   }
@@ -114,7 +124,7 @@ class Smoother {
   std::span<const PathStep> raw_;
   ModeSet modes_;
   internal::EdgeEvaluator<N> evaluator_;
-  double max_cost_increase_;
+  SmoothingOptions options_;
 };
 
 template <int N>
@@ -131,7 +141,7 @@ SmoothingResult smooth(const PlanningContext& context, std::span<const PathStep>
   };
   if (raw.size() <= 2) return keep_raw("nothing to shorten");
   std::string fallback;
-  std::optional<std::vector<PathStep>> kept = Smoother<N>(context, raw, modes, kind, options.max_cost_increase).run(fallback);
+  std::optional<std::vector<PathStep>> kept = Smoother<N>(context, raw, modes, kind, options).run(fallback);
   if (!kept) return keep_raw(fallback);
   result.steps = std::move(*kept);
   result.shortcuts = raw.size() - result.steps.size();

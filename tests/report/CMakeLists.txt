@@ -1,3 +1,7 @@
 corridor_add_test(report_test
   SOURCES figures_test.cc
   DEPENDS corridor::report)
+
+corridor_add_test(experiment_test
+  SOURCES experiment_test.cc
+  DEPENDS corridor::pipeline)

@@ -5,8 +5,10 @@
 // to the node after it can be flown with one pair of modes available all along it, and is
 // traversable with P and E re-propagated from the last kept node. Two guards go beyond the
 // paper: the rest of the raw path must still fly from the belief the shortcut arrives with (so
-// the greedy walk never strands itself), and the total cost may rise by at most
-// `max_cost_increase` (a long segment's tube interpolates its cross-section linearly). Every
+// the greedy walk never strands itself), and from each kept node the farthest shortcut is taken
+// only if it costs at most `step_cost_tolerance` more than the cheapest one, the total never
+// rising more than `max_cost_increase` above the raw path's (a long segment's tube interpolates
+// its cross-section linearly, so it can cost slightly more than the lattice path it replaces). Every
 // shortcut is checked by `evaluate_path`'s rules, so the smoothed path never holds a segment
 // that those checks reject; when no valid continuation exists the raw path is returned.
 #pragma once
@@ -18,7 +20,8 @@
 namespace corridor {
 
 struct SmoothingOptions {
-  double max_cost_increase = 0.01;  // relative to the raw path's cost
+  double max_cost_increase = 0.01;     // total, relative to the raw path's cost
+  double step_cost_tolerance = 0.001;  // per kept node, relative to the raw path's cost
 };
 
 struct SmoothingResult {
