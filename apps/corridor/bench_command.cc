@@ -17,6 +17,7 @@ struct BenchFlags {
   std::vector<std::string> models = {"paper", "joint"};
   std::string output = "results";
   bool report = false;
+  bool record_time = false;
   int jobs = 1;
   std::uint64_t max_expansions = 0;
   double time_limit_s = 0.0;
@@ -54,6 +55,7 @@ int run_bench(const BenchFlags& flags) {
   }
   options.output_dir = flags.output;
   options.jobs = flags.jobs;
+  options.record_time = flags.record_time;
   options.max_nodes = flags.max_nodes;
   options.planner.max_expansions = flags.max_expansions;
   options.planner.time_limit_s = flags.time_limit_s;
@@ -107,6 +109,8 @@ void add_bench_command(CLI::App& app) {
                   "Folder for plans/, bench.md and (with --report) report.md and figures/")
       ->capture_default_str();
   cmd->add_flag("--report", flags->report, "Also write report.md with figures (PNG)");
+  cmd->add_flag("--record-time", flags->record_time,
+                "Write planning times into the plan files (the tables always show them)");
   cmd->add_option("--jobs", flags->jobs,
                   "Runs planned at once (plans are identical for any value; timings share cores)")
       ->check(CLI::Range(1, 64))

@@ -18,6 +18,7 @@ struct PlanFlags {
   double time_limit_s = 0.0;
   std::uint64_t memory_limit_mib = 0;
   bool no_smooth = false;
+  bool record_time = false;
   int threads = 1;
   std::size_t max_nodes = default_max_nodes();
 };
@@ -55,7 +56,8 @@ int run_plan(const PlanFlags& flags) {
   const Plan plan = session.plan(options);
   print_plan_summary(plan, stdout);
   if (!flags.output.empty()) {
-    if (Status written = write_plan(plan, flags.output); !written) {
+    if (Status written = write_plan(plan, flags.output, {.record_time = flags.record_time});
+        !written) {
       std::fprintf(stderr, "%s\n", written.error().message.c_str());
       return kExitIo;
     }
@@ -97,6 +99,9 @@ void add_plan_command(CLI::App& app) {
                   "Stop when the search holds more than this many MiB (0: no limit)")
       ->capture_default_str();
   cmd->add_flag("--no-smooth", flags->no_smooth, "Skip the Theta*-like smoothing");
+  cmd->add_flag("--record-time", flags->record_time,
+                "Write the planning time into the plan file (stats.time_ms; otherwise 0, so that "
+                "the same input writes the same bytes)");
   cmd->add_option("--threads", flags->threads, "Threads for the availability maps")
       ->check(CLI::Range(1, 256))
       ->capture_default_str();

@@ -228,7 +228,7 @@ class Reader {
 
 }  // namespace
 
-std::string plan_to_json(const Plan& plan) {
+std::string plan_to_json(const Plan& plan, const PlanWriteOptions& options) {
   Json j;
   j["format"] = kPlanFormat;
   j["scenario"] = plan.scenario;
@@ -243,13 +243,13 @@ std::string plan_to_json(const Plan& plan) {
   j["stats"] = {{"expanded", plan.stats.expanded},
                 {"generated", plan.stats.generated},
                 {"edges_evaluated", plan.stats.edges_evaluated},
-                {"time_ms", plan.stats.time_ms},
+                {"time_ms", options.record_time ? plan.stats.time_ms : 0.0},
                 {"peak_bytes", plan.stats.peak_bytes}};
   return j.dump(2) + "\n";
 }
 
-Status write_plan(const Plan& plan, const std::string& path) {
-  const std::string text = plan_to_json(plan);
+Status write_plan(const Plan& plan, const std::string& path, const PlanWriteOptions& options) {
+  const std::string text = plan_to_json(plan, options);
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   if (!out) return make_error(ErrorCode::kIo, path + ": cannot open for writing");
   out << text;

@@ -122,7 +122,9 @@ Result<BenchmarkResult> run_benchmark(const BenchmarkOptions& options,
         row.exposure = path_exposure(session, row.plan.smoothed);
         if (!options.output_dir.empty()) {
           row.plan_file = (plans_dir / plan_file_name(row)).string();
-          if (Status written = write_plan(row.plan, row.plan_file); !written) {
+          if (Status written =
+                  write_plan(row.plan, row.plan_file, {.record_time = options.record_time});
+              !written) {
             errors[r] = written.error();
           }
         }

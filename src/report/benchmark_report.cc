@@ -212,6 +212,29 @@ std::string paper_versus_joint(const BenchmarkResult& result, const std::string&
   return text;
 }
 
+// Joint's cost relative to paper's over every scenario and mode set both found, split by whether
+// the joint plan flies any INS-only stretch.
+std::string models_summary(const BenchmarkResult& result) {
+  double lo = 0, hi = 0, sum = 0;
+  int count = 0, with_ins = 0;
+  for (const BenchmarkRow& joint : result.rows) {
+    if (joint.execution_model != ExecutionModelKind::kJoint) continue;
+    const BenchmarkRow* paper =
+        find_row(result, joint.scenario, joint.modes, ExecutionModelKind::kPaper);
+    if (!found(&joint) || !found(paper)) continue;
+    const double ratio = joint.plan.smoothed.cost_m3 / paper->plan.smoothed.cost_m3;
+    lo = count == 0 ? ratio : std::min(lo, ratio);
+    hi = count == 0 ? ratio : std::max(hi, ratio);
+    sum += ratio;
+    ++count;
+    with_ins += joint.shares.navigation[std::size_t(NavigationMode::kIns)] > 0 ? 1 : 0;
+  }
+  if (count == 0) return "No scenario was planned with both models.\n";
+  return "Over the " + std::to_string(count) + " runs planned with both models, `joint`'s cost is " +
+         fixed(lo, 3) + " to " + fixed(hi, 3) + " times `paper`'s (mean " + fixed(sum / count, 3) +
+         "); " + std::to_string(with_ins) + " of the `joint` plans fly some stretch on INS alone.\n";
+}
+
 }  // namespace
 
 std::string benchmark_report(const BenchmarkResult& result) {
@@ -285,20 +308,23 @@ std::string benchmark_report(const BenchmarkResult& result) {
       md += "`paper` versus `joint`:\n\n" + comparison + "\n";
     }
   }
-  md += "## Why `paper` and `joint` differ\n\n"
-        "The paper's model propagates E with the localization error entering as white noise of "
-        "covariance P. The estimation error is in fact strongly correlated in time (INS drift is a "
-        "random walk of a random walk), and the guidance law, acting on the estimate, steers the "
-        "vehicle along that slowly wandering error; `joint` carries the cross-covariance of flown "
-        "error and estimation error and is exact for the linear model. Where GPS, landmarks or "
-        "optical flow keep P small the two agree closely; in INS-only flight the paper's E is "
-        "optimistic (about 6 m of position sigma after 10 s from the benchmark's initial "
-        "covariance, where the closed loop gives about 16 m), so `paper` accepts INS-only "
-        "stretches and narrow passages that `joint` refuses, and reports lower costs. Under wall "
-        "following both models ignore P but treat the wall measurement noise differently: `paper` "
-        "integrates it as continuous white noise (B~ R B~^T h per sub-step), `joint` as the "
-        "independent error of each 0.1 s sample (h^2 B~ R B~^T, MODEL.md section 5), so `joint` "
-        "predicts a tighter corridor along walls.\n";
+  md += "## Where `paper` and `joint` differ, and why\n\n" + models_summary(result) +
+        "\nThe two models differ in how the localization error reaches the flown path. The "
+        "paper's equation 12 adds the whole localization covariance P as a white noise at every "
+        "sub-step (B~ P B~^T h), whatever time the estimation error takes to decorrelate; `joint` "
+        "carries the cross-covariance of flown error and estimation error and is exact for the "
+        "linear model. With GPS corrected every 0.5 s the estimation error decorrelates within "
+        "about a second, faster than the guidance loop responds (natural frequency 0.32 rad/s), "
+        "so the loop passes only part of it: `joint` predicts a narrower corridor than `paper` and "
+        "lower costs. In INS-only flight the opposite holds: the estimation error is a random walk "
+        "of a random walk, correlated over the whole flight, and the guidance law steers the "
+        "vehicle along it; there `paper` is optimistic (about 6.4 m of position sigma after 10 s "
+        "from the benchmark's initial covariance, where the closed loop and its Monte Carlo give "
+        "about 16.4 m, docs/model.md), so `paper` accepts INS-only stretches that `joint` "
+        "refuses. Under wall following neither reads P; `paper` integrates the wall sensors' "
+        "error as a white noise of density R (B~ R B~^T h per sub-step) where `joint` takes it "
+        "as each 0.1 s sample's own error (h^2 B~ R B~^T, MODEL.md section 5), so `joint`'s "
+        "corridor along walls is narrower still.\n";
   return md;
 }
 

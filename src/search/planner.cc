@@ -12,6 +12,7 @@
 
 #include "corridor/search/cost_to_go.h"
 #include "search/edge_evaluator.h"
+#include "search/moves.h"
 #include "search/format.h"
 
 namespace corridor {
@@ -22,38 +23,16 @@ using internal::format_index;
 using internal::format_number;
 using internal::format_position;
 
-// The 26 moves of the lattice, with their offsets and direction vectors in metres.
-struct Move {
-  int di, dj, dk;
-  Vec3 delta_m;
-  double length_m;
-  double min_cost;  // the move's cost with S alone: a lower bound for any belief
-};
-
-std::array<Move, 26> make_moves(const LatticeGeometry& g, const CostObjective& cost,
-                                const Mat3& S) {
-  std::array<Move, 26> moves{};
-  int m = 0;
-  for (int dk = -1; dk <= 1; ++dk) {
-    for (int dj = -1; dj <= 1; ++dj) {
-      for (int di = -1; di <= 1; ++di) {
-        if (di == 0 && dj == 0 && dk == 0) continue;
-        const Vec3 delta(di * g.resolution.x(), dj * g.resolution.y(), dk * g.resolution.z());
-        moves[std::size_t(m++)] = {di, dj, dk, delta, delta.norm(),
-                                   cost.edge_cost(Vec3::Zero(), S, delta, S)};
-      }
-    }
-  }
-  return moves;
-}
+using internal::LatticeMove;
+using Move = LatticeMove;
 
 // What the map alone says about a node and its 26 edges, with the safety ellipsoid S and no
 // uncertainty: since every augmented ellipsoid contains S, an edge blocked here is blocked for
 // every belief. Computed lazily, two bits per question.
 class StaticClearance {
  public:
-  StaticClearance(const PlanningContext& context, const Mat3& S, const std::array<Move, 26>& moves)
-      : context_(context), S_(S), moves_(moves), bits_(context.geometry().node_count(), 0) {}
+  StaticClearance(const PlanningContext& context, const Mat3& S)
+      : context_(context), S_(S), bits_(context.geometry().node_count(), 0) {}
 
   bool posable(NodeId node) {
     return answer(node, kPosableBit, [&] {
@@ -82,7 +61,6 @@ class StaticClearance {
 
   const PlanningContext& context_;
   Mat3 S_;
-  const std::array<Move, 26>& moves_;
   std::vector<std::uint64_t> bits_;
 };
 
@@ -161,8 +139,8 @@ class Search {
         g_(context.geometry()),
         evaluator_(context, options.execution_model),
         cost_to_go_(cost_to_go),
-        moves_(make_moves(g_, context.cost, evaluator_.safety_shape_matrix())),
-        statics_(context, evaluator_.safety_shape_matrix(), moves_),
+        moves_(internal::lattice_moves(g_, context.cost, evaluator_.safety_shape_matrix())),
+        statics_(context, evaluator_.safety_shape_matrix()),
         states_(g_.node_count() * kNavigationModeCount * kGuidanceModeCount) {}
 
   // Runs A* from start to goal; fills `result` with status, path and stats.
@@ -272,10 +250,9 @@ class Search {
     const Vec3 pa = g_.position(a);
     for (int m = 0; m < 26; ++m) {
       const Move& move = moves_[std::size_t(m)];
-      const NodeIndex b{a.i + move.di, a.j + move.dj, a.k + move.dk};
-      if (!g_.contains(b)) continue;
-      const NodeId nb = g_.id(b);
-      if (context_.map.occupied(nb)) continue;
+      const std::optional<NodeId> next = internal::neighbour(g_, a, move);
+      if (!next || context_.map.occupied(*next)) continue;
+      const NodeId nb = *next;
       if (!statics_.edge_clear(from.node, m, nb)) continue;
       const Vec3 pb = pa + move.delta_m;
       const double h = heuristic(nb, pb, goal_position);
@@ -352,10 +329,9 @@ class Search {
       frontier.pop_back();
       const NodeIndex a = g_.index(n);
       for (int m = 0; m < 26; ++m) {
-        const Move& move = moves_[std::size_t(m)];
-        const NodeIndex b{a.i + move.di, a.j + move.dj, a.k + move.dk};
-        if (!g_.contains(b)) continue;
-        const NodeId nb = g_.id(b);
+        const std::optional<NodeId> next = internal::neighbour(g_, a, moves_[std::size_t(m)]);
+        if (!next) continue;
+        const NodeId nb = *next;
         if (seen[nb] || context_.map.occupied(nb) || !statics_.edge_clear(n, m, nb)) continue;
         seen[nb] = true;
         if (nb == goal) reachable = true;

@@ -42,10 +42,12 @@ Plan sample_plan() {
 
 TEST(PlanIo, RoundTripIsExact) {
   const Plan plan = sample_plan();
-  const std::string text = plan_to_json(plan);
+  const PlanWriteOptions with_time{.record_time = true};
+  const std::string text = plan_to_json(plan, with_time);
   const auto back = parse_plan(text, "<plan>");
   ASSERT_TRUE(back.ok()) << back.error().message;
-  EXPECT_EQ(plan_to_json(*back), text);
+  EXPECT_EQ(plan_to_json(*back, with_time), text);
+  EXPECT_EQ(back->stats.time_ms, plan.stats.time_ms);
   for (std::size_t n = 0; n < plan.raw.nodes.size(); ++n) {
     const PlanNode& a = plan.raw.nodes[n];
     const PlanNode& b = back->raw.nodes[n];
@@ -57,6 +59,13 @@ TEST(PlanIo, RoundTripIsExact) {
     EXPECT_EQ(a.wall.has_value(), b.wall.has_value());
   }
   EXPECT_EQ(back->raw.length_m, plan.raw.length_m);
+}
+
+TEST(PlanIo, TimeIsWrittenOnlyWhenAskedFor) {
+  const Plan plan = sample_plan();
+  EXPECT_NE(plan_to_json(plan).find("\"time_ms\": 0.0"), std::string::npos);
+  EXPECT_NE(plan_to_json(plan, {.record_time = true}).find("\"time_ms\": 7.25"),
+            std::string::npos);
 }
 
 TEST(PlanIo, FirstNodeHasNoModes) {

@@ -177,16 +177,13 @@ TEST(StrategyPlanner, CanyonTest1DetoursWhileTest3FollowsTheWall) {
 
 TEST(StrategyPlanner, SameInputSameBytes) {
   const PlanningSession session(canyon_scenario());
-  std::string first = plan_to_json(session.plan(options_for("TEST4")));
-  std::string second = plan_to_json(session.plan(options_for("TEST4")));
-  // time_ms is the one field that measures the machine; remove it before comparing.
-  const auto strip_time = [](std::string& s) {
-    const auto at = s.find("\"time_ms\"");
-    s.erase(at, s.find('\n', at) - at);
-  };
-  strip_time(first);
-  strip_time(second);
+  // A second session too: nothing may depend on the state a session keeps between runs.
+  const PlanningSession other(canyon_scenario());
+  const std::string first = plan_to_json(session.plan(options_for("TEST4")));
+  const std::string second = plan_to_json(session.plan(options_for("TEST4")));
+  const std::string third = plan_to_json(other.plan(options_for("TEST4")));
   EXPECT_EQ(first, second);
+  EXPECT_EQ(first, third);
 }
 
 TEST(StrategyPlanner, ExpansionBudgetGivesAPartialPath) {

@@ -15,9 +15,15 @@ namespace corridor {
 
 inline constexpr const char* kPlanFormat = "corridor-plan/1";
 
+struct PlanWriteOptions {
+  // `stats.time_ms` is the one number that measures the machine rather than the plan; it is
+  // written as 0 unless asked for, so that the same input writes the same bytes.
+  bool record_time = false;
+};
+
 // The plan as JSON text (two-space indentation, keys in FORMATS.md order, a final newline).
-std::string plan_to_json(const Plan& plan);
-Status write_plan(const Plan& plan, const std::string& path);
+std::string plan_to_json(const Plan& plan, const PlanWriteOptions& options = {});
+Status write_plan(const Plan& plan, const std::string& path, const PlanWriteOptions& options = {});
 
 Result<Plan> parse_plan(const std::string& json_text, const std::string& source);
 Result<Plan> read_plan(const std::string& path);

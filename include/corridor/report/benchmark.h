@@ -27,6 +27,7 @@ struct BenchmarkOptions {
   PlannerOptions planner;              // budgets and smoothing; modes and model are set per run
   std::string output_dir;              // plan files go to <output_dir>/plans/; empty: none
   int jobs = 1;                        // runs planned at once
+  bool record_time = false;            // planning times in the plan files (see PlanWriteOptions)
   std::size_t max_nodes = 200'000'000;
   std::function<void(const std::string&)> progress;  // one line per finished run
 };
