@@ -23,10 +23,23 @@ pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 
 # Warnings are errors on the project's own code only (targets made with corridor_add_library / apps).
 # -Wno-restrict: GCC 12 reports false positives inside std::string concatenation (GCC bug 105329).
-set(CORRIDOR_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -Wno-restrict
-  -Werror)
+set(CORRIDOR_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -Werror)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  list(APPEND CORRIDOR_WARNINGS -Wno-restrict)
+endif()
 if(CORRIDOR_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+# libFuzzer targets (fuzz/): clang only. Every library is built with the fuzzer's coverage
+# instrumentation and the sanitizers, so a fuzz build needs its own build directory.
+option(CORRIDOR_FUZZ "Build the libFuzzer targets of fuzz/ (clang++ only)" OFF)
+if(CORRIDOR_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "CORRIDOR_FUZZ needs clang++ (libFuzzer): -DCMAKE_CXX_COMPILER=clang++-14")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -44,6 +57,9 @@ endfunction()
 
 add_subdirectory(src)
 add_subdirectory(apps)
+if(CORRIDOR_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 if(CORRIDOR_BUILD_TESTS)
   enable_testing()

@@ -1,10 +1,11 @@
 # The two set-up commands of the README: `make demo` and `make test`.
+# Reliability (docs/reliability.md): `make test-sanitize`, `make fuzz`, `make lint`.
 BUILD ?= build
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 CORRIDOR := $(BUILD)/apps/corridor/corridor
 
-.PHONY: all deps configure build demo test clean
+.PHONY: all deps configure build demo test test-sanitize fuzz lint clean
 
 all: build
 
@@ -24,11 +25,41 @@ SUITE := scenarios/wall.yaml scenarios/gap.yaml scenarios/canyon.yaml scenarios/
 demo: build
 	$(CORRIDOR) check scenarios/canyon.yaml
 	$(CORRIDOR) bench $(SUITE) --modes TEST1,TEST2,TEST3,TEST4 --execution-model paper,joint \
-	  --jobs $(JOBS) --report -o results
+	  --jobs $(JOBS) --simulate 500 --report -o results
 	@echo "report: results/report.md"
 
 test: build
 	@cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+
+# The whole suite under AddressSanitizer (with LeakSanitizer) and UndefinedBehaviorSanitizer,
+# built with gcc at -O1 with assertions on, in its own build directory. SANITIZE_EXCLUDE is a
+# ctest -E regex for tests too slow under the sanitizers (docs/reliability.md says which, and why).
+SANITIZE_BUILD ?= build-sanitize
+SANITIZE_EXCLUDE ?=
+test-sanitize: deps
+	@cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	  "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g" -DCORRIDOR_SANITIZE=ON \
+	  -DCORRIDOR_BUILD_BENCHMARKS=OFF $(CMAKE_FLAGS) >/dev/null
+	@cmake --build $(SANITIZE_BUILD) -j $(JOBS)
+	@cd $(SANITIZE_BUILD) && ASAN_OPTIONS=detect_leaks=1:detect_stack_use_after_return=1 \
+	  UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
+	  ctest --output-on-failure -j $(JOBS) $(if $(SANITIZE_EXCLUDE),-E '$(SANITIZE_EXCLUDE)')
+
+# libFuzzer targets for the scenario and plan readers (clang), FUZZ_SECONDS each.
+FUZZ_SECONDS ?= 60
+fuzz:
+	@FUZZ_SECONDS=$(FUZZ_SECONDS) FUZZ_JOBS=$(JOBS) scripts/fuzz.sh
+
+# clang-tidy 14 with the repository's .clang-tidy (bugprone-*, performance-*, as errors) over
+# src/ and apps/, using a compile database configured (not built) with clang in LINT_BUILD.
+LINT_BUILD ?= build-lint
+LINT_SECONDS ?= 1800
+lint:
+	@scripts/install-deps.sh lint
+	@cmake -S . -B $(LINT_BUILD) -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_BUILD_TYPE=Release \
+	  -DCORRIDOR_BUILD_BENCHMARKS=OFF >/dev/null
+	@timeout $(LINT_SECONDS) run-clang-tidy-14 -p $(LINT_BUILD) -clang-tidy-binary clang-tidy-14 \
+	  -j $(JOBS) -quiet '$(CURDIR)/(src|apps)/.*\.cc$$'
 
 clean:
 	rm -rf $(BUILD)

@@ -1,5 +1,10 @@
 #!/usr/bin/env bash
 # Installs the Debian packages the build needs, only those missing (Debian 12).
+#
+#   scripts/install-deps.sh          the build and test dependencies (gcc's sanitizer runtimes,
+#                                    for `make test-sanitize`, come with build-essential)
+#   scripts/install-deps.sh fuzz     those and clang with libFuzzer (`make fuzz`)
+#   scripts/install-deps.sh lint     those and clang-tidy (`make lint`)
 set -euo pipefail
 packages=(
   build-essential cmake pkg-config
@@ -7,6 +12,14 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libcairo2-dev
 )
+for extra in "$@"; do
+  case "$extra" in
+    # libclang-rt-14-dev holds libFuzzer and clang's sanitizer runtimes (only recommended by clang).
+    fuzz) packages+=(clang-14 libclang-rt-14-dev) ;;
+    lint) packages+=(clang-14 clang-tidy-14) ;;  # clang-14: the compile database is clang's
+    *) echo "install-deps.sh: unknown extra '$extra' (fuzz, lint)" >&2; exit 2 ;;
+  esac
+done
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -18,6 +18,7 @@ struct BenchFlags {
   std::string output = "results";
   bool report = false;
   bool record_time = false;
+  std::size_t simulate_runs = 0;
   int jobs = 1;
   std::uint64_t max_expansions = 0;
   double time_limit_s = 0.0;
@@ -56,6 +57,7 @@ int run_bench(const BenchFlags& flags) {
   options.output_dir = flags.output;
   options.jobs = flags.jobs;
   options.record_time = flags.record_time;
+  options.simulate_runs = flags.simulate_runs;
   options.max_nodes = flags.max_nodes;
   options.planner.max_expansions = flags.max_expansions;
   options.planner.time_limit_s = flags.time_limit_s;
@@ -114,6 +116,10 @@ void add_bench_command(CLI::App& app) {
   cmd->add_option("--jobs", flags->jobs,
                   "Runs planned at once (plans are identical for any value; timings share cores)")
       ->check(CLI::Range(1, 64))
+      ->capture_default_str();
+  cmd->add_option("--simulate", flags->simulate_runs,
+                  "Fly every found plan and the uncertainty-blind baseline in this many Monte "
+                  "Carlo runs; the collision rates go into the report (0: none)")
       ->capture_default_str();
   cmd->add_option("--max-expansions", flags->max_expansions, "Per run, 0: no limit")
       ->capture_default_str();

@@ -30,5 +30,7 @@ std::size_t default_max_nodes();
 void add_check_command(CLI::App& app);
 void add_plan_command(CLI::App& app);
 void add_bench_command(CLI::App& app);
+void add_movingai_command(CLI::App& app);
+void add_simulate_command(CLI::App& app);
 
 }  // namespace corridor::app

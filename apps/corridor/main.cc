@@ -40,7 +40,7 @@ void on_sigint(int) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int main(int argc, char** argv) try {
   using namespace corridor::app;
   CLI::App app{
       "corridor: navigation and guidance strategy planning for a UAV in a city.\n"
@@ -55,6 +55,8 @@ int main(int argc, char** argv) {
   add_check_command(app);
   add_plan_command(app);
   add_bench_command(app);
+  add_simulate_command(app);
+  add_movingai_command(app);
   std::signal(SIGINT, on_sigint);
   try {
     app.parse(argc, argv);
@@ -69,4 +71,9 @@ int main(int argc, char** argv) {
     return kExitInternal;
   }
   return command_exit_code();
+} catch (const std::exception& e) {
+  // Building the command line (CLI11 throws on a programming error such as an option added
+  // twice) happens before the parse's own try.
+  std::fprintf(stderr, "corridor: internal error: %s\n", e.what());
+  return corridor::app::kExitInternal;
 }

@@ -25,7 +25,7 @@ double sky_view_from_tangents(const std::array<double, kSectorCount>& tangents) 
   bool any = false;
   for (int p = 0; p < kPlaneCount; ++p) {
     const double a = tangents[std::size_t(p)];
-    const double b = tangents[std::size_t(p + kPlaneCount)];
+    const double b = tangents[std::size_t(p) + std::size_t(kPlaneCount)];
     if (a + b <= 0.0) continue;
     const double cot = (1.0 - a * b) / (a + b);
     if (!any || cot < min_cot) min_cot = cot;

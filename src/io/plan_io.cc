@@ -266,6 +266,14 @@ Result<Plan> parse_plan(const std::string& json_text, const std::string& source)
     return make_error(ErrorCode::kInvalidInput,
                       source + ": not valid JSON (byte " + std::to_string(e.byte) + "): " +
                           std::string(e.what()).substr(std::string(e.what()).rfind(':') + 1));
+  } catch (const Json::exception& e) {
+    // A number beyond a double's range ("1e400") is thrown as out_of_range (406), not as
+    // parse_error; found by fuzzing (docs/reliability.md). e.what() is "[json.exception...] why".
+    const std::string what = e.what();
+    const std::size_t why = what.find("] ");
+    return make_error(ErrorCode::kInvalidInput,
+                      source + ": not valid JSON: " +
+                          (why == std::string::npos ? what : what.substr(why + 2)).substr(0, 200));
   }
   Reader r(source);
   if (!j.is_object()) {

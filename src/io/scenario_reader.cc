@@ -1,3 +1,4 @@
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -12,6 +13,7 @@
 #include <fstream>
 #include <limits>
 #include <new>
+#include <sstream>
 #include <string_view>
 #include <tuple>
 
@@ -471,6 +473,43 @@ Error syntax_error(const std::string& source, const YAML::Exception& e) {
   return make_error(ErrorCode::kInvalidInput, where + "YAML syntax error: " + message);
 }
 
+// yaml-cpp 0.7's LoadAll never returns, allocating without bound, when a document starts with
+// a token that starts no value (a ',' at block level, e.g. the one-byte file ","; yaml-cpp issue
+// 1040): its parser reports an empty document there without consuming the token, again and
+// again. Found by fuzzing (docs/reliability.md). Walking the documents once with a handler that
+// builds nothing finds such a stall, a document starting where the previous one started, before
+// LoadAll runs; every document that makes progress consumes at least one token.
+class DocumentStarts final : public YAML::EventHandler {
+ public:
+  void OnDocumentStart(const YAML::Mark& mark) override { last_start = mark; }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+
+  YAML::Mark last_start = YAML::Mark::null_mark();
+};
+
+// Where the parser stalls, or nullopt. Throws YAML::Exception on a syntax error, as LoadAll would.
+std::optional<YAML::Mark> find_stalled_document(const std::string& text) {
+  std::istringstream stream(text);
+  YAML::Parser parser(stream);
+  DocumentStarts handler;
+  std::optional<int> previous_pos;
+  while (parser.HandleNextDocument(handler)) {
+    if (previous_pos && handler.last_start.pos == *previous_pos) return handler.last_start;
+    previous_pos = handler.last_start.pos;
+  }
+  return std::nullopt;
+}
+
 Result<Scenario> parse_checked(const std::string& text, const std::string& source,
                                const ScenarioLimits& limits) {
   if (text.size() > limits.max_file_bytes) {
@@ -487,6 +526,14 @@ Result<Scenario> parse_checked(const std::string& text, const std::string& sourc
   }
   std::vector<YAML::Node> documents;
   try {
+    if (const std::optional<YAML::Mark> stall = find_stalled_document(text)) {
+      const std::size_t pos = std::size_t(stall->pos);
+      const std::string token = pos < text.size() ? std::string(1, text[pos]) : std::string();
+      return make_error(ErrorCode::kInvalidInput,
+                        source + ":" + std::to_string(stall->line + 1) + ":" +
+                            std::to_string(stall->column + 1) + ": YAML syntax error: '" +
+                            yaml::printable_excerpt(token, 8) + "' cannot start a value here");
+    }
     documents = YAML::LoadAll(text);
   } catch (const YAML::Exception& e) {
     return syntax_error(source, e);

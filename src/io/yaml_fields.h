@@ -70,7 +70,8 @@ DepthEstimate estimate_nesting_depth(std::string_view text, int stop_above);
 class Fields {
  public:
   Fields() = default;
-  Fields(YAML::Node node, std::string path) : node_(std::move(node)), path_(std::move(path)) {}
+  // YAML::Node (yaml-cpp 0.7) has no move constructor: taking it by value only added a copy.
+  Fields(const YAML::Node& node, std::string path) : node_(node), path_(std::move(path)) {}
 
   // The value of `key`, or nullptr when the file does not have it.
   const YAML::Node* find(std::string_view key) const;

@@ -1,3 +1,3 @@
 corridor_add_library(report
   SOURCES drawing.cc figures.cc benchmark.cc benchmark_report.cc
-  DEPENDS corridor::pipeline corridor::plan_io PkgConfig::CAIRO)
+  DEPENDS corridor::pipeline corridor::plan_io corridor::simulation PkgConfig::CAIRO)

@@ -120,6 +120,14 @@ Result<BenchmarkResult> run_benchmark(const BenchmarkOptions& options,
         row.plan = session.plan(runs[r]);
         row.shares = mode_shares(row.plan.smoothed);
         row.exposure = path_exposure(session, row.plan.smoothed);
+        if (options.simulate_runs > 0 && row.plan.status == PlanStatus::kFound) {
+          SimulatePlanOptions simulate;
+          simulate.simulation.runs = options.simulate_runs;
+          simulate.simulation.seed = options.simulate_seed;
+          simulate.simulation.cancel = options.planner.cancel;
+          auto flown = simulate_plan(session, row.plan, simulate);
+          if (flown) row.simulation = std::move(*flown);
+        }
         if (!options.output_dir.empty()) {
           row.plan_file = (plans_dir / plan_file_name(row)).string();
           if (Status written =

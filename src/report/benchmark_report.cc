@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <map>
 #include <set>
+#include <vector>
 
 #include "corridor/pipeline/planning_session.h"
 #include "corridor/report/figures.h"
@@ -212,6 +213,51 @@ std::string paper_versus_joint(const BenchmarkResult& result, const std::string&
   return text;
 }
 
+// Monte Carlo flights of the scenario's plans and of the uncertainty-blind baseline.
+std::string collision_section(const BenchmarkResult& result, const std::string& scenario) {
+  std::string md;
+  const SimulationReport* any = nullptr;
+  for (const BenchmarkRow& row : result.rows) {
+    if (row.scenario != scenario || !row.simulation) continue;
+    if (!any) {
+      any = &*row.simulation;
+      md += "Monte Carlo flight of each plan (" + std::to_string(any->runs) + " runs, seed " +
+            std::to_string(any->seed) + ", `corridor simulate`): the share of runs whose safety "
+            "ellipsoid S, centred on the true position, touched an occupied node, with its 95 % "
+            "interval, and the mean NEES of the flown error against each model's E at the plan's "
+            "nodes (consistent: within [" + fixed(any->expectations.nees_mean.low, 2) + ", " +
+            fixed(any->expectations.nees_mean.high, 2) + "]). The baseline is a shortest path "
+            "that ignores uncertainty (S only, GPS/INS assumed everywhere) flown under the real "
+            "availability.\n\n"
+            "| plan | collisions | 95 % interval | NEES joint (median node) | NEES paper (median node) |\n"
+            "|---|---:|---|---:|---:|\n";
+    }
+    const FlightReport& f = row.simulation->plan;
+    const auto median_nees = [&](bool joint) {
+      std::vector<double> values;
+      for (const NodeConsistency& n : f.nodes) {
+        const ErrorConsistency& c = joint ? n.joint : n.paper;
+        if (c.defined) values.push_back(c.nees_mean);
+      }
+      if (values.empty()) return std::string("-");
+      std::nth_element(values.begin(), values.begin() + std::ptrdiff_t(values.size() / 2),
+                       values.end());
+      return fixed(values[values.size() / 2], 2);
+    };
+    md += "| " + row.modes + " (" + model_name(row.execution_model) + ") | " +
+          fixed(100.0 * f.collision_rate, 1) + " % | [" + fixed(100.0 * f.collision_ci.low, 1) +
+          ", " + fixed(100.0 * f.collision_ci.high, 1) + "] % | " + median_nees(true) + " | " +
+          median_nees(false) + " |\n";
+  }
+  if (any && any->baseline) {
+    const FlightReport& b = *any->baseline;
+    md += "| baseline (uncertainty-blind shortest path) | " + fixed(100.0 * b.collision_rate, 1) +
+          " % | [" + fixed(100.0 * b.collision_ci.low, 1) + ", " +
+          fixed(100.0 * b.collision_ci.high, 1) + "] % | | |\n";
+  }
+  return md.empty() ? md : md + "\n";
+}
+
 // Joint's cost relative to paper's over every scenario and mode set both found, split by whether
 // the joint plan flies any INS-only stretch.
 std::string models_summary(const BenchmarkResult& result) {
@@ -303,6 +349,7 @@ std::string benchmark_report(const BenchmarkResult& result) {
     }
     md += "![" + scenario + " availability](figures/" + availability_figure_name(scenario) + ")\n\n";
     md += "*Where each mode is available at the flight level.*\n\n";
+    md += collision_section(result, scenario);
     const std::string comparison = paper_versus_joint(result, scenario);
     if (!comparison.empty()) {
       md += "`paper` versus `joint`:\n\n" + comparison + "\n";

@@ -117,7 +117,9 @@ std::vector<std::string> wrap_text(cairo_t* cr, std::string_view text, double si
     const std::string word(text.substr(pos, end - pos));
     pos = end + 1;
     if (word.empty()) continue;
-    const std::string candidate = line.empty() ? word : line + " " + word;
+    std::string candidate = line;
+    if (!candidate.empty()) candidate += ' ';
+    candidate += word;
     if (!line.empty() && text_width(cr, candidate, size_px) > max_width_px) {
       lines.push_back(line);
       line = word;

@@ -98,8 +98,8 @@ struct SideBins {
 
 SideBins side_bins(const LatticeGeometry& g, const SideViewAxis& axis) {
   const LatticeSpan span = lattice_span(g);
-  double s_lo = INFINITY;
-  double s_hi = -INFINITY;
+  double s_lo = HUGE_VAL;  // HUGE_VAL, not INFINITY: a double, not a float, infinity
+  double s_hi = -HUGE_VAL;
   for (const double x : {span.x_lo, span.x_hi}) {
     for (const double y : {span.y_lo, span.y_hi}) {
       const double s = axis.abscissa(Vec3(x, y, 0.0));

@@ -8,7 +8,7 @@
 namespace corridor {
 
 Mat3 augmented_shape(const Mat3& E_X, const Mat3& S) {
-  const Mat3 two_sigma = 4.0 * E_X;
+  Mat3 two_sigma = 4.0 * E_X;  // not const: it may be returned
   const double trace_sigma = two_sigma.trace();
   const double trace_safety = S.trace();
   if (!(trace_sigma > 0.0)) return S;

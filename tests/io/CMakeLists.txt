@@ -8,3 +8,8 @@ target_include_directories(io_test PRIVATE ${PROJECT_SOURCE_DIR}/src)
 corridor_add_test(plan_io_test
   SOURCES plan_io_test.cc
   DEPENDS corridor::plan_io)
+
+# Inputs the fuzzers of fuzz/ found (docs/reliability.md) and the fuzzers' seed corpora.
+corridor_add_test(io_fuzz_regression_test
+  SOURCES fuzz_regression_test.cc
+  DEPENDS corridor::io corridor::plan_io)

@@ -1,4 +1,5 @@
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cctype>
 #include <chrono>
@@ -568,7 +569,8 @@ TEST(ScenarioReader, DepthEstimateIsNotFooledByStringsAndBlockScalars) {
 class ScenarioFiles : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = std::filesystem::path(CORRIDOR_BINARY_DIR) / "io_test_files";
+    // One folder per process: ctest runs tests of this binary in parallel processes.
+    dir_ = std::filesystem::path(CORRIDOR_BINARY_DIR) / "io_test_files" / std::to_string(::getpid());
     std::filesystem::create_directories(dir_);
   }
   std::string write(const std::string& name, const std::string& text) {

@@ -2,6 +2,7 @@
 
 #include <cairo.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <cmath>
@@ -61,8 +62,11 @@ std::string read_bytes(const std::string& path) {
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
+// ctest runs each test in its own process, several at once: a folder per process keeps one
+// test from reading a file another is writing.
 std::string output_path(const std::string& name) {
-  const std::filesystem::path dir = std::filesystem::path(CORRIDOR_BINARY_DIR) / "report_test_out";
+  const std::filesystem::path dir = std::filesystem::path(CORRIDOR_BINARY_DIR) / "report_test_out" /
+                                    std::to_string(::getpid());
   std::filesystem::create_directories(dir);
   return (dir / name).string();
 }

@@ -35,15 +35,20 @@ TEST(Smoother, NeverRaisesACollisionOrAnUnavailableMode) {
   }
 }
 
-TEST(Smoother, StraightOpenFlightCollapsesToOneSegment) {
+// In open flight the smoothed path is the straight line, with a few waypoints kept only where one
+// long tube would overstate the corridor's volume (the initial uncertainty shrinks fast as GPS
+// converges, faster than a single segment's linear taper can follow).
+TEST(Smoother, StraightOpenFlightKeepsTheStraightLine) {
   Scenario s = testing::empty_scenario({30, 30, 8}, Vec3(2, 2, 3));
   s.start = Vec3(10, 10, 12);
   s.goal = Vec3(40, 40, 12);
   const PlanningSession session(std::move(s));
   const Plan plan = session.plan(test_options("TEST1"));
   ASSERT_EQ(plan.status, PlanStatus::kFound) << plan.message;
-  EXPECT_EQ(plan.smoothed.nodes.size(), 2u);
+  EXPECT_LE(plan.smoothed.nodes.size(), 5u);
+  EXPECT_LT(plan.smoothed.nodes.size(), plan.raw.nodes.size() / 3);
   EXPECT_NEAR(plan.smoothed.length_m, std::sqrt(2.0) * 30.0, 1e-9);
+  EXPECT_LE(plan.smoothed.cost_m3, plan.raw.cost_m3);
 }
 
 TEST(Smoother, NodesNearASegmentAreAtMostHalfAResolutionApart) {

@@ -17,6 +17,7 @@
 #include "corridor/guidance/execution_model.h"
 #include "corridor/search/plan.h"
 #include "corridor/search/planner.h"
+#include "corridor/simulation/simulation_report.h"
 
 namespace corridor {
 
@@ -28,6 +29,10 @@ struct BenchmarkOptions {
   std::string output_dir;              // plan files go to <output_dir>/plans/; empty: none
   int jobs = 1;                        // runs planned at once
   bool record_time = false;            // planning times in the plan files (see PlanWriteOptions)
+  // Monte Carlo flights of every found plan (and of the uncertainty-blind baseline) with this
+  // many runs each; 0: none (issue: "is the plan really safe?").
+  std::size_t simulate_runs = 0;
+  std::uint64_t simulate_seed = 1;
   std::size_t max_nodes = 200'000'000;
   std::function<void(const std::string&)> progress;  // one line per finished run
 };
@@ -63,6 +68,7 @@ struct BenchmarkRow {
   ModeShares shares;           // of the smoothed path
   PathExposure exposure;       // of the smoothed path
   std::string plan_file;       // where it was written, if it was
+  std::optional<SimulationReport> simulation;  // with BenchmarkOptions::simulate_runs
   double setup_ms = 0.0;       // map and availability of the scenario
 };
 

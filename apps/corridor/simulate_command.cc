@@ -1,0 +1,174 @@
+// `corridor simulate PLAN --scenario FILE`: Monte Carlo flight of a plan, consistency of the
+// predicted covariances and collision rates against an uncertainty-blind shortest path.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <thread>
+
+#include "commands.h"
+#include "corridor/io/plan_io.h"
+#include "corridor/io/scenario.h"
+#include "corridor/pipeline/planning_session.h"
+#include "corridor/simulation/simulation_figure.h"
+#include "corridor/simulation/simulation_report.h"
+
+namespace corridor::app {
+namespace {
+
+struct SimulateFlags {
+  std::string plan;
+  std::string scenario;
+  std::size_t runs = 1000;
+  std::uint64_t seed = 1;
+  std::string output;
+  int threads = std::clamp(int(std::thread::hardware_concurrency()), 1, 2);
+  std::size_t trajectories = 30;
+  bool no_baseline = false;
+  bool no_feedforward = false;
+  bool exact_truth = false;
+  std::string filter = "nominal";
+  std::size_t max_nodes = default_max_nodes();
+};
+
+// How many nodes of a flight fall outside the consistent range, per statistic.
+struct OutsideCounts {
+  int joint = 0, paper = 0, localization = 0, defined = 0;
+};
+
+OutsideCounts count_outside(const FlightReport& f, const ConsistencyExpectations& x) {
+  OutsideCounts c;
+  for (std::size_t k = 1; k < f.nodes.size(); ++k) {
+    const NodeConsistency& n = f.nodes[k];
+    if (!n.joint.defined) continue;
+    ++c.defined;
+    c.joint += x.nees_mean.contains(n.joint.nees_mean) ? 0 : 1;
+    c.paper += n.paper.defined && x.nees_mean.contains(n.paper.nees_mean) ? 0 : 1;
+    c.localization += x.nees_mean.contains(n.localization.nees_mean) ? 0 : 1;
+  }
+  return c;
+}
+
+void print_flight(const FlightReport& f, const ConsistencyExpectations& x, std::size_t runs) {
+  std::printf(
+      "%-9s %6.1f m, %5.1f s (%.1f s INS-only), %zu nodes: %zu of %zu runs touched an "
+      "obstacle, %.2f %% [%.2f, %.2f] %%\n",
+      f.name.c_str(), f.length_m, f.duration_s, f.ins_only_s, f.nodes.size(), f.collisions, runs,
+      100.0 * f.collision_rate, 100.0 * f.collision_ci.low, 100.0 * f.collision_ci.high);
+  const OutsideCounts c = count_outside(f, x);
+  double worst_joint = 0.0, worst_paper = 0.0, worst_localization = 0.0;
+  for (const NodeConsistency& n : f.nodes) {
+    worst_joint = std::max(worst_joint, n.joint.nees_mean);
+    worst_paper = std::max(worst_paper, n.paper.nees_mean);
+    worst_localization = std::max(worst_localization, n.localization.nees_mean);
+  }
+  std::printf(
+      "          mean NEES outside [%.2f, %.2f] at %d (joint), %d (paper), %d "
+      "(localization) of %d nodes; largest %.2f, %.2f, %.2f\n",
+      x.nees_mean.low, x.nees_mean.high, c.joint, c.paper, c.localization, c.defined, worst_joint,
+      worst_paper, worst_localization);
+}
+
+int run_simulate(const SimulateFlags& flags) {
+  auto plan = read_plan(flags.plan);
+  if (!plan) {
+    std::fprintf(stderr, "%s\n", plan.error().message.c_str());
+    return kExitBadInput;
+  }
+  auto scenario = load_scenario(flags.scenario, {flags.max_nodes});
+  if (!scenario) {
+    std::fprintf(stderr, "%s\n", scenario.error().message.c_str());
+    return kExitBadInput;
+  }
+  if (plan->scenario != scenario->name) {
+    std::fprintf(
+        stderr, "corridor simulate: %s was planned for scenario '%s', but %s is scenario '%s'\n",
+        flags.plan.c_str(), plan->scenario.c_str(), flags.scenario.c_str(), scenario->name.c_str());
+    return kExitBadInput;
+  }
+  SimulatePlanOptions options;
+  options.simulation.runs = flags.runs;
+  options.simulation.seed = flags.seed;
+  options.simulation.threads = flags.threads;
+  options.simulation.sample_trajectories = flags.trajectories;
+  options.simulation.corner_feedforward = !flags.no_feedforward;
+  options.simulation.exact_truth = flags.exact_truth;
+  options.simulation.filter_linearization =
+      flags.filter == "ekf" ? FilterLinearization::kEstimate : FilterLinearization::kNominal;
+  options.simulation.cancel = &interrupted();
+  options.baseline = !flags.no_baseline;
+
+  const PlanningSession session(std::move(*scenario), {flags.threads});
+  const auto t0 = std::chrono::steady_clock::now();
+  Result<SimulationReport> report = simulate_plan(session, *plan, options);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (!report) {
+    std::fprintf(stderr, "corridor simulate: %s\n", report.error().message.c_str());
+    if (interrupted().load()) return kExitInterrupted;
+    return report.error().code == ErrorCode::kInternal ? kExitInternal : kExitBadInput;
+  }
+  std::printf("simulated  %s (%s, %s model), %zu runs, seed %llu, %d threads, %.2f s\n",
+              flags.plan.c_str(), report->plan_modes.c_str(), report->plan_execution_model.c_str(),
+              report->runs, static_cast<unsigned long long>(report->seed), flags.threads, seconds);
+  print_flight(report->plan, report->expectations, report->runs);
+  if (report->baseline) {
+    print_flight(*report->baseline, report->expectations, report->runs);
+  } else if (options.baseline) {
+    std::printf("baseline   none: %s\n", report->baseline_problem.c_str());
+  }
+  if (!flags.output.empty()) {
+    Result<ReportFiles> files = write_simulation_report(session, *report, flags.output);
+    if (!files) {
+      std::fprintf(stderr, "%s\n", files.error().message.c_str());
+      return kExitIo;
+    }
+    std::printf("wrote      %s, %s, %s\n", files->json.c_str(), files->markdown.c_str(),
+                files->figure.c_str());
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+void add_simulate_command(CLI::App& app) {
+  auto flags = std::make_shared<SimulateFlags>();
+  auto* cmd = app.add_subcommand(
+      "simulate",
+      "Fly a plan in a Monte Carlo simulation of the closed loop (true motion, sensors, "
+      "navigation filter, guidance law); report the consistency of the predicted covariances P "
+      "and E (paper and joint models) and the collision rate, against the shortest path that "
+      "ignores uncertainty.");
+  cmd->add_option("plan", flags->plan, "Plan file (corridor-plan/1 JSON)")->required();
+  cmd->add_option("--scenario", flags->scenario,
+                  "The scenario file the plan was made for (its name must match the plan's)")
+      ->required();
+  cmd->add_option("--runs", flags->runs, "Monte Carlo runs")
+      ->check(CLI::Range(std::size_t(2), std::size_t(10'000'000)))
+      ->capture_default_str();
+  cmd->add_option("--seed", flags->seed, "Seed; run r draws from splitmix64(splitmix64(seed) + r)")
+      ->capture_default_str();
+  cmd->add_option("-o,--output", flags->output,
+                  "Write REPORT.json (corridor-sim/1), REPORT.md and REPORT.png (a trailing "
+                  ".json is dropped)");
+  cmd->add_option("--threads", flags->threads, "Threads (results are identical for any count)")
+      ->check(CLI::Range(1, 256))
+      ->capture_default_str();
+  cmd->add_option("--trajectories", flags->trajectories,
+                  "True paths of the first this many runs drawn in the figure")
+      ->capture_default_str();
+  cmd->add_option("--filter", flags->filter,
+                  "The vehicle's filter: nominal (linearized on the plan's reference, the filter "
+                  "the plan's P describes) or ekf (linearized at its estimate)")
+      ->check(CLI::IsMember({"nominal", "ekf"}))
+      ->capture_default_str();
+  cmd->add_flag("--no-baseline", flags->no_baseline, "Skip the uncertainty-blind shortest path");
+  cmd->add_flag("--no-feedforward", flags->no_feedforward,
+                "Do not feed the nominal turn forward at the nodes (turns become transients)");
+  cmd->add_flag("--exact-truth", flags->exact_truth,
+                "Integrate the true motion exactly (zero-order hold) instead of by Euler steps");
+  cmd->add_option("--max-nodes", flags->max_nodes, "Refuse maps with more nodes than this")
+      ->capture_default_str();
+  cmd->callback([flags] { command_exit_code() = run_simulate(*flags); });
+}
+
+}  // namespace corridor::app

@@ -1,0 +1,376 @@
+#include "corridor/simulation/simulator.h"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <span>
+#include <thread>
+
+#include "corridor/guidance/execution_model.h"
+#include "corridor/safety/safety.h"
+#include "corridor/simulation/random.h"
+
+// The closed loop of one vehicle, written from MODEL.md's definitions of the sensors, the filter
+// and the guidance laws, not from the covariance models (see the header for the step order).
+
+namespace corridor {
+namespace {
+
+constexpr double kMinimumWallDistance = 1.0;  // m
+
+// What is constant over one leg.
+struct LegSetup {
+  Vec3 from = Vec3::Zero();
+  Vec3 delta = Vec3::Zero();               // to - from
+  Vec3 reference_velocity = Vec3::Zero();  // V* = V0 u
+  int substeps = 1;
+  double h = 0.1;
+  double start_time_s = 0.0;
+  NavigationMode navigation = NavigationMode::kIns;
+  GuidanceMode guidance = GuidanceMode::kWaypoint;
+  // Wall following: world-to-wall rotation (rows: along the wall, toward it, up), the wall's
+  // outward normal and the plane offset, so that the distance to the wall is n . X - offset.
+  Mat3 to_wall = Mat3::Identity();
+  Vec3 normal = Vec3::UnitX();
+  double plane_offset = 0.0;
+  std::span<const Vec3> landmarks;
+};
+
+// Rows: wall x = y x z, wall y = -normal (toward the wall), z up.
+Mat3 wall_rotation(const Vec3& normal) {
+  const Vec3 toward = -normal;
+  const Vec3 up = Vec3::UnitZ();
+  Mat3 rotation;
+  rotation.row(0) = toward.cross(up).transpose();
+  rotation.row(1) = toward.transpose();
+  rotation.row(2) = up.transpose();
+  return rotation;
+}
+
+// A square root F of a covariance (F F^T = P) that also works when P is only semi-definite.
+Mat6 covariance_factor(const Mat6& P) {
+  const Eigen::SelfAdjointEigenSolver<Mat6> eigen(0.5 * (P + P.transpose()));
+  const Vec6 roots = eigen.eigenvalues().cwiseMax(0.0).cwiseSqrt();
+  return eigen.eigenvectors() * roots.asDiagonal();
+}
+
+class ClosedLoop {
+ public:
+  ClosedLoop(const PlanningContext& context, const Flight& flight, const SimulationOptions& options)
+      : context_(context),
+        flight_(flight),
+        options_(options),
+        kp_(context.scenario.guidance.kp),
+        kd_(context.scenario.guidance.derivative_gain()),
+        range_std_(context.scenario.guidance.range_std),
+        process_std_(context.scenario.guidance.process_std),
+        accel_std_(context.scenario.navigation.accel_std),
+        gps_period_(std::max(1, context.scenario.navigation.gps_period_substeps)),
+        gps_std_(context.scenario.navigation.gps_std),
+        flow_std_(context.scenario.navigation.optical_flow_std),
+        landmark_std_(context.scenario.navigation.landmark_std),
+        safety_shape_(safety_shape(context.scenario.vehicle.safety_distance)),
+        initial_factor_(covariance_factor(flight.initial_covariance)) {
+    double t = 0.0;
+    for (const FlightLeg& leg : flight.legs) {
+      LegSetup setup;
+      setup.from = leg.from;
+      setup.delta = leg.to - leg.from;
+      const double length = setup.delta.norm();
+      setup.reference_velocity = (flight.speed / length) * setup.delta;
+      const double duration = length / flight.speed;
+      setup.substeps = substep_count(duration, context.scenario.navigation.substep_s);
+      setup.h = duration / double(setup.substeps);
+      setup.start_time_s = t;
+      t += duration;
+      setup.navigation = leg.navigation;
+      setup.guidance = leg.guidance;
+      if (leg.wall) {
+        setup.normal = leg.wall->normal;
+        setup.to_wall = wall_rotation(leg.wall->normal);
+        // The plane lies `distance` behind the end node along the normal.
+        setup.plane_offset = leg.wall->normal.dot(leg.to) - leg.wall->distance;
+      }
+      setup.landmarks = leg.landmarks;
+      legs_.push_back(setup);
+    }
+  }
+
+  void fly(std::size_t run, NodeError* errors, RunOutcome& outcome,
+           std::vector<Vec3>* trajectory) const {
+    RunRandom random(options_.seed, run);
+    const Vec3 start = flight_.nodes.front().position;
+    const Vec3 start_velocity = legs_.empty() ? Vec3::Zero() : legs_.front().reference_velocity;
+
+    // The vehicle starts on its own estimate; the truth is off by -x~_0.
+    Vec6 estimate;
+    estimate << start, start_velocity;
+    Vec6 truth = estimate - initial_factor_ * random.normal6();
+    Mat6 P = flight_.initial_covariance;
+    errors[0] = node_error(truth, estimate, start, start_velocity);
+    if (trajectory != nullptr) trajectory->push_back(truth.head<3>());
+    if (!context_.safety.posable(truth.head<3>(), safety_shape_)) {
+      outcome = {true, 0, 0.0};
+    }
+
+    for (std::size_t l = 0; l < legs_.size(); ++l) {
+      const LegSetup& leg = legs_[l];
+      if (l > 0 && options_.corner_feedforward) {
+        // The nominal path's own velocity change at the node, flown and sensed by the INS.
+        const Vec3 turn = leg.reference_velocity - legs_[l - 1].reference_velocity;
+        truth.tail<3>() += turn;
+        estimate.tail<3>() += turn;
+      }
+      const double h = leg.h;
+      const double sqrt_h = std::sqrt(h);
+      for (int i = 1; i <= leg.substeps; ++i) {
+        const Vec3 reference = leg.from + (double(i - 1) / double(leg.substeps)) * leg.delta;
+        const Vec3 command = leg.guidance == GuidanceMode::kWaypoint
+                                 ? waypoint_command(estimate, reference, leg)
+                                 : wall_command(truth, reference, leg, random);
+        Vec3 acceleration = command;
+        if (process_std_ > 0.0) acceleration += (process_std_ / sqrt_h) * random.normal3();
+
+        const Vec3 previous = truth.head<3>();
+        truth.head<3>() += h * truth.tail<3>();
+        if (options_.exact_truth) truth.head<3>() += (0.5 * h * h) * acceleration;
+        truth.tail<3>() += h * acceleration;
+
+        const Vec3 accelerometer = acceleration + (accel_std_ / sqrt_h) * random.normal3();
+        estimate.head<3>() += h * estimate.tail<3>();
+        estimate.tail<3>() += h * accelerometer;
+        predict_covariance(h, P);
+        update(leg, i, truth, estimate, P, random);
+
+        if (!outcome.collided && (!context_.safety.posable(truth.head<3>(), safety_shape_) ||
+                                  !context_.safety.sweep_clear(previous, safety_shape_,
+                                                               truth.head<3>(), safety_shape_))) {
+          outcome = {true, l, leg.start_time_s + double(i) * h};
+        }
+        if (trajectory != nullptr) trajectory->push_back(truth.head<3>());
+      }
+      errors[l + 1] = node_error(truth, estimate, leg.from + leg.delta, leg.reference_velocity);
+    }
+  }
+
+ private:
+  static NodeError node_error(const Vec6& truth, const Vec6& estimate, const Vec3& reference,
+                              const Vec3& reference_velocity) {
+    NodeError error;
+    error.e << truth.head<3>() - reference, truth.tail<3>() - reference_velocity;
+    error.xtilde = estimate - truth;
+    return error;
+  }
+
+  Vec3 waypoint_command(const Vec6& estimate, const Vec3& reference, const LegSetup& leg) const {
+    return -kp_ * (estimate.head<3>() - reference) -
+           kd_ * (estimate.tail<3>() - leg.reference_velocity);
+  }
+
+  // Range and optical flow of the wall, read at the start of the sub-step (paper eqs 13-16).
+  Vec3 wall_command(const Vec6& truth, const Vec3& reference, const LegSetup& leg,
+                    RunRandom& random) const {
+    // Within a metre of the wall's plane (or beyond it) the vehicle has long collided (S reaches
+    // several metres); sensing it as if at 1 m keeps the readings, and the run, finite.
+    const double distance =
+        std::max(leg.normal.dot(truth.head<3>()) - leg.plane_offset, kMinimumWallDistance);
+    const double range_reading = distance + range_std_ * random.normal();
+    // The wall camera's optical axis is the wall normal (wall y): its third noise component
+    // goes there, the first two along the wall and vertically.
+    const Vec3 flow_noise(flow_std_[0] * random.normal(), flow_std_[2] * random.normal(),
+                          flow_std_[1] * random.normal());
+    const Vec3 flow_reading = leg.to_wall * truth.tail<3>() / distance + flow_noise;
+    const Vec3 velocity_reading = range_reading * flow_reading;  // wall frame
+    const double reference_y = -(leg.normal.dot(reference) - leg.plane_offset);
+    const Vec3 reference_velocity = leg.to_wall * leg.reference_velocity;
+    Vec3 command_wall = -kd_ * (velocity_reading - reference_velocity);
+    command_wall.y() -= kp_ * (-range_reading - reference_y);
+    return leg.to_wall.transpose() * command_wall;
+  }
+
+  void predict_covariance(double h, Mat6& P) const {
+    const Mat3 xv = P.block<3, 3>(0, 3);
+    const Mat3 vv = P.block<3, 3>(3, 3);
+    P.block<3, 3>(0, 0) += h * (xv + xv.transpose()) + (h * h) * vv;
+    P.block<3, 3>(0, 3) = xv + h * vv;
+    P.block<3, 3>(3, 0) = P.block<3, 3>(0, 3).transpose();
+    P.block<3, 3>(3, 3).diagonal().array() += accel_std_ * accel_std_ * h;
+  }
+
+  // One scalar EKF update in Joseph form. `innovation` is z - h(x0) - H (x-hat - x0), x0 the
+  // prior of the sub-step, so that processing the rows in turn equals a batch update.
+  static void scalar_update(const RowVec6& H, double innovation, double variance, Vec6& estimate,
+                            Mat6& P) {
+    const Vec6 pht = P * H.transpose();
+    const double s = H.dot(pht.transpose()) + variance;
+    const Vec6 gain = pht / s;
+    estimate += gain * innovation;
+    const Mat6 a = Mat6::Identity() - gain * H;
+    Mat6 next = a * P * a.transpose() + variance * (gain * gain.transpose());
+    P = 0.5 * (next + next.transpose());
+  }
+
+  void update(const LegSetup& leg, int substep, const Vec6& truth, Vec6& estimate, Mat6& P,
+              RunRandom& random) const {
+    // The linearization point of the sub-step's measurements.
+    Vec6 prior = estimate;
+    if (options_.filter_linearization == FilterLinearization::kNominal) {
+      prior << leg.from + (double(substep) / double(leg.substeps)) * leg.delta,
+          leg.reference_velocity;
+    }
+    switch (leg.navigation) {
+      case NavigationMode::kIns:
+        return;
+      case NavigationMode::kGps: {
+        if (substep % gps_period_ != 0) return;
+        for (int k = 0; k < 6; ++k) {
+          const double std = gps_std_[std::size_t(k)];
+          const double reading = truth(k) + std * random.normal();
+          RowVec6 H = RowVec6::Zero();
+          H(k) = 1.0;
+          scalar_update(H, reading - estimate(k), std * std, estimate, P);
+        }
+        return;
+      }
+      case NavigationMode::kOpticalFlow: {
+        const double true_height = context_.map.height_above_terrain(truth.head<3>());
+        const double prior_height = context_.map.height_above_terrain(prior.head<3>());
+        const Vec3 noise(flow_std_[0] * random.normal(), flow_std_[1] * random.normal(),
+                         flow_std_[2] * random.normal());
+        if (!(true_height > 0.0) || !(prior_height > 0.0) || !std::isfinite(true_height) ||
+            !std::isfinite(prior_height)) {
+          return;  // at or below the terrain the flow is undefined
+        }
+        for (int k = 0; k < 3; ++k) {
+          const double reading = truth(3 + k) / true_height + noise(k);
+          RowVec6 H = RowVec6::Zero();
+          H(2) = -prior(3 + k) / (prior_height * prior_height);
+          H(3 + k) = 1.0 / prior_height;
+          const double predicted =
+              prior(3 + k) / prior_height + H.dot((estimate - prior).transpose());
+          const double std = flow_std_[std::size_t(k)];
+          scalar_update(H, reading - predicted, std * std, estimate, P);
+        }
+        return;
+      }
+      case NavigationMode::kLandmark: {
+        const double variance = landmark_std_ * landmark_std_;
+        for (const Vec3& landmark : leg.landmarks) {
+          const double noise_u = landmark_std_ * random.normal();
+          const double noise_v = landmark_std_ * random.normal();
+          // Nadir camera: c = (r_x, -r_y, -r_z), r = L - X; image (c_x / c_z, c_y / c_z).
+          const Vec3 r_true = landmark - truth.head<3>();
+          const Vec3 r_prior = landmark - prior.head<3>();
+          const Vec3 c_true(r_true.x(), -r_true.y(), -r_true.z());
+          const Vec3 c_prior(r_prior.x(), -r_prior.y(), -r_prior.z());
+          if (!(c_true.z() > 0.0) || !(c_prior.z() > 0.0)) continue;  // no image
+          const double depth = c_prior.z();
+          const double px = c_prior.x() / depth;
+          const double py = c_prior.y() / depth;
+          RowVec6 hu = RowVec6::Zero();
+          hu(0) = -1.0 / depth;
+          hu(2) = -px / depth;
+          RowVec6 hv = RowVec6::Zero();
+          hv(1) = 1.0 / depth;
+          hv(2) = -py / depth;
+          const double reading_u = c_true.x() / c_true.z() + noise_u;
+          const double reading_v = c_true.y() / c_true.z() + noise_v;
+          const double predicted_u = px + hu.dot((estimate - prior).transpose());
+          scalar_update(hu, reading_u - predicted_u, variance, estimate, P);
+          const double predicted_v = py + hv.dot((estimate - prior).transpose());
+          scalar_update(hv, reading_v - predicted_v, variance, estimate, P);
+        }
+        return;
+      }
+    }
+  }
+
+  const PlanningContext& context_;
+  const Flight& flight_;
+  const SimulationOptions& options_;
+  double kp_;
+  double kd_;
+  double range_std_;
+  double process_std_;
+  double accel_std_;
+  int gps_period_;
+  std::array<double, 6> gps_std_;
+  std::array<double, 3> flow_std_;
+  double landmark_std_;
+  Mat3 safety_shape_;
+  Mat6 initial_factor_;
+  std::vector<LegSetup> legs_;
+};
+
+}  // namespace
+
+std::string_view to_string(FilterLinearization linearization) {
+  return linearization == FilterLinearization::kNominal ? "nominal" : "estimate";
+}
+
+std::size_t MonteCarloResult::collisions() const {
+  return std::size_t(std::count_if(outcomes.begin(), outcomes.end(),
+                                   [](const RunOutcome& o) { return o.collided; }));
+}
+
+Result<MonteCarloResult> simulate_flight(const PlanningContext& context, const Flight& flight,
+                                         const SimulationOptions& options) {
+  if (options.runs == 0) return make_error(ErrorCode::kInvalidInput, "no runs to simulate");
+  if (flight.nodes.size() != flight.legs.size() + 1) {
+    return make_error(ErrorCode::kInvalidInput, "the flight has no predictions for its nodes");
+  }
+  if (context.scenario.navigation.bias_state) {
+    return make_error(ErrorCode::kInvalidInput,
+                      "the simulation flies the 6-state filter only (filter.bias_state: false)");
+  }
+  for (std::size_t l = 0; l < flight.legs.size(); ++l) {
+    const FlightLeg& leg = flight.legs[l];
+    if (!((leg.to - leg.from).norm() > 0.0)) {
+      return make_error(ErrorCode::kInvalidInput, "leg " + std::to_string(l) + " has zero length");
+    }
+    if (leg.guidance == GuidanceMode::kWallFollowing &&
+        (!leg.wall || !(leg.wall->distance > 0.0))) {
+      return make_error(ErrorCode::kInvalidInput,
+                        "leg " + std::to_string(l) + " follows a wall but has none");
+    }
+  }
+  if (!(flight.speed > 0.0)) return make_error(ErrorCode::kInvalidInput, "speed must be > 0");
+
+  MonteCarloResult result;
+  result.runs = options.runs;
+  result.seed = options.seed;
+  result.node_count = flight.nodes.size();
+  result.errors.resize(options.runs * result.node_count);
+  result.outcomes.resize(options.runs);
+  result.trajectories.resize(std::min(options.sample_trajectories, options.runs));
+
+  const ClosedLoop loop(context, flight, options);
+  std::atomic<std::size_t> next_run{0};
+  std::atomic<bool> cancelled{false};
+  const auto worker = [&] {
+    for (;;) {
+      if (options.cancel != nullptr && options.cancel->load()) {
+        cancelled.store(true);
+        return;
+      }
+      const std::size_t run = next_run.fetch_add(1);
+      if (run >= options.runs) return;
+      std::vector<Vec3>* trajectory =
+          run < result.trajectories.size() ? &result.trajectories[run] : nullptr;
+      loop.fly(run, &result.errors[run * result.node_count], result.outcomes[run], trajectory);
+    }
+  };
+  const int threads = std::max(1, options.threads);
+  if (threads == 1) {
+    worker();
+  } else {
+    std::vector<std::thread> pool;
+    pool.reserve(std::size_t(threads));
+    for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
+    for (std::thread& thread : pool) thread.join();
+  }
+  if (cancelled.load()) return make_error(ErrorCode::kBudgetExceeded, "simulation interrupted");
+  return result;
+}
+
+}  // namespace corridor
