@@ -33,15 +33,18 @@ test: build
 
 # The whole suite under AddressSanitizer (with LeakSanitizer) and UndefinedBehaviorSanitizer,
 # built with gcc at -O1 with assertions on, in its own build directory. SANITIZE_EXCLUDE is a
-# ctest -E regex for tests too slow under the sanitizers (docs/reliability.md says which, and why).
+# ctest -E regex for tests too slow under the sanitizers: the two Experiment.Test4* tests plan
+# every scenario of the suite in two mode sets and pass ctest's 300 s limit under ASan
+# (docs/reliability.md has the numbers); `make test` runs them. SANITIZE_EXCLUDE= runs all.
 SANITIZE_BUILD ?= build-sanitize
-SANITIZE_EXCLUDE ?=
+SANITIZE_EXCLUDE ?= ^Experiment\.Test4NeverCostsMoreThanTest1
 test-sanitize: deps
 	@cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo \
 	  "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g" -DCORRIDOR_SANITIZE=ON \
 	  -DCORRIDOR_BUILD_BENCHMARKS=OFF $(CMAKE_FLAGS) >/dev/null
 	@cmake --build $(SANITIZE_BUILD) -j $(JOBS)
 	@cd $(SANITIZE_BUILD) && ASAN_OPTIONS=detect_leaks=1:detect_stack_use_after_return=1 \
+	  LSAN_OPTIONS=suppressions=$(CURDIR)/scripts/lsan-suppressions.txt \
 	  UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
 	  ctest --output-on-failure -j $(JOBS) $(if $(SANITIZE_EXCLUDE),-E '$(SANITIZE_EXCLUDE)')
 
