@@ -34,8 +34,8 @@ test: build
 # The whole suite under AddressSanitizer (with LeakSanitizer) and UndefinedBehaviorSanitizer,
 # built with gcc at -O1 with assertions on, in its own build directory. SANITIZE_EXCLUDE is a
 # ctest -E regex for tests too slow under the sanitizers: the two Experiment.Test4* tests plan
-# every scenario of the suite in two mode sets and pass ctest's 300 s limit under ASan
-# (docs/reliability.md has the numbers); `make test` runs them. SANITIZE_EXCLUDE= runs all.
+# every scenario of the suite in two mode sets and exceed ctest's 300 s limit under ASan
+# (docs/reliability.md has the numbers: 448 s and 622 s, both passing); `make test` runs them.
 SANITIZE_BUILD ?= build-sanitize
 SANITIZE_EXCLUDE ?= ^Experiment\.Test4NeverCostsMoreThanTest1
 test-sanitize: deps
