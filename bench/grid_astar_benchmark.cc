@@ -14,6 +14,8 @@
 // Counters: expansions_per_s (a rate over the measured time) and expanded per problem.
 #include <benchmark/benchmark.h>
 
+#include "benchmark_maps.h"
+
 #include <cstdlib>
 #include <filesystem>
 #include <memory>
@@ -123,19 +125,7 @@ void BM_RandomGrid(benchmark::State& state) {
 }
 BENCHMARK(BM_RandomGrid)->Unit(benchmark::kMicrosecond);
 
-OccupancyMap city_map() {
-  OccupancyMap map(LatticeGeometry{Vec3(-100, -50, 0), Vec3(2, 2, 3), NodeIndex{101, 101, 14}});
-  apply_flat_terrain(map, 0.0);
-  int index = 0;
-  for (double x = -80.0; x <= 60.0; x += 40.0) {
-    for (double y = -30.0; y <= 110.0; y += 40.0, ++index) {
-      if (index % 5 == 3) continue;  // a few open lots
-      const double height = 12.0 + 6.0 * (index % 4);
-      apply_box(map, {Vec3(x, y, 0.0), Vec3(x + 20.0, y + 20.0, height), Label::kBuilding});
-    }
-  }
-  return map;
-}
+using bench::city_map;
 
 void BM_CityLattice(benchmark::State& state) {
   const OccupancyMap map = city_map();

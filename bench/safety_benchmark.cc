@@ -9,6 +9,8 @@
 // street canyons and building edges.
 #include <benchmark/benchmark.h>
 
+#include "benchmark_maps.h"
+
 #include <Eigen/Geometry>
 #include <random>
 #include <vector>
@@ -19,19 +21,7 @@
 namespace corridor {
 namespace {
 
-OccupancyMap benchmark_map() {
-  OccupancyMap map(LatticeGeometry{Vec3(-100, -50, 0), Vec3(2, 2, 3), NodeIndex{101, 101, 14}});
-  apply_flat_terrain(map, 0.0);
-  int index = 0;
-  for (double x = -80.0; x <= 60.0; x += 40.0) {
-    for (double y = -30.0; y <= 110.0; y += 40.0, ++index) {
-      if (index % 5 == 3) continue;  // a few open lots
-      const double height = 12.0 + 6.0 * (index % 4);
-      apply_box(map, {Vec3(x, y, 0.0), Vec3(x + 20.0, y + 20.0, height), Label::kBuilding});
-    }
-  }
-  return map;
-}
+using bench::city_map;
 
 struct Query {
   Vec3 a, b;
@@ -69,7 +59,7 @@ std::vector<Query> make_queries(const OccupancyMap& map, int count) {
 }
 
 const OccupancyMap& shared_map() {
-  static const OccupancyMap map = benchmark_map();
+  static const OccupancyMap map = city_map();
   return map;
 }
 
