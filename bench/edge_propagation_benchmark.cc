@@ -2,9 +2,11 @@
 //
 // A typical lattice edge is the 3D diagonal sqrt(2^2 + 2^2 + 3^2) = 4.12 m of the benchmark map,
 // flown at 3.5 m/s in 1.18 s, i.e. 12 sub-steps; the 14-sub-step edge below (4.9 m) is a long
-// one. Arguments: navigation mode, guidance mode, execution model.
+// one. Arguments: navigation mode, guidance mode, execution model, and whether the propagator has
+// precomputed its run transfers for the edge (as the planner's does for every lattice move).
 #include <benchmark/benchmark.h>
 
+#include <span>
 #include <vector>
 
 #include "corridor/guidance/execution_model.h"
@@ -21,7 +23,9 @@ void BM_PropagateEdge(benchmark::State& state) {
 
   OccupancyMap map(LatticeGeometry{Vec3(-100, -50, 0), Vec3(2, 2, 3), NodeIndex{101, 101, 14}});
   apply_flat_terrain(map, 0.0);
-  const EdgePropagator<N> propagator(NavigationParams{}, GuidanceParams{}, kind);
+  EdgePropagator<N> propagator(NavigationParams{}, GuidanceParams{}, kind);
+  const double duration = 4.9 / 3.5;
+  if (state.range(3) != 0) propagator.precompute_runs(std::span<const double>(&duration, 1));
   const std::vector<Vec3> landmarks = {Vec3(3, 2, 0), Vec3(-2, 4, 0)};
 
   EdgeSpec edge;
@@ -42,16 +46,17 @@ void BM_PropagateEdge(benchmark::State& state) {
   }
 }
 
-// {navigation, guidance, execution model}
+// {navigation, guidance, execution model, precomputed runs}
 void Modes(benchmark::internal::Benchmark* b) {
   for (int kind = 0; kind < 2; ++kind) {
-    for (int nav = 0; nav < kNavigationModeCount; ++nav) b->Args({nav, 0, kind});
-    b->Args({0, 1, kind});
+    for (int nav = 0; nav < kNavigationModeCount; ++nav) b->Args({nav, 0, kind, 0});
+    b->Args({0, 1, kind, 0});
   }
+  for (int nav = 0; nav < kNavigationModeCount; ++nav) b->Args({nav, 0, 1, 1});
 }
 
 BENCHMARK(BM_PropagateEdge<6>)->Apply(Modes);
-BENCHMARK(BM_PropagateEdge<9>)->Args({1, 0, 1});
+BENCHMARK(BM_PropagateEdge<9>)->Args({1, 0, 1, 0})->Args({1, 0, 1, 1});
 
 }  // namespace
 }  // namespace corridor

@@ -10,8 +10,19 @@
 namespace corridor {
 namespace {
 
-void symmetrize(Mat6& m) {
-  for (int r = 0; r < 6; ++r) {
+template <int R>
+void symmetrize(Eigen::Matrix<double, R, R>& m) {
+  for (int r = 0; r < R; ++r) {
+    for (int c = r + 1; c < R; ++c) {
+      const double mean = 0.5 * (m(r, c) + m(c, r));
+      m(r, c) = mean;
+      m(c, r) = mean;
+    }
+  }
+}
+
+void symmetrize_velocity_block(Mat6& m) {
+  for (int r = 3; r < 6; ++r) {
     for (int c = r + 1; c < 6; ++c) {
       const double mean = 0.5 * (m(r, c) + m(c, r));
       m(r, c) = mean;
@@ -72,6 +83,13 @@ void EdgePropagator<N>::propagate(const EdgeSpec& edge, const OccupancyMap& terr
   const double duration = length / edge.speed;
   const int n = substep_count(duration, filter_.params().substep_s);
   const double h = duration / double(n);
+  if (trace == nullptr && kind_ == ExecutionModelKind::kJoint &&
+      edge.guidance == GuidanceMode::kWaypoint) {
+    if (const RunTable* table = find_runs(n, h)) {
+      propagate_with_runs(edge, terrain, *table, belief, scratch);
+      return;
+    }
+  }
 
   SubStep s;
   s.h = h;
@@ -118,7 +136,12 @@ void EdgePropagator<N>::paper_substep(const ClosedLoopStep& loop, const Mat6& dr
   const double h = loop.h;
   const Mat6& e = belief.E;
   Eigen::Matrix<double, 6, 3> w;
-  w.noalias() = e * drift.template bottomRows<3>().transpose();
+  if (loop.isotropic) {
+    // drift's bottom rows are [ge_x I, (ge_v - 1) I].
+    w = loop.ge_x * e.template leftCols<3>() + (loop.ge_v - 1.0) * e.template rightCols<3>();
+  } else {
+    w.noalias() = e * drift.template bottomRows<3>().transpose();
+  }
 
   Mat6 next = loop.paper_noise;
   next.template topLeftCorner<3, 3>() +=
@@ -135,8 +158,15 @@ void EdgePropagator<N>::paper_substep(const ClosedLoopStep& loop, const Mat6& dr
     // h B~ P B~^T has only a velocity block: h F P_xv F^T, F the 3 x 6 bottom rows of B~.
     const auto feedback = loop.feedback.template bottomRows<3>();
     Eigen::Matrix<double, 6, 3> p_ft;
-    p_ft.noalias() = belief.P.template topLeftCorner<6, 6>() * feedback.transpose();
-    next.template bottomRightCorner<3, 3>().noalias() += h * (feedback * p_ft);
+    if (loop.isotropic) {
+      const auto& p = belief.P;
+      p_ft = loop.f_x * p.template block<6, 3>(0, 0) + loop.f_v * p.template block<6, 3>(0, 3);
+      next.template bottomRightCorner<3, 3>() +=
+          h * (loop.f_x * p_ft.template topRows<3>() + loop.f_v * p_ft.template bottomRows<3>());
+    } else {
+      p_ft.noalias() = belief.P.template topLeftCorner<6, 6>() * feedback.transpose();
+      next.template bottomRightCorner<3, 3>().noalias() += h * (feedback * p_ft);
+    }
   }
   symmetrize(next);
   belief.E = next;
@@ -159,10 +189,19 @@ void EdgePropagator<N>::joint_substep(const ClosedLoopStep& loop, NavigationMode
   const Eigen::Matrix<double, 6, N>& c = belief.C;
 
   Eigen::Matrix<double, 6, 3> w;
-  w.noalias() = e * g_e_t;
   Eigen::Matrix<double, N, 3> v;
-  v.noalias() = c.transpose() * g_e_t;
-  if (loop.reads_estimate) {
+  if (loop.isotropic) {
+    // Waypoint tracking: every block of G_e and G_x is a scalar times I3.
+    const auto& p = belief.P;
+    w = loop.ge_x * e.template leftCols<3>() + loop.ge_v * e.template rightCols<3>();
+    w += loop.gx_x * c.template leftCols<3>() + loop.gx_v * c.template middleCols<3>(3);
+    v = (loop.ge_x * c.template topRows<3>() + loop.ge_v * c.template bottomRows<3>()).transpose();
+    v += loop.gx_x * p.template leftCols<3>() + loop.gx_v * p.template middleCols<3>(3);
+  } else {
+    w.noalias() = e * g_e_t;
+    v.noalias() = c.transpose() * g_e_t;
+  }
+  if (loop.reads_estimate && !loop.isotropic) {
     const Eigen::Matrix<double, 6, 3> g_x_t = loop.coupling.template bottomRows<3>().transpose();
     w.noalias() += c.template leftCols<6>() * g_x_t;
     v.noalias() += belief.P.template leftCols<6>() * g_x_t;  // P symmetric: P_:,xv = P_xv,:^T
@@ -176,12 +215,21 @@ void EdgePropagator<N>::joint_substep(const ClosedLoopStep& loop, NavigationMode
   const Mat3 top_right = w.template topRows<3>() + h * w.template bottomRows<3>();
   next.template topRightCorner<3, 3>() += top_right;
   next.template bottomLeftCorner<3, 3>() += top_right.transpose();
-  next.template bottomRightCorner<3, 3>().noalias() += g_e_t.transpose() * w;
-  if (loop.reads_estimate) {
-    next.template bottomRightCorner<3, 3>().noalias() +=
-        loop.coupling.template bottomRows<3>() * v.template topRows<6>();
+  if (loop.isotropic) {
+    next.template bottomRightCorner<3, 3>() +=
+        loop.ge_x * w.template topRows<3>() + loop.ge_v * w.template bottomRows<3>();
+    next.template bottomRightCorner<3, 3>() +=
+        loop.gx_x * v.template topRows<3>() + loop.gx_v * v.template middleRows<3>(3);
+  } else {
+    next.template bottomRightCorner<3, 3>().noalias() += g_e_t.transpose() * w;
+    if (loop.reads_estimate) {
+      next.template bottomRightCorner<3, 3>().noalias() +=
+          loop.coupling.template bottomRows<3>() * v.template topRows<6>();
+    }
   }
-  symmetrize(next);
+  // Every block but the velocity one is symmetric by construction (top-right and bottom-left
+  // are set as transposes; the noise is symmetrized by the guidance law).
+  symmetrize_velocity_block(next);
   belief.E = next;
 
   Eigen::Matrix<double, 6, N> cross;
@@ -195,6 +243,153 @@ void EdgePropagator<N>::joint_substep(const ClosedLoopStep& loop, NavigationMode
   transfer.cross = &cross;
   filter_.step(navigation, s, belief.P, scratch, &transfer);
   belief.C = cross;
+}
+
+template <int N>
+void EdgePropagator<N>::precompute_runs(std::span<const double> edge_durations_s) {
+  if (kind_ != ExecutionModelKind::kJoint) return;
+  constexpr int D = 6 + N;
+  using JointMatrix = Eigen::Matrix<double, D, D>;
+  for (const double duration : edge_durations_s) {
+    if (!(duration > 0.0) || !std::isfinite(duration)) continue;
+    const int n = substep_count(duration, filter_.params().substep_s);
+    const double h = duration / double(n);
+    if (n > 1000 || find_runs(n, h) != nullptr) continue;  // long edges: the loop is as good
+    RunTable table;
+    table.h = h;
+    table.substeps = n;
+    GuidanceEdge guidance_edge;
+    guidance_edge.h = h;
+    table.loop = guidance_models_[std::size_t(GuidanceMode::kWaypoint)]->closed_loop(guidance_edge);
+
+    // One sub-step: e <- transition e + coupling x~[X; V], then the filter's prediction of x~.
+    JointMatrix step = JointMatrix::Zero();
+    step.template topLeftCorner<6, 6>() = table.loop.transition;
+    step.template block<6, 6>(0, 6) = table.loop.coupling;
+    NavMatrix<N> phi = NavMatrix<N>::Identity();
+    NavMatrix<N> qp = NavMatrix<N>::Zero();
+    filter_.predict(h, qp);  // Q of one prediction (from P = 0)
+    FilterTransfer<N> transfer;
+    NavMatrix<N> scratch_p = NavMatrix<N>::Zero();
+    filter_.predict(h, scratch_p, &transfer);
+    phi = transfer.transition;
+    step.template bottomRightCorner<N, N>() = phi;
+    JointMatrix noise = JointMatrix::Zero();
+    noise.template topLeftCorner<6, 6>() = table.loop.joint_noise;
+    noise.template bottomRightCorner<N, N>() = qp;
+
+    JointMatrix power = JointMatrix::Identity();
+    JointMatrix sum = JointMatrix::Zero();
+    for (int k = 1; k <= n; ++k) {
+      power = (step * power).eval();
+      sum = (step * sum * step.transpose()).eval() + noise;
+      sum = (0.5 * (sum + sum.transpose())).eval();
+      RunTransfer run;
+      run.a11 = power.template topLeftCorner<6, 6>();
+      run.a12 = power.template topRightCorner<6, N>();
+      run.phi = power.template bottomRightCorner<N, N>();
+      run.qe = sum.template topLeftCorner<6, 6>();
+      run.qc = sum.template topRightCorner<6, N>();
+      run.qp = sum.template bottomRightCorner<N, N>();
+      table.runs.push_back(run);
+    }
+    run_tables_.push_back(std::move(table));
+  }
+}
+
+template <int N>
+bool EdgePropagator<N>::has_runs_for(double edge_duration_s) const {
+  const int n = substep_count(edge_duration_s, filter_.params().substep_s);
+  return find_runs(n, edge_duration_s / double(n)) != nullptr;
+}
+
+template <int N>
+const typename EdgePropagator<N>::RunTable* EdgePropagator<N>::find_runs(int substeps,
+                                                                         double h) const {
+  for (const RunTable& table : run_tables_) {
+    if (table.substeps == substeps && std::abs(table.h - h) <= 1e-12 * h) return &table;
+  }
+  return nullptr;
+}
+
+// The congruence of the joint covariance by [a11 a12; 0 phi], in blocks:
+//   U = [a11 a12] [E C; C^T P] = [U_E U_C],  E' = U_E a11^T + U_C a12^T + qe,
+//   C' = U_C phi^T + qc,  P' = phi P phi^T + qp.
+template <int N>
+void EdgePropagator<N>::apply_run(const RunTransfer& run, Belief<N>& belief) {
+  Mat6 u_e;
+  u_e.noalias() = run.a11 * belief.E;
+  u_e.noalias() += run.a12 * belief.C.transpose();
+  Eigen::Matrix<double, 6, N> u_c;
+  u_c.noalias() = run.a11 * belief.C;
+  u_c.noalias() += run.a12 * belief.P;
+  Mat6 e = run.qe;
+  e.noalias() += u_e * run.a11.transpose();
+  e.noalias() += u_c * run.a12.transpose();
+  symmetrize(e);
+  belief.E = e;
+  if constexpr (N == 6) {
+    // phi = [I tI; 0 I], t = k h: C' = U_C phi^T and phi P phi^T in blocks, as the filter's
+    // prediction forms them (exactly symmetric).
+    const double t = run.phi(0, 3);
+    belief.C = u_c;
+    belief.C.template leftCols<3>() += t * u_c.template rightCols<3>();
+    belief.C += run.qc;
+    NavMatrix<N>& P = belief.P;
+    const Mat3 xv = P.template block<3, 3>(0, 3);
+    const Mat3 vv = P.template block<3, 3>(3, 3);
+    P.template block<3, 3>(0, 0) += t * (xv + xv.transpose()) + (t * t) * vv;
+    P.template block<3, 3>(0, 3) = xv + t * vv;
+    P.template block<3, 3>(3, 0) = P.template block<3, 3>(0, 3).transpose();
+    P += run.qp;
+  } else {
+    belief.C = run.qc;
+    belief.C.noalias() += u_c * run.phi.transpose();
+    NavMatrix<N> phi_p;
+    phi_p.noalias() = run.phi * belief.P;
+    NavMatrix<N> p = run.qp;
+    p.noalias() += phi_p * run.phi.transpose();
+    belief.P = 0.5 * (p + p.transpose());
+  }
+}
+
+// The sub-step loop of `propagate` with every run of measurement-free sub-steps folded into one
+// precomputed transfer; a sub-step with measurements ends its run and is then updated.
+template <int N>
+void EdgePropagator<N>::propagate_with_runs(const EdgeSpec& edge, const OccupancyMap& terrain,
+                                            const RunTable& table, Belief<N>& belief,
+                                            std::vector<ScalarMeasurement>& scratch) const {
+  const int n = table.substeps;
+  const Vec3 delta = edge.to - edge.from;
+  SubStep s;
+  s.h = table.h;
+  s.velocity = (edge.speed / delta.norm()) * delta;
+  s.landmarks = edge.landmarks;
+  const bool needs_height = edge.navigation == NavigationMode::kOpticalFlow;
+  const MeasurementModel& model = filter_.model(edge.navigation);
+  int run = 0;
+  for (int i = 1; i <= n; ++i) {
+    s.index = i;
+    s.position = edge.from + (double(i) / double(n)) * delta;
+    if (needs_height) s.height_above_terrain = terrain.height_above_terrain(s.position);
+    scratch.clear();
+    model.append_measurements(s, scratch);
+    ++run;
+    if (scratch.empty() && i < n) continue;
+    if (run == 1) {
+      // A lone sub-step: the structured closed-loop step is cheaper than the dense transfer.
+      joint_substep(table.loop, edge.navigation, s, belief, scratch);
+    } else {
+      apply_run(table.runs[std::size_t(run - 1)], belief);
+      if (!scratch.empty()) {
+        FilterTransfer<N> transfer;
+        transfer.track_transition = false;
+        transfer.cross = &belief.C;
+        filter_.update(std::span<const ScalarMeasurement>(scratch), belief.P, &transfer);
+      }
+    }
+    run = 0;
+  }
 }
 
 template class EdgePropagator<6>;

@@ -45,6 +45,14 @@ class WaypointGuidance final : public GuidanceModel {
     step.feedback.block<3, 3>(3, 3) = kd;
     step.coupling = -edge.h * step.feedback;
     step.reads_estimate = true;
+    // The same numbers as the matrix entries above, formed the same way.
+    step.isotropic = true;
+    step.ge_x = -edge.h * kp_;
+    step.ge_v = 1.0 - edge.h * kd_;
+    step.gx_x = -edge.h * kp_;
+    step.gx_v = -edge.h * kd_;
+    step.f_x = kp_;
+    step.f_v = kd_;
     step.paper_noise = disturbance_noise(edge.h, process_std_);
     step.joint_noise = step.paper_noise;
     return step;
@@ -100,7 +108,11 @@ class WallFollowingGuidance final : public GuidanceModel {
     gain_wall.block<3, 3>(0, 1) = kd;
     Eigen::Matrix<double, 6, 4> b_tilde = Eigen::Matrix<double, 6, 4>::Zero();
     b_tilde.bottomRows<3>() = to_world * gain_wall;
-    const Mat6 measurement_noise_density = b_tilde * r * b_tilde.transpose();
+    Mat6 measurement_noise_density = b_tilde * r * b_tilde.transpose();
+    // Exactly symmetric, as the contract of ClosedLoopStep asks (the products are only up to
+    // rounding).
+    measurement_noise_density =
+        (0.5 * (measurement_noise_density + measurement_noise_density.transpose())).eval();
 
     ClosedLoopStep step;
     step.h = h;

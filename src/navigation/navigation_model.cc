@@ -1,5 +1,6 @@
 #include "corridor/navigation/navigation_model.h"
 
+#include <array>
 #include <cmath>
 #include <memory>
 
@@ -195,19 +196,35 @@ void NavigationFilter<N>::update(std::span<const ScalarMeasurement> measurements
                                  FilterTransfer<N>* transfer) const {
   using Vec = Eigen::Matrix<double, N, 1>;
   for (const ScalarMeasurement& m : measurements) {
-    // The row is zero over the bias, so only the [X; V] columns of P take part.
-    const Vec p_ht = P.template leftCols<6>() * m.h.transpose();
-    const double innovation_variance = m.h.dot(p_ht.template head<6>()) + m.variance;
+    // Rows are sparse (one entry for GPS, two for optical flow and landmarks) and zero over the
+    // bias: products with them are sums over their non-zero entries, the same numbers a dense
+    // product forms.
+    std::array<int, 6> nonzero{};
+    int count = 0;
+    for (int j = 0; j < 6; ++j) {
+      if (m.h(j) != 0.0) nonzero[std::size_t(count++)] = j;
+    }
+    Vec p_ht = Vec::Zero();  // P h^T
+    for (int t = 0; t < count; ++t) {
+      const int j = nonzero[std::size_t(t)];
+      p_ht += m.h(j) * P.col(j);
+    }
+    double innovation_variance = m.variance;
+    for (int t = 0; t < count; ++t) {
+      const int j = nonzero[std::size_t(t)];
+      innovation_variance += m.h(j) * p_ht(j);
+    }
     // Only reachable with a non-positive variance, which the MeasurementModel contract forbids.
     if (!(innovation_variance > 0.0) || !std::isfinite(innovation_variance)) continue;
     const Vec k = p_ht * (1.0 / innovation_variance);
     // Joseph form (I - k h) P (I - k h)^T + r k k^T, expanded with h P = (P h^T)^T:
-    //   P - k p^T - p k^T + (h P h^T + r) k k^T.
+    //   P - k p^T - p k^T + (h P h^T + r) k k^T, column by column.
     // The expansion is an identity for any gain k, so it keeps the Joseph form's first-order
     // insensitivity to errors in k. It is symmetric up to rounding, which is all the next
     // measurement's h P = (P h^T)^T needs; the symmetrization after the last one makes it exact.
-    P.noalias() -= k * p_ht.transpose() + p_ht * k.transpose();
-    P.noalias() += (innovation_variance * k) * k.transpose();
+    for (int c = 0; c < N; ++c) {
+      P.col(c) += (innovation_variance * k(c) - p_ht(c)) * k - k(c) * p_ht;
+    }
     if (transfer != nullptr) {
       if (transfer->track_transition) {
         const Eigen::Matrix<double, 1, N> h_t = m.h * transfer->transition.template topRows<6>();
@@ -215,8 +232,12 @@ void NavigationFilter<N>::update(std::span<const ScalarMeasurement> measurements
       }
       if (transfer->cross != nullptr) {
         Eigen::Matrix<double, 6, N>& cross = *transfer->cross;
-        const Vec6 cross_ht = cross.template leftCols<6>() * m.h.transpose();
-        cross.noalias() -= cross_ht * k.transpose();
+        Vec6 cross_ht = Vec6::Zero();
+        for (int t = 0; t < count; ++t) {
+          const int j = nonzero[std::size_t(t)];
+          cross_ht += m.h(j) * cross.col(j);
+        }
+        for (int c = 0; c < N; ++c) cross.col(c) -= k(c) * cross_ht;
       }
     }
   }

@@ -21,7 +21,9 @@ Vec2 projected_semi_axes(const Mat3& M, const Vec3& u) {
   const double p22 = q2.dot(M * q2);
   const double p12 = q1.dot(M * q2);
   const double mean = 0.5 * (p11 + p22);
-  const double radius = std::hypot(0.5 * (p11 - p22), p12);
+  // Not std::hypot: its overflow guard is slow, and these are squared lengths of a covariance.
+  const double half_difference = 0.5 * (p11 - p22);
+  const double radius = std::sqrt(half_difference * half_difference + p12 * p12);
   return {std::sqrt(std::max(mean + radius, 0.0)), std::sqrt(std::max(mean - radius, 0.0))};
 }
 

@@ -33,7 +33,21 @@ class EdgeEvaluator {
   EdgeEvaluator(const PlanningContext& context, ExecutionModelKind kind)
       : context_(context),
         propagator_(context.scenario.navigation, context.scenario.guidance, kind),
-        safety_shape_(safety_shape(context.scenario.vehicle.safety_distance)) {}
+        safety_shape_(safety_shape(context.scenario.vehicle.safety_distance)) {
+    // The durations of the lattice's 26 moves: the edges the planner flies millions of times.
+    const Vec3& r = context.geometry().resolution;
+    std::vector<double> durations;
+    for (int dk = -1; dk <= 1; ++dk) {
+      for (int dj = -1; dj <= 1; ++dj) {
+        for (int di = -1; di <= 1; ++di) {
+          if (di == 0 && dj == 0 && dk == 0) continue;
+          const double length = Vec3(di * r.x(), dj * r.y(), dk * r.z()).norm();
+          durations.push_back(length / context.scenario.vehicle.speed);
+        }
+      }
+    }
+    propagator_.precompute_runs(durations);
+  }
 
   Belief<N> initial_belief() const {
     return propagator_.initial_belief(context_.scenario.vehicle.initial_position_std,
@@ -51,6 +65,21 @@ class EdgeEvaluator {
   // direction. Returns false, leaving `belief` untouched, when wall following has no wall at b.
   bool propagate(NodeId a, NodeId b, NavigationMode navigation, GuidanceMode guidance,
                  Belief<N>& belief, std::optional<Wall>* wall_out = nullptr) {
+    std::optional<Wall> wall;
+    if (guidance == GuidanceMode::kWallFollowing) {
+      const LatticeGeometry& g = context_.geometry();
+      wall = context_.availability.wall_for_edge(b, (g.position(b) - g.position(a)).normalized());
+      if (!wall) return false;
+    }
+    propagate_along(a, b, navigation, guidance, wall, belief);
+    if (wall_out != nullptr) *wall_out = wall;
+    return true;
+  }
+
+  // The same with the wall already looked up (the planner does it once per move, not once per
+  // mode pair). Precondition: `wall` is set under wall following.
+  void propagate_along(NodeId a, NodeId b, NavigationMode navigation, GuidanceMode guidance,
+                       const std::optional<Wall>& wall, Belief<N>& belief) {
     const LatticeGeometry& g = context_.geometry();
     EdgeSpec edge;
     edge.from = g.position(a);
@@ -58,10 +87,7 @@ class EdgeEvaluator {
     edge.speed = context_.scenario.vehicle.speed;
     edge.navigation = navigation;
     edge.guidance = guidance;
-    if (guidance == GuidanceMode::kWallFollowing) {
-      edge.wall = context_.availability.wall_for_edge(b, (edge.to - edge.from).normalized());
-      if (!edge.wall) return false;
-    }
+    if (guidance == GuidanceMode::kWallFollowing) edge.wall = wall;
     if (navigation == NavigationMode::kLandmark) {
       landmarks_.clear();
       for (std::uint32_t l : context_.availability.visible_landmarks(b)) {
@@ -70,8 +96,6 @@ class EdgeEvaluator {
       edge.landmarks = landmarks_;
     }
     propagator_.propagate(edge, context_.map, belief, measurements_);
-    if (wall_out != nullptr) *wall_out = edge.wall;
-    return true;
   }
 
   // Every check of one segment of a path (availability along it, propagation, traversability

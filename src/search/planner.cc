@@ -12,8 +12,8 @@
 
 #include "corridor/search/cost_to_go.h"
 #include "search/edge_evaluator.h"
-#include "search/moves.h"
 #include "search/format.h"
+#include "search/moves.h"
 
 namespace corridor {
 
@@ -35,15 +35,13 @@ class StaticClearance {
       : context_(context), S_(S), bits_(context.geometry().node_count(), 0) {}
 
   bool posable(NodeId node) {
-    return answer(node, kPosableBit, [&] {
-      return context_.safety.posable(context_.geometry().position(node), S_);
-    });
+    return answer(node, kPosableBit,
+                  [&] { return context_.safety.posable(context_.geometry().position(node), S_); });
   }
   bool edge_clear(NodeId from, int move, NodeId to) {
     return answer(from, move, [&] {
       const LatticeGeometry& g = context_.geometry();
-      return posable(to) &&
-             context_.safety.sweep_clear(g.position(from), S_, g.position(to), S_);
+      return posable(to) && context_.safety.sweep_clear(g.position(from), S_, g.position(to), S_);
     });
   }
   std::size_t bytes() const { return bits_.size() * sizeof(std::uint64_t); }
@@ -141,6 +139,7 @@ class Search {
         cost_to_go_(cost_to_go),
         moves_(internal::lattice_moves(g_, context.cost, evaluator_.safety_shape_matrix())),
         statics_(context, evaluator_.safety_shape_matrix()),
+        S_(evaluator_.safety_shape_matrix()),
         states_(g_.node_count() * kNavigationModeCount * kGuidanceModeCount) {}
 
   // Runs A* from start to goal; fills `result` with status, path and stats.
@@ -199,13 +198,13 @@ class Search {
     if (budget) {
       result.status = PlanStatus::kBudgetExceeded;
       result.message = *budget + " after " + std::to_string(expansions) + " expansions; " +
-                     approach + " (the raw path below leads there)";
+                       approach + " (the raw path below leads there)";
       result.path = trace(closest);
       return;
     }
     result.status = PlanStatus::kNoPath;
-    result.message = diagnose(start, goal) + "; " + std::to_string(expansions) +
-                   " states expanded, " + approach;
+    result.message =
+        diagnose(start, goal) + "; " + std::to_string(expansions) + " states expanded, " + approach;
   }
 
  private:
@@ -257,14 +256,21 @@ class Search {
       const Vec3 pb = pa + move.delta_m;
       const double h = heuristic(nb, pb, goal_position);
       if (!std::isfinite(h)) continue;  // the goal cannot be reached from there even with S alone
-      // No belief makes the edge cheaper than S alone: skip it before propagating anything when
-      // even that cannot improve the successor's label.
-      const double g_floor = from.g + move.min_cost;
+      // No belief makes the edge cheaper than the one ending in S alone (the cost is monotone in
+      // both shapes and every augmented ellipsoid contains S): skip a state before propagating
+      // anything when even that cannot improve its label.
+      const double g_floor = from.g + context_.cost.edge_cost(pa, from.shape, pb, S_);
       const std::uint8_t navigation = context_.availability.navigation_mask(nb) & modes_.navigation;
+      std::optional<Wall> wall;
+      if (modes_.has(GuidanceMode::kWallFollowing)) {
+        // The direction exactly as the path evaluator forms it, so both see the same wall.
+        wall = context_.availability.wall_for_edge(nb, (g_.position(nb) - pa).normalized());
+      }
       for (int nav = 0; nav < kNavigationModeCount; ++nav) {
         if ((navigation & (1u << nav)) == 0) continue;
         for (int guid = 0; guid < kGuidanceModeCount; ++guid) {
           if (!modes_.has(GuidanceMode(guid))) continue;
+          if (GuidanceMode(guid) == GuidanceMode::kWallFollowing && !wall) continue;
           const StateId state = state_id(nb, NavigationMode(nav), GuidanceMode(guid));
           const std::int32_t existing = states_.find(state);
           if (existing != StateTable::kNone) {
@@ -273,10 +279,8 @@ class Search {
           }
           Belief<N> belief = from.belief;
           ++edges_evaluated_;
-          if (!evaluator_.propagate(from.node, nb, NavigationMode(nav), GuidanceMode(guid),
-                                    belief)) {
-            continue;  // no wall to follow in this direction
-          }
+          evaluator_.propagate_along(from.node, nb, NavigationMode(nav), GuidanceMode(guid), wall,
+                                     belief);
           const Mat3 shape = evaluator_.shape(belief);
           if (!context_.safety.posable(pb, shape)) continue;
           if (!context_.safety.sweep_clear(pa, from.shape, pb, shape)) continue;
@@ -356,6 +360,7 @@ class Search {
   const CostToGo& cost_to_go_;
   std::array<Move, 26> moves_;
   StaticClearance statics_;
+  Mat3 S_;
   StateTable states_;
   std::vector<SearchLabel<N>> labels_;
   std::priority_queue<OpenEntry, std::vector<OpenEntry>, LowerPriority> open_;
@@ -371,17 +376,22 @@ std::string endpoint_problem(const PlanningContext& context, const ExecutionMode
   const LatticeGeometry& g = context.geometry();
   const auto label_name = [](Label l) {
     switch (l) {
-      case Label::kBuilding: return "a building";
-      case Label::kOther: return "an obstacle";
-      case Label::kGround: return "ground";
-      case Label::kFree: break;
+      case Label::kBuilding:
+        return "a building";
+      case Label::kOther:
+        return "an obstacle";
+      case Label::kGround:
+        return "ground";
+      case Label::kFree:
+        break;
     }
     return "free";
   };
   for (const auto& [name, node] : {std::pair{"start", start}, std::pair{"goal", goal}}) {
     if (context.map.occupied(node)) {
       return std::string(name) + " node " + format_index(g.index(node)) + " at " +
-             format_position(g.position(node)) + " is inside " + label_name(context.map.label(node));
+             format_position(g.position(node)) + " is inside " +
+             label_name(context.map.label(node));
     }
   }
   internal::EdgeEvaluator<N> evaluator(context, kind);

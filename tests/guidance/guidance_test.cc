@@ -405,6 +405,51 @@ TEST(JointModel, EqualsTheDenseJointCovariancePropagation) {
                                            GuidanceMode::kWallFollowing);
 }
 
+// The precomputed run transfers (the planner's fast path) against the sub-step loop, for every
+// navigation mode: INS-only edges are one transfer, GPS edges one per GPS period, optical flow
+// and landmark edges fall back to single sub-steps.
+template <int N>
+void expect_runs_equal_the_substep_loop(const NavigationParams& nav) {
+  const EdgePropagator<N> loop(nav, GuidanceParams{}, ExecutionModelKind::kJoint);
+  EdgePropagator<N> fast(nav, GuidanceParams{}, ExecutionModelKind::kJoint);
+  const std::vector<Vec3> path = test_path();
+  std::vector<double> durations;
+  for (std::size_t k = 0; k + 1 < path.size(); ++k) {
+    durations.push_back((path[k + 1] - path[k]).norm() / EdgeSpec{}.speed);
+  }
+  fast.precompute_runs(durations);
+  for (const double d : durations) ASSERT_TRUE(fast.has_runs_for(d));
+  EXPECT_FALSE(fast.has_runs_for(durations.front() * 1.5));
+  const Belief<N> start = loop.initial_belief(Vec3(2, 2, 2), Vec3(0.4, 0.4, 0.4));
+  for (int m = 0; m < kNavigationModeCount; ++m) {
+    std::vector<EdgeSpec> edges = edges_of(path, NavigationMode(m), GuidanceMode::kWaypoint);
+    const std::vector<Vec3> landmarks = {Vec3(10, 3, 0), Vec3(25, 8, 0)};
+    for (EdgeSpec& edge : edges) edge.landmarks = landmarks;
+    const Belief<N> a = fly(loop, edges, start);
+    const Belief<N> b = fly(fast, edges, start);
+    const std::string what = std::string(to_string(NavigationMode(m))) + " N=" + std::to_string(N);
+    EXPECT_LT((a.E - b.E).norm(), 1e-12 * a.E.norm()) << what;
+    EXPECT_LT((a.C - b.C).norm(), 1e-12 * a.C.norm()) << what;
+    EXPECT_LT((a.P - b.P).norm(), 1e-12 * a.P.norm()) << what;
+    EXPECT_EQ(b.E, b.E.transpose()) << what;
+    EXPECT_EQ(b.P, b.P.transpose()) << what;
+  }
+  // A traced flight never takes the fast path: it needs every sub-step.
+  std::vector<Belief<N>> trace;
+  fly(fast, edges_of(path, NavigationMode::kIns, GuidanceMode::kWaypoint), start, &trace);
+  EXPECT_GT(trace.size(), path.size());
+}
+
+TEST(JointModel, PrecomputedRunsEqualTheSubStepLoop) {
+  NavigationParams nav;
+  expect_runs_equal_the_substep_loop<6>(nav);
+  nav.gps_period_substeps = 3;
+  expect_runs_equal_the_substep_loop<6>(nav);
+  nav.bias_state = true;
+  nav.initial_bias_std = 0.1;
+  expect_runs_equal_the_substep_loop<9>(nav);
+}
+
 // MODEL.md section 5: INS-only waypoint flight from P_start (2 m, 0.4 m/s) for 10 s gives a
 // position sigma of about 6 m under `paper` and about 16 m under `joint`.
 TEST(ExecutionModels, InsOnlyTenSecondsMatchesModelMd) {

@@ -713,6 +713,12 @@ TEST(TubeVolumeCost, HeuristicIsAdmissibleAndConsistent) {
     EXPECT_GE(c, 0.0);
     EXPECT_GE(c, cost.heuristic(a, goal) - cost.heuristic(b, goal) - 1e-9 * (1.0 + c)) << n;
     EXPECT_GE(c, cross_section * (b - a).norm() * (1.0 - 1e-12)) << n;
+    // Monotone in both shapes (the planner's floor before propagating: the end shape contains
+    // S, so the edge costs at least the one ending in S).
+    EXPECT_LE(cost.edge_cost(a, M_a, b, S), c * (1.0 + 1e-12)) << n;
+    EXPECT_LE(cost.edge_cost(a, S, b, M_b), c * (1.0 + 1e-12)) << n;
+    const Mat3 grown = M_b + random_shape(rng, 0.0, 1.0);
+    EXPECT_GE(cost.edge_cost(a, M_a, b, grown), c * (1.0 - 1e-12)) << n;
   }
 }
 

@@ -16,8 +16,16 @@
 // `EdgePropagator` advances the whole belief (P, E and C) along one straight edge, interleaving
 // the guidance step and the navigation filter exactly as MODEL.md section 5 orders them.
 //
-// Thread safety: all classes here are immutable after construction; the scratch buffer passed to
-// `propagate` must not be shared between threads.
+// Speed (issue 6): under the joint model and waypoint tracking, a run of sub-steps without a
+// measurement is a fixed linear map of the joint covariance of [e; x~] that depends only on the
+// sub-step length h. `precompute_runs` forms those maps once for the edge durations a planner
+// will fly (the lattice's 26 moves), so that such an edge costs one congruence per run instead
+// of one closed-loop step per sub-step: INS-only edges become one product, GPS edges one per
+// GPS period. The result equals the sub-step loop up to rounding (relative 1e-15).
+//
+// Thread safety: all classes here are immutable after construction (and after
+// `precompute_runs`, which must be called before the propagator is shared); the scratch buffer
+// passed to `propagate` must not be shared between threads.
 #pragma once
 
 #include <array>
@@ -95,6 +103,13 @@ class EdgePropagator {
                  std::vector<ScalarMeasurement>& scratch,
                  std::vector<Belief<N>>* trace = nullptr) const;
 
+  // Forms the run transfers (see the file comment) for edges of these durations (s, at the
+  // scenario's speed). Effective under kJoint only; untraced waypoint edges whose duration
+  // matches one of them (relative 1e-12) then take the fast path. Call before sharing.
+  void precompute_runs(std::span<const double> edge_durations_s);
+  // Whether an edge of this duration takes the fast path (under waypoint tracking, untraced).
+  bool has_runs_for(double edge_duration_s) const;
+
   ExecutionModelKind kind() const { return kind_; }
   const NavigationFilter<N>& filter() const { return filter_; }
   const GuidanceParams& guidance() const { return guidance_; }
@@ -106,8 +121,30 @@ class EdgePropagator {
   void joint_substep(const ClosedLoopStep& loop, NavigationMode navigation, const SubStep& s,
                      Belief<N>& belief, std::vector<ScalarMeasurement>& scratch) const;
 
+  // The joint covariance of [e; x~] after k sub-steps without a measurement (waypoint tracking,
+  // sub-step h): e <- a11 e + a12 x~ + n_e, x~ <- phi x~ + n_x, Cov([n_e; n_x]) = [qe qc; . qp].
+  struct RunTransfer {
+    Mat6 a11;
+    Eigen::Matrix<double, 6, N> a12;
+    NavMatrix<N> phi;
+    Mat6 qe;
+    Eigen::Matrix<double, 6, N> qc;
+    NavMatrix<N> qp;
+  };
+  struct RunTable {
+    double h = 0.0;
+    int substeps = 0;
+    ClosedLoopStep loop;
+    std::vector<RunTransfer> runs;  // runs[k - 1]: k sub-steps, k = 1..substeps
+  };
+  const RunTable* find_runs(int substeps, double h) const;
+  static void apply_run(const RunTransfer& run, Belief<N>& belief);
+  void propagate_with_runs(const EdgeSpec& edge, const OccupancyMap& terrain, const RunTable& table,
+                           Belief<N>& belief, std::vector<ScalarMeasurement>& scratch) const;
+
   NavigationFilter<N> filter_;
   GuidanceParams guidance_;
+  std::vector<RunTable> run_tables_;
   ExecutionModelKind kind_;
   std::array<std::shared_ptr<const GuidanceModel>, kGuidanceModeCount> guidance_models_;
 };

@@ -46,14 +46,21 @@ struct GuidanceEdge {
 // Invariant (relied on by EdgePropagator, which multiplies by blocks): a guidance law acts only
 // through the commanded acceleration, so the kinematic rows are fixed:
 // transition = [I hI; G_e] and coupling = [0; G_x], feedback = [0; F], with G_e, G_x, F 3 x 6.
+// Both noise matrices are exactly symmetric (the execution models symmetrize only the block
+// their own products can make asymmetric).
 struct ClosedLoopStep {
   double h = 0.0;                      // sub-step length, s
   Mat6 transition = Mat6::Identity();  // I + h A~, A~ = [0 I; -Kp -Kd]
   Mat6 feedback = Mat6::Zero();        // B~ = [0 0; Kp Kd] (1/s^2, 1/s) on the estimate, or zero
   Mat6 coupling = Mat6::Zero();        // -h B~, acting on x~[X; V]
   bool reads_estimate = false;         // feedback != 0
-  Mat6 paper_noise = Mat6::Zero();     // added to E per sub-step by kPaper, m^2, m^2/s, m^2/s^2
-  Mat6 joint_noise = Mat6::Zero();     // added to E per sub-step by kJoint
+  // Set when every 3 x 3 block of G_e, G_x and F is a multiple of the identity (waypoint
+  // tracking): G_e = [ge_x I, ge_v I], G_x = [gx_x I, gx_v I], F = [f_x I, f_v I]. The execution
+  // models then multiply by these scalars instead of by the matrices, with the same result.
+  bool isotropic = false;
+  double ge_x = 0.0, ge_v = 0.0, gx_x = 0.0, gx_v = 0.0, f_x = 0.0, f_v = 0.0;
+  Mat6 paper_noise = Mat6::Zero();  // added to E per sub-step by kPaper, m^2, m^2/s, m^2/s^2
+  Mat6 joint_noise = Mat6::Zero();  // added to E per sub-step by kJoint
 };
 
 class GuidanceModel {

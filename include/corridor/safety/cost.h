@@ -21,7 +21,9 @@ double frustum_volume(double length, const Vec2& axes_a, const Vec2& axes_b);
 
 // The cost objective: an extension point. Contract: edge_cost >= 0; heuristic admissible and
 // consistent with respect to edge_cost (never above the cost of any path to the goal, and
-// h(x) <= edge_cost(x, y) + h(y) for every edge).
+// h(x) <= edge_cost(x, y) + h(y) for every edge); edge_cost non-decreasing in each shape in the
+// Loewner order (M_b' >= M_b implies edge_cost(a, M_a, b, M_b') >= edge_cost(a, M_a, b, M_b)),
+// which lets the planner skip an edge when even the cost ending in S cannot improve a label.
 class CostObjective {
  public:
   virtual ~CostObjective() = default;
