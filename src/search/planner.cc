@@ -110,19 +110,26 @@ struct SearchLabel {
   bool closed = false;
 };
 
+// An open-list entry is either a label to expand, or a lazy move: the edges from an expanded
+// parent along one lattice move, not yet propagated, keyed by a lower bound of their cost (the
+// same for every pair of modes of the successor).
 struct OpenEntry {
   double f;
   double h;
-  StateId state;
-  std::int32_t label;
-  double g;
+  double g;            // label: its cost; lazy move: the floor of the cost through the move
+  StateId state;       // label: its state; lazy move: the successor node's first state
+  std::int32_t label;  // label: its index; lazy move: the parent's label
+  std::int8_t move;    // lazy move: the lattice move from the parent; -1 for a label
 };
-// std::priority_queue pops the largest: "a after b" means a has lower priority.
+// std::priority_queue pops the largest: "a after b" means a has lower priority. At equal keys a
+// label goes before a lazy move into the same node.
 struct LowerPriority {
   bool operator()(const OpenEntry& a, const OpenEntry& b) const {
     if (a.f != b.f) return a.f > b.f;
     if (a.h != b.h) return a.h > b.h;
-    return a.state > b.state;
+    if (a.state != b.state) return a.state > b.state;
+    if (a.move != b.move) return a.move > b.move;
+    return a.label > b.label;
   }
 };
 
@@ -155,7 +162,7 @@ class Search {
     labels_.push_back(root);
     const StateId root_state = state_id(start, root.navigation, root.guidance);
     states_.set(root_state, 0);
-    open_.push({root.h, root.h, root_state, 0, 0.0});
+    open_.push({root.h, root.h, 0.0, root_state, 0, -1});
 
     std::int32_t reached_goal = -1;
     std::int32_t closest = 0;
@@ -164,6 +171,10 @@ class Search {
     while (!open_.empty()) {
       const OpenEntry top = open_.top();
       open_.pop();
+      if (top.move >= 0) {
+        relax(top);
+        continue;
+      }
       SearchLabel<N>& label = labels_[std::size_t(top.label)];
       if (label.closed || label.g != top.g) continue;  // stale entry
       label.closed = true;
@@ -242,9 +253,14 @@ class Search {
            states_.bytes() + statics_.bytes();
   }
 
+  // Lazy edge evaluation: expanding a label only queues its moves, each keyed by the floor of its
+  // edges' cost (the cost ending in S alone, which no belief undercuts). A move's edges are
+  // propagated when its entry is popped, for the states that can still improve; any edge that
+  // could improve a state's label has a floor below that label's key, so it is popped, and
+  // relaxed, before the state closes: the labels are those of eager evaluation, for fewer
+  // propagations and a smaller open list.
   void expand(std::int32_t from_label, const Vec3& goal_position) {
-    // Copy: labels_ may reallocate while successors are added.
-    const SearchLabel<N> from = labels_[std::size_t(from_label)];
+    const SearchLabel<N>& from = labels_[std::size_t(from_label)];
     const NodeIndex a = g_.index(from.node);
     const Vec3 pa = g_.position(a);
     for (int m = 0; m < 26; ++m) {
@@ -257,56 +273,91 @@ class Search {
       const double h = heuristic(nb, pb, goal_position);
       if (!std::isfinite(h)) continue;  // the goal cannot be reached from there even with S alone
       // No belief makes the edge cheaper than the one ending in S alone (the cost is monotone in
-      // both shapes and every augmented ellipsoid contains S): skip a state before propagating
-      // anything when even that cannot improve its label.
+      // both shapes and every augmented ellipsoid contains S).
       const double g_floor = from.g + context_.cost.edge_cost(pa, from.shape, pb, S_);
-      const std::uint8_t navigation = context_.availability.navigation_mask(nb) & modes_.navigation;
-      std::optional<Wall> wall;
-      if (modes_.has(GuidanceMode::kWallFollowing)) {
-        // The direction exactly as the path evaluator forms it, so both see the same wall.
-        wall = context_.availability.wall_for_edge(nb, (g_.position(nb) - pa).normalized());
-      }
-      for (int nav = 0; nav < kNavigationModeCount; ++nav) {
-        if ((navigation & (1u << nav)) == 0) continue;
-        for (int guid = 0; guid < kGuidanceModeCount; ++guid) {
-          if (!modes_.has(GuidanceMode(guid))) continue;
-          if (GuidanceMode(guid) == GuidanceMode::kWallFollowing && !wall) continue;
-          const StateId state = state_id(nb, NavigationMode(nav), GuidanceMode(guid));
-          const std::int32_t existing = states_.find(state);
-          if (existing != StateTable::kNone) {
-            const SearchLabel<N>& old = labels_[std::size_t(existing)];
-            if (old.closed || old.g <= g_floor) continue;
-          }
-          Belief<N> belief = from.belief;
-          ++edges_evaluated_;
-          evaluator_.propagate_along(from.node, nb, NavigationMode(nav), GuidanceMode(guid), wall,
-                                     belief);
-          const Mat3 shape = evaluator_.shape(belief);
-          if (!context_.safety.posable(pb, shape)) continue;
-          if (!context_.safety.sweep_clear(pa, from.shape, pb, shape)) continue;
-          const double g = from.g + context_.cost.edge_cost(pa, from.shape, pb, shape);
-          if (existing != StateTable::kNone && labels_[std::size_t(existing)].g <= g) continue;
+      if (!any_state_can_improve(nb, g_floor)) continue;
+      open_.push({g_floor + h, h, g_floor, state_id(nb, NavigationMode(0), GuidanceMode(0)),
+                  from_label, std::int8_t(m)});
+    }
+  }
 
-          SearchLabel<N> label;
-          label.belief = belief;
-          label.shape = shape;
-          label.g = g;
-          label.h = h;
-          label.parent = from_label;
-          label.node = nb;
-          label.navigation = NavigationMode(nav);
-          label.guidance = GuidanceMode(guid);
-          std::int32_t index = existing;
-          if (index == StateTable::kNone) {
-            index = std::int32_t(labels_.size());
-            labels_.push_back(label);
-            states_.set(state, index);
-          } else {
-            labels_[std::size_t(index)] = label;
-          }
-          ++generated_;
-          open_.push({g + h, h, state, index, g});
+  bool cannot_improve(StateId state, double g) const {
+    const std::int32_t existing = states_.find(state);
+    if (existing == StateTable::kNone) return false;
+    const SearchLabel<N>& old = labels_[std::size_t(existing)];
+    return old.closed || old.g <= g;
+  }
+
+  bool any_state_can_improve(NodeId node, double g) const {
+    const std::uint8_t navigation = context_.availability.navigation_mask(node) & modes_.navigation;
+    for (int nav = 0; nav < kNavigationModeCount; ++nav) {
+      if ((navigation & (1u << nav)) == 0) continue;
+      for (int guid = 0; guid < kGuidanceModeCount; ++guid) {
+        if (!modes_.has(GuidanceMode(guid))) continue;
+        if (!cannot_improve(state_id(node, NavigationMode(nav), GuidanceMode(guid)), g)) {
+          return true;
         }
+      }
+    }
+    return false;
+  }
+
+  // Propagates the edges of the lazy move `entry` into every state of its successor that can
+  // still improve; each traversable edge that improves its state stores a label and queues it.
+  void relax(const OpenEntry& entry) {
+    const NodeId nb = NodeId(entry.state / (kNavigationModeCount * kGuidanceModeCount));
+    if (!any_state_can_improve(nb, entry.g)) return;
+    // Copies: labels_ may reallocate below.
+    const SearchLabel<N>& parent = labels_[std::size_t(entry.label)];
+    const Belief<N> from_belief = parent.belief;
+    const Mat3 from_shape = parent.shape;
+    const double from_g = parent.g;
+    const NodeId from_node = parent.node;
+    const Vec3 pa = g_.position(from_node);
+    const Vec3 pb = pa + moves_[std::size_t(entry.move)].delta_m;
+    std::optional<Wall> wall;
+    if (modes_.has(GuidanceMode::kWallFollowing)) {
+      // The direction exactly as the path evaluator forms it, so both see the same wall.
+      wall = context_.availability.wall_for_edge(nb, (g_.position(nb) - pa).normalized());
+    }
+    const std::uint8_t navigation = context_.availability.navigation_mask(nb) & modes_.navigation;
+    for (int n = 0; n < kNavigationModeCount; ++n) {
+      if ((navigation & (1u << n)) == 0) continue;
+      for (int m = 0; m < kGuidanceModeCount; ++m) {
+        const auto nav = NavigationMode(n);
+        const auto guid = GuidanceMode(m);
+        if (!modes_.has(guid)) continue;
+        if (guid == GuidanceMode::kWallFollowing && !wall) continue;
+        const StateId state = state_id(nb, nav, guid);
+        if (cannot_improve(state, entry.g)) continue;
+        Belief<N> belief = from_belief;
+        ++edges_evaluated_;
+        evaluator_.propagate_along(from_node, nb, nav, guid, wall, belief);
+        const Mat3 shape = evaluator_.shape(belief);
+        if (!context_.safety.posable(pb, shape)) continue;
+        if (!context_.safety.sweep_clear(pa, from_shape, pb, shape)) continue;
+        const double g = from_g + context_.cost.edge_cost(pa, from_shape, pb, shape);
+        if (cannot_improve(state, g)) continue;
+
+        SearchLabel<N> label;
+        label.belief = belief;
+        label.shape = shape;
+        label.g = g;
+        label.h = entry.h;
+        label.parent = entry.label;
+        label.node = nb;
+        label.navigation = nav;
+        label.guidance = guid;
+        std::int32_t index = states_.find(state);
+        if (index == StateTable::kNone) {
+          index = std::int32_t(labels_.size());
+          labels_.push_back(label);
+          states_.set(state, index);
+        } else {
+          labels_[std::size_t(index)] = label;
+        }
+        ++generated_;
+        open_.push({g + entry.h, entry.h, g, state, index, -1});
       }
     }
   }
