@@ -12,3 +12,7 @@ corridor_add_benchmark(safety_benchmark SOURCES safety_benchmark.cc DEPENDS corr
 corridor_add_benchmark(edge_propagation_benchmark SOURCES edge_propagation_benchmark.cc DEPENDS corridor::guidance)
 corridor_add_benchmark(grid_astar_benchmark SOURCES grid_astar_benchmark.cc DEPENDS corridor::baseline)
 target_compile_definitions(grid_astar_benchmark PRIVATE CORRIDOR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+corridor_add_benchmark(planner_benchmark SOURCES planner_benchmark.cc
+  DEPENDS corridor::pipeline corridor::baseline)
+target_compile_definitions(planner_benchmark PRIVATE
+  CORRIDOR_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")

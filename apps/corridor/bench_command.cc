@@ -1,12 +1,15 @@
-// `corridor bench SCENARIO...`: the paper's experiment over a suite of scenarios.
+// `corridor bench SCENARIO...`: the paper's experiment over a suite of scenarios; with
+// --timing, the planner's speed against the plain A* instead (report/timing.h).
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <utility>
 
 #include "commands.h"
 #include "corridor/report/benchmark.h"
 #include "corridor/report/benchmark_report.h"
+#include "corridor/report/timing.h"
 
 namespace corridor::app {
 namespace {
@@ -22,6 +25,9 @@ struct BenchFlags {
   int jobs = 1;
   std::uint64_t max_expansions = 0;
   double time_limit_s = 0.0;
+  std::uint64_t memory_limit_mib = 0;
+  bool timing = false;
+  int repeat = 5;
   std::size_t max_nodes = default_max_nodes();
 };
 
@@ -34,34 +40,87 @@ Status write_text(const std::filesystem::path& path, const std::string& text) {
   return Ok{};
 }
 
-int run_bench(const BenchFlags& flags) {
-  BenchmarkOptions options;
-  options.scenarios = flags.scenarios;
+// The mode sets and execution models of the flags; false (after a message) on a bad one.
+bool parse_runs(const BenchFlags& flags, std::vector<ModeSet>& mode_sets,
+                std::vector<ExecutionModelKind>& models) {
   for (const std::string& text : flags.modes) {
     auto set = parse_mode_set(text);
     if (!set) {
       std::fprintf(stderr, "corridor bench: --modes: %s\n", set.error().message.c_str());
-      return kExitBadInput;
+      return false;
     }
-    options.mode_sets.push_back(*set);
+    mode_sets.push_back(*set);
   }
   for (const std::string& text : flags.models) {
     const auto model = parse_execution_model(text);
     if (!model) {
       std::fprintf(stderr, "corridor bench: --execution-model: expected paper or joint, got '%s'\n",
                    text.c_str());
-      return kExitBadInput;
+      return false;
     }
-    options.execution_models.push_back(*model);
+    models.push_back(*model);
   }
+  return true;
+}
+
+void set_budgets(const BenchFlags& flags, PlannerOptions& planner) {
+  planner.max_expansions = flags.max_expansions;
+  planner.time_limit_s = flags.time_limit_s;
+  planner.memory_limit_bytes = flags.memory_limit_mib << 20;
+  planner.cancel = &interrupted();
+}
+
+int run_timing_bench(const BenchFlags& flags) {
+  TimingOptions options;
+  options.scenarios = flags.scenarios;
+  if (!parse_runs(flags, options.mode_sets, options.execution_models)) return kExitBadInput;
+  if (flags.jobs > 1) {
+    // Runs planned at once share the cores and the caches, which is what a timing must exclude.
+    std::fprintf(stderr, "corridor bench: --timing plans one run at a time; --jobs %d ignored\n",
+                 flags.jobs);
+  }
+  options.repeat = flags.repeat;
+  options.max_nodes = flags.max_nodes;
+  set_budgets(flags, options.planner);
+  options.progress = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
+
+  const std::filesystem::path out(flags.output);
+  std::error_code ec;
+  std::filesystem::create_directories(out, ec);
+  if (ec) {
+    std::fprintf(stderr, "%s: cannot create: %s\n", out.string().c_str(), ec.message().c_str());
+    return kExitIo;
+  }
+  auto result = run_timing(options);
+  if (!result) {
+    std::fprintf(stderr, "%s\n", result.error().message.c_str());
+    return result.error().code == ErrorCode::kIo ? kExitIo : kExitBadInput;
+  }
+  const std::string table = timing_table(*result);
+  std::printf("%s", table.c_str());
+  for (const auto& [name, text] :
+       {std::pair{"timing.json", timing_json(*result)}, std::pair{"timing.md", table}}) {
+    if (Status s = write_text(out / name, text); !s) {
+      std::fprintf(stderr, "%s\n", s.error().message.c_str());
+      return kExitIo;
+    }
+  }
+  std::printf("\nwrote %s and %s\n", (out / "timing.json").string().c_str(),
+              (out / "timing.md").string().c_str());
+  return result->interrupted ? kExitInterrupted : kExitOk;
+}
+
+int run_bench(const BenchFlags& flags) {
+  if (flags.timing) return run_timing_bench(flags);
+  BenchmarkOptions options;
+  options.scenarios = flags.scenarios;
+  if (!parse_runs(flags, options.mode_sets, options.execution_models)) return kExitBadInput;
   options.output_dir = flags.output;
   options.jobs = flags.jobs;
   options.record_time = flags.record_time;
   options.simulate_runs = flags.simulate_runs;
   options.max_nodes = flags.max_nodes;
-  options.planner.max_expansions = flags.max_expansions;
-  options.planner.time_limit_s = flags.time_limit_s;
-  options.planner.cancel = &interrupted();
+  set_budgets(flags, options.planner);
   options.progress = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
 
   const std::filesystem::path out(flags.output);
@@ -98,8 +157,9 @@ int run_bench(const BenchFlags& flags) {
 void add_bench_command(CLI::App& app) {
   auto flags = std::make_shared<BenchFlags>();
   auto* cmd = app.add_subcommand(
-      "bench", "Plan every scenario with every mode set and execution model (the paper's "
-               "experiment); write the plan files, a table and, with --report, the report.");
+      "bench",
+      "Plan every scenario with every mode set and execution model (the paper's "
+      "experiment); write the plan files, a table and, with --report, the report.");
   cmd->add_option("scenarios", flags->scenarios, "Scenario files (YAML)")->required();
   cmd->add_option("--modes", flags->modes, "Mode sets, comma-separated")
       ->delimiter(',')
@@ -108,25 +168,41 @@ void add_bench_command(CLI::App& app) {
       ->delimiter(',')
       ->capture_default_str();
   cmd->add_option("-o,--output", flags->output,
-                  "Folder for plans/, bench.md and (with --report) report.md and figures/")
+                  "Folder for plans/, bench.md and (with --report) report.md and figures/; with "
+                  "--timing, timing.json and timing.md")
       ->capture_default_str();
-  cmd->add_flag("--report", flags->report, "Also write report.md with figures (PNG)");
+  auto* report =
+      cmd->add_flag("--report", flags->report, "Also write report.md with figures (PNG)");
   cmd->add_flag("--record-time", flags->record_time,
                 "Write planning times into the plan files (the tables always show them)");
   cmd->add_option("--jobs", flags->jobs,
                   "Runs planned at once (plans are identical for any value; timings share cores)")
       ->check(CLI::Range(1, 64))
       ->capture_default_str();
-  cmd->add_option("--simulate", flags->simulate_runs,
-                  "Fly every found plan and the uncertainty-blind baseline in this many Monte "
-                  "Carlo runs; the collision rates go into the report (0: none)")
-      ->capture_default_str();
+  auto* simulate =
+      cmd->add_option("--simulate", flags->simulate_runs,
+                      "Fly every found plan and the uncertainty-blind baseline in this many Monte "
+                      "Carlo runs; the collision rates go into the report (0: none)")
+          ->capture_default_str();
   cmd->add_option("--max-expansions", flags->max_expansions, "Per run, 0: no limit")
       ->capture_default_str();
   cmd->add_option("--time-limit", flags->time_limit_s, "Seconds per run, 0: no limit")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  cmd->add_option("--memory-limit", flags->memory_limit_mib,
+                  "Per run: stop when the search holds more than this many MiB (0: no limit)")
+      ->check(CLI::Range(std::uint64_t{0}, std::uint64_t{1} << 40))
+      ->capture_default_str();
   cmd->add_option("--max-nodes", flags->max_nodes, "Refuse maps with more nodes than this")
+      ->capture_default_str();
+  auto* timing = cmd->add_flag(
+      "--timing", flags->timing,
+      "Instead of the plans: time every run --repeat times, one at a time on one thread, with "
+      "the plain A* on the same lattice; write timing.json (corridor-timing/1) and timing.md");
+  timing->excludes(report)->excludes(simulate);
+  cmd->add_option("--repeat", flags->repeat, "With --timing: plans per run (medians and minima)")
+      ->check(CLI::Range(1, 1000))
+      ->needs(timing)
       ->capture_default_str();
   cmd->callback([flags] { command_exit_code() = run_bench(*flags); });
 }

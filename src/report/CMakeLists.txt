@@ -1,3 +1,7 @@
 corridor_add_library(report
-  SOURCES drawing.cc figures.cc benchmark.cc benchmark_report.cc
-  DEPENDS corridor::pipeline corridor::plan_io corridor::simulation PkgConfig::CAIRO)
+  SOURCES drawing.cc figures.cc benchmark.cc benchmark_report.cc timing.cc
+  DEPENDS corridor::pipeline corridor::plan_io corridor::simulation corridor::baseline
+    PkgConfig::CAIRO)
+# The timing report names the build it measured (timing.h: MachineInfo::build_type).
+set_source_files_properties(timing.cc PROPERTIES
+  COMPILE_DEFINITIONS "CORRIDOR_BUILD_TYPE=\"${CMAKE_BUILD_TYPE}\"")

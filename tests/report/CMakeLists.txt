@@ -5,3 +5,7 @@ corridor_add_test(report_test
 corridor_add_test(experiment_test
   SOURCES experiment_test.cc
   DEPENDS corridor::pipeline)
+
+corridor_add_test(timing_test
+  SOURCES timing_test.cc
+  DEPENDS corridor::report)
