@@ -53,6 +53,11 @@ int run_check(const std::string& path, int threads, std::size_t max_nodes) {
   std::printf("modes      %s\n", describe_modes(s.modes).c_str());
   std::printf("setup      %.1f ms (map, availability maps, distance field)\n\n", session.setup_ms());
   print_availability_table(session, stdout);
+  // An occupied start or goal: the scenario reads, but nothing can be planned from or to it.
+  if (Status endpoints = check_endpoints(s, map); !endpoints) {
+    std::fprintf(stderr, "%s\n", endpoints.error().message.c_str());
+    return kExitNoPath;
+  }
   return kExitOk;
 }
 

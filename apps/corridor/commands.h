@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 #include <atomic>
 #include <cstddef>
+#include <cstdint>
 #include <string>
 
 namespace corridor::app {
@@ -24,8 +25,10 @@ enum ExitCode : int {
 std::atomic<bool>& interrupted();
 // The exit code the subcommand that ran chose.
 int& command_exit_code();
-// Default for --max-nodes: what fits in a share of this machine's memory.
+// Default for --max-nodes: what fits in half this machine's memory (corridor/io/scenario.h).
 std::size_t default_max_nodes();
+// Default for simulate's --memory-limit: half this machine's memory, MiB (0 when unknown).
+std::uint64_t default_memory_limit_mib();
 
 void add_check_command(CLI::App& app);
 void add_plan_command(CLI::App& app);

@@ -4,9 +4,8 @@
 #include <exception>
 #include <new>
 
-#include <unistd.h>
-
 #include "commands.h"
+#include "corridor/io/scenario.h"
 
 namespace corridor::app {
 
@@ -20,12 +19,11 @@ int& command_exit_code() {
   return code;
 }
 
-std::size_t default_max_nodes() {
-  // A planned node costs about 100 bytes of maps and search state; allow half the memory.
-  const long pages = sysconf(_SC_PHYS_PAGES);
-  const long page_size = sysconf(_SC_PAGE_SIZE);
-  if (pages <= 0 || page_size <= 0) return 200'000'000;
-  return std::size_t(pages) * std::size_t(page_size) / 2 / 100;
+std::size_t default_max_nodes() { return corridor::default_max_nodes(); }
+
+std::uint64_t default_memory_limit_mib() {
+  const std::size_t memory = physical_memory_bytes();
+  return memory == 0 ? 0 : std::uint64_t(memory / 2) >> 20;
 }
 
 }  // namespace corridor::app
@@ -47,8 +45,9 @@ int main(int argc, char** argv) try {
       "Plans the path and, per segment, the navigation mode (ins, gps, optical_flow, landmark)\n"
       "and guidance mode (waypoint, wall_following) so that the predicted flown-path uncertainty\n"
       "never touches an obstacle and the swept uncertainty volume is smallest.\n\n"
-      "Exit codes: 0 ok, 1 bad input, 2 no path, 3 budget exceeded, 4 I/O error,\n"
-      "70 internal error, 130 interrupted.",
+      "Exit codes: 0 ok, 1 bad input, 2 no path (or start/goal unusable), 3 budget exceeded\n"
+      "(time, expansion or memory limit; partial result written), 4 I/O error, 70 internal\n"
+      "error, 130 interrupted (Ctrl-C; partial result written). See docs/cli.md.",
       "corridor"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "corridor 0.1.0");

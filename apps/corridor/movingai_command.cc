@@ -23,7 +23,9 @@ struct MovingAiFlags {
   std::size_t first = 0;  // 0: every problem
   double tolerance = 1e-6;
   bool summary_only = false;
-  std::uint64_t max_voxels = baseline::kMaxVoxels;
+  std::uint64_t max_voxels = baseline::default_max_voxels();
+  double time_limit_s = 0.0;         // 0: no limit
+  std::uint64_t max_expansions = 0;  // per problem; 0: no limit
 };
 
 double median(std::vector<double> values) {
@@ -60,22 +62,35 @@ int run_movingai(const MovingAiFlags& flags) {
   times_us.reserve(count);
   std::uint64_t expanded = 0;
   double total_us = 0.0, max_error = 0.0;
-  std::size_t wrong = 0;
+  std::size_t wrong = 0, over_budget = 0;
+  bool out_of_time = false;
+  const auto started = std::chrono::steady_clock::now();
   for (std::size_t p = 0; p < count && !interrupted().load(); ++p) {
+    if (flags.time_limit_s > 0.0 &&
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count() >
+            flags.time_limit_s) {
+      out_of_time = true;
+      break;
+    }
     const baseline::MovingAiProblem& problem = scenario->problems[p];
     const auto begin = std::chrono::steady_clock::now();
     const baseline::GridSearchResult result =
-        astar.search(problem.start, problem.goal, {.record_path = false});
+        astar.search(problem.start, problem.goal,
+                     {.record_path = false, .max_expansions = flags.max_expansions});
     const auto end = std::chrono::steady_clock::now();
     const double us = std::chrono::duration<double, std::micro>(end - begin).count();
     times_us.push_back(us);
     total_us += us;
     expanded += result.expanded;
     const bool found = result.status == baseline::GridSearchStatus::kFound;
+    if (result.status == baseline::GridSearchStatus::kBudgetExceeded) ++over_budget;
     const double error = found ? std::abs(result.cost - problem.optimal_cost)
                                : std::numeric_limits<double>::infinity();
     max_error = std::max(max_error, error);
-    if (!(error <= flags.tolerance)) ++wrong;
+    if (!(error <= flags.tolerance) &&
+        result.status != baseline::GridSearchStatus::kBudgetExceeded) {
+      ++wrong;
+    }
     if (!flags.summary_only) {
       if (found) {
         std::printf("%zu %.8f %.8f %.2f %llu\n", p, result.cost, problem.optimal_cost, us,
@@ -89,7 +104,24 @@ int run_movingai(const MovingAiFlags& flags) {
   const double rate = total_us > 0.0 ? double(expanded) / (total_us * 1e-6) : 0.0;
   std::printf("summary problems %zu max_error %.3g median_us %.2f expansions_per_s %.4g\n",
               times_us.size(), max_error, median(times_us), rate);
-  if (interrupted().load()) return kExitInterrupted;
+  if (interrupted().load()) {
+    std::fprintf(stderr, "corridor movingai: interrupted after %zu of %zu problems\n",
+                 times_us.size(), count);
+    return kExitInterrupted;
+  }
+  if (wrong == 0 && (out_of_time || over_budget != 0)) {
+    if (out_of_time) {
+      std::fprintf(stderr,
+                   "corridor movingai: time limit of %g s reached after %zu of %zu problems\n",
+                   flags.time_limit_s, times_us.size(), count);
+    }
+    if (over_budget != 0) {
+      std::fprintf(
+          stderr, "corridor movingai: expansion limit of %llu reached on %zu of %zu problems\n",
+          static_cast<unsigned long long>(flags.max_expansions), over_budget, times_us.size());
+    }
+    return kExitBudget;
+  }
   if (wrong != 0) {
     std::fprintf(stderr,
                  "corridor movingai: %zu of %zu problems differ from the scenario's optimal cost "
@@ -121,8 +153,17 @@ void add_movingai_command(CLI::App& app) {
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   cmd->add_flag("--summary-only", flags->summary_only, "Print only the summary line");
-  cmd->add_option("--max-voxels", flags->max_voxels, "Refuse maps with more voxels than this")
+  cmd->add_option("--max-voxels", flags->max_voxels,
+                  "Refuse maps with more voxels than this (default: what half this machine's "
+                  "memory holds at ~17 bytes per voxel)")
       ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--time-limit", flags->time_limit_s,
+                  "Stop starting problems after this many seconds; exit 3 (0: no limit)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  cmd->add_option("--max-expansions", flags->max_expansions,
+                  "Give up a problem after this many expansions; exit 3 (0: no limit)")
       ->capture_default_str();
   cmd->callback([flags] { command_exit_code() = run_movingai(*flags); });
 }

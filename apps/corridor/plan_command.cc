@@ -48,12 +48,54 @@ int run_plan(const PlanFlags& flags) {
   }
   options.max_expansions = flags.max_expansions;
   options.time_limit_s = flags.time_limit_s;
-  options.memory_limit_bytes = flags.memory_limit_mib << 20;
   options.smooth = !flags.no_smooth;
   options.cancel = &interrupted();
 
+  // --memory-limit bounds the whole run: the maps the session builds (estimated per node, see
+  // kApproxSessionBytesPerNode) are charged first, the search measures what it adds.
+  if (flags.memory_limit_mib > 0) {
+    const std::uint64_t limit = flags.memory_limit_mib << 20;
+    const std::uint64_t maps =
+        std::uint64_t(scenario->lattice.node_count()) * kApproxSessionBytesPerNode;
+    if (maps >= limit) {
+      Plan refused;
+      refused.scenario = scenario->name;
+      refused.modes = options.modes.name;
+      refused.execution_model = std::string(to_string(options.execution_model));
+      refused.status = PlanStatus::kBudgetExceeded;
+      refused.message = "memory limit of " + std::to_string(flags.memory_limit_mib) +
+                        " MiB reached before the search: the map's " +
+                        std::to_string(scenario->lattice.node_count()) + " nodes need about " +
+                        format_bytes(double(maps)) + " for the map, availability maps, distance " +
+                        "field and cost-to-go (~" + std::to_string(kApproxSessionBytesPerNode) +
+                        " bytes per node)";
+      std::fprintf(stderr, "corridor plan: %s\n", refused.message.c_str());
+      if (!flags.output.empty()) {
+        if (Status written = write_plan(refused, flags.output); !written) {
+          std::fprintf(stderr, "%s\n", written.error().message.c_str());
+          return kExitIo;
+        }
+      }
+      return kExitBudget;
+    }
+    options.memory_limit_bytes = limit - maps;
+  }
+
   const PlanningSession session(std::move(*scenario), {flags.threads});
-  const Plan plan = session.plan(options);
+  // An occupied start or goal: the planner reports no path; say where it is written.
+  if (Status endpoints = check_endpoints(session.scenario(), session.map()); !endpoints) {
+    std::fprintf(stderr, "%s\n", endpoints.error().message.c_str());
+  }
+  Plan plan = session.plan(options);
+  // The search states the limit it was given, the part left after the maps: name both.
+  if (const std::string search_limit =
+          "memory limit of " + std::to_string(options.memory_limit_bytes >> 20) + " MiB reached";
+      flags.memory_limit_mib > 0 && plan.message.rfind(search_limit, 0) == 0) {
+    plan.message =
+        "memory limit of " + std::to_string(flags.memory_limit_mib) + " MiB reached (~" +
+        std::to_string(((flags.memory_limit_mib << 20) - options.memory_limit_bytes) >> 20) +
+        " MiB of maps, the rest for the search)" + plan.message.substr(search_limit.size());
+  }
   print_plan_summary(plan, stdout);
   if (!flags.output.empty()) {
     if (Status written = write_plan(plan, flags.output, {.record_time = flags.record_time});
@@ -62,6 +104,9 @@ int run_plan(const PlanFlags& flags) {
       return kExitIo;
     }
     std::printf("wrote      %s\n", flags.output.c_str());
+  }
+  if (plan.status == PlanStatus::kBudgetExceeded) {
+    std::fprintf(stderr, "corridor plan: %s\n", plan.message.c_str());
   }
   switch (plan.status) {
     case PlanStatus::kFound: return kExitOk;
@@ -96,7 +141,9 @@ void add_plan_command(CLI::App& app) {
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   cmd->add_option("--memory-limit", flags->memory_limit_mib,
-                  "Stop when the search holds more than this many MiB (0: no limit)")
+                  "Stop when the maps (estimated at ~126 bytes per node) and the search hold "
+                  "more than this many MiB, with budget_exceeded (0: no limit)")
+      ->check(CLI::Range(std::uint64_t{0}, std::uint64_t{1} << 40))
       ->capture_default_str();
   cmd->add_flag("--no-smooth", flags->no_smooth, "Skip the Theta*-like smoothing");
   cmd->add_flag("--record-time", flags->record_time,

@@ -28,6 +28,8 @@ struct SimulateFlags {
   bool exact_truth = false;
   std::string filter = "nominal";
   std::size_t max_nodes = default_max_nodes();
+  double time_limit_s = 0.0;                                    // 0: no limit
+  std::uint64_t memory_limit_mib = default_memory_limit_mib();  // 0: no limit
 };
 
 // How many nodes of a flight fall outside the consistent range, per statistic.
@@ -95,9 +97,34 @@ int run_simulate(const SimulateFlags& flags) {
   options.simulation.filter_linearization =
       flags.filter == "ekf" ? FilterLinearization::kEstimate : FilterLinearization::kNominal;
   options.simulation.cancel = &interrupted();
+  options.simulation.time_limit_s = flags.time_limit_s;
+  options.simulation.keep_partial = true;
   options.baseline = !flags.no_baseline;
 
+  // --memory-limit bounds the maps the session builds (estimated per node) and the run records
+  // of both flights (the runs are capped at what fits before any is flown).
+  const std::uint64_t maps_bytes =
+      std::uint64_t(scenario->lattice.node_count()) * kApproxSessionBytesPerNode;
+  if (flags.memory_limit_mib > 0) {
+    const std::uint64_t limit = flags.memory_limit_mib << 20;
+    const std::uint64_t maps = maps_bytes;
+    if (maps >= limit) {
+      std::fprintf(stderr,
+                   "corridor simulate: memory limit of %llu MiB reached before the first run: the "
+                   "map's %zu nodes need about %s (~%zu bytes per node)\n",
+                   static_cast<unsigned long long>(flags.memory_limit_mib),
+                   scenario->lattice.node_count(), format_bytes(double(maps)).c_str(),
+                   kApproxSessionBytesPerNode);
+      return kExitBudget;
+    }
+    options.simulation.memory_limit_bytes = limit - maps;
+  }
+
   const PlanningSession session(std::move(*scenario), {flags.threads});
+  if (Status endpoints = check_endpoints(session.scenario(), session.map()); !endpoints) {
+    std::fprintf(stderr, "%s\n", endpoints.error().message.c_str());
+    return kExitBadInput;
+  }
   const auto t0 = std::chrono::steady_clock::now();
   Result<SimulationReport> report = simulate_plan(session, *plan, options);
   const double seconds =
@@ -105,6 +132,7 @@ int run_simulate(const SimulateFlags& flags) {
   if (!report) {
     std::fprintf(stderr, "corridor simulate: %s\n", report.error().message.c_str());
     if (interrupted().load()) return kExitInterrupted;
+    if (report.error().code == ErrorCode::kBudgetExceeded) return kExitBudget;
     return report.error().code == ErrorCode::kInternal ? kExitInternal : kExitBadInput;
   }
   std::printf("simulated  %s (%s, %s model), %zu runs, seed %llu, %d threads, %.2f s\n",
@@ -124,6 +152,18 @@ int run_simulate(const SimulateFlags& flags) {
     }
     std::printf("wrote      %s, %s, %s\n", files->json.c_str(), files->markdown.c_str(),
                 files->figure.c_str());
+  }
+  if (report->stop != SimulationStop::kNone) {
+    const std::string share =
+        report->stop == SimulationStop::kMemoryLimit
+            ? " (what --memory-limit " + std::to_string(flags.memory_limit_mib) +
+                  " MiB leaves after ~" + format_bytes(double(maps_bytes)) + " for the maps)"
+            : std::string();
+    std::fprintf(stderr,
+                 "corridor simulate: %s%s; the report holds the statistics of the runs "
+                 "completed\n",
+                 report->stop_message.c_str(), share.c_str());
+    return report->stop == SimulationStop::kCancelled ? kExitInterrupted : kExitBudget;
   }
   return kExitOk;
 }
@@ -166,7 +206,19 @@ void add_simulate_command(CLI::App& app) {
                 "Do not feed the nominal turn forward at the nodes (turns become transients)");
   cmd->add_flag("--exact-truth", flags->exact_truth,
                 "Integrate the true motion exactly (zero-order hold) instead of by Euler steps");
-  cmd->add_option("--max-nodes", flags->max_nodes, "Refuse maps with more nodes than this")
+  cmd->add_option("--max-nodes", flags->max_nodes,
+                  "Refuse maps with more nodes than this (default: what half this machine's "
+                  "memory holds)")
+      ->capture_default_str();
+  cmd->add_option("--time-limit", flags->time_limit_s,
+                  "Start no run after this many seconds; the report covers the runs completed, "
+                  "exit 3 (0: no limit)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  cmd->add_option("--memory-limit", flags->memory_limit_mib,
+                  "MiB for the maps (estimated) and the run records; fewer runs fly when they "
+                  "do not fit, exit 3 (default: half this machine's memory; 0: no limit)")
+      ->check(CLI::Range(std::uint64_t{0}, std::uint64_t{1} << 40))
       ->capture_default_str();
   cmd->callback([flags] { command_exit_code() = run_simulate(*flags); });
 }

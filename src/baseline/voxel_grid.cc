@@ -1,7 +1,10 @@
 #include "corridor/baseline/voxel_grid.h"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <string>
 
@@ -23,11 +26,25 @@ std::array<Move, kMoveCount> make_moves() {
   return table;
 }
 
+std::string gib_text(double bytes) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.1f GiB", bytes / double(std::uint64_t{1} << 30));
+  return text;
+}
+
 std::string size_text(const NodeIndex& size) {
   return std::to_string(size.i) + " x " + std::to_string(size.j) + " x " + std::to_string(size.k);
 }
 
 }  // namespace
+
+std::uint64_t default_max_voxels() {
+  const long pages = sysconf(_SC_PHYS_PAGES);
+  const long page_size = sysconf(_SC_PAGE_SIZE);
+  if (pages <= 0 || page_size <= 0) return kMaxVoxels;
+  const std::uint64_t memory = std::uint64_t(pages) * std::uint64_t(page_size);
+  return std::min(kMaxVoxels, memory / 2 / kApproxBytesPerVoxel);
+}
 
 const std::array<Move, kMoveCount>& moves() {
   static const std::array<Move, kMoveCount> table = make_moves();
@@ -47,7 +64,11 @@ Result<VoxelGrid> VoxelGrid::create(const NodeIndex& size, std::uint64_t max_vox
   if (voxels > max_voxels) {
     return make_error(ErrorCode::kInvalidInput,
                       "voxel grid of " + size_text(size) + " = " + std::to_string(voxels) +
-                          " voxels is larger than the limit of " + std::to_string(max_voxels));
+                          " voxels is larger than the limit of " + std::to_string(max_voxels) +
+                          " (searching it would need about " +
+                          gib_text(double(voxels) * double(kApproxBytesPerVoxel)) +
+                          " of memory at ~" + std::to_string(kApproxBytesPerVoxel) +
+                          " bytes per voxel; raise the limit with --max-voxels)");
   }
   // The search numbers padded voxels with 32 bits and its sizes are ints.
   const std::uint64_t limit = std::numeric_limits<std::uint32_t>::max();

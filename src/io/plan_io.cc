@@ -1,6 +1,12 @@
 #include "corridor/io/plan_io.h"
 
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <array>
+#include <climits>
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <initializer_list>
 #include <nlohmann/json.hpp>
@@ -11,6 +17,52 @@ namespace corridor {
 namespace {
 
 using Json = nlohmann::ordered_json;
+
+// Refuse files larger than this unread, and deeper nesting than kMaxNesting. A plan node is about
+// 2 KB of JSON, so 256 MiB holds 100,000 nodes; nlohmann-json needs at most ~16 bytes of memory
+// per byte of JSON (a list of empty lists), which bounds a hostile file to ~4 GB.
+constexpr std::streamoff kMaxPlanBytes = std::streamoff(256) << 20;
+constexpr int kMaxNesting = 32;
+
+// ":line:column" of the 1-based byte `byte` of `text` (nlohmann-json counts bytes from 1).
+std::string position(std::string_view text, std::size_t byte) {
+  const std::size_t end = std::min(byte > 0 ? byte - 1 : 0, text.size());
+  std::size_t line = 1, column = 1;
+  for (std::size_t i = 0; i < end; ++i) {
+    if (text[i] == '\n') {
+      ++line;
+      column = 1;
+    } else {
+      ++column;
+    }
+  }
+  return ":" + std::to_string(line) + ":" + std::to_string(column);
+}
+
+// At most `limit` bytes of `text` with control and non-ASCII bytes written as \xNN, so that a
+// message stays one printable line whatever the file held.
+std::string printable(std::string_view text, std::size_t limit) {
+  std::string out;
+  for (std::size_t i = 0; i < text.size() && i < limit; ++i) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    if (c >= 0x20 && c < 0x7f) {
+      out += char(c);
+    } else {
+      static const char* const kHex = "0123456789abcdef";
+      out += "\\x";
+      out += kHex[c >> 4];
+      out += kHex[c & 15];
+    }
+  }
+  if (text.size() > limit) out += "...";
+  return out;
+}
+
+std::string format_double(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.6g", v);
+  return text;
+}
 
 Json matrix_json(const Mat6& m) {
   Json rows = Json::array();
@@ -45,6 +97,59 @@ Json path_json(const PlanPath& path) {
   Json nodes = Json::array();
   for (const PlanNode& node : path.nodes) nodes.push_back(node_json(node));
   return {{"cost_m3", path.cost_m3}, {"length_m", path.length_m}, {"nodes", std::move(nodes)}};
+}
+
+// Why `m` is not a covariance (symmetric positive semi-definite, within rounding), or empty.
+// Symmetry: |m_rc - m_cr| <= 1e-9 max|m|; eigenvalues of the symmetric part >= -1e-9 of the
+// largest magnitude: the writer's matrices pass with a margin of millions of ulps.
+std::string covariance_problem(const Mat6& m) {
+  constexpr double kTolerance = 1e-9;
+  const double scale = m.cwiseAbs().maxCoeff();
+  if (scale == 0.0) return {};
+  for (int r = 0; r < 6; ++r) {
+    for (int c = r + 1; c < 6; ++c) {
+      if (std::abs(m(r, c) - m(c, r)) > kTolerance * scale) {
+        return "not symmetric: [" + std::to_string(r) + "][" + std::to_string(c) +
+               "] = " + format_double(m(r, c)) + " but [" + std::to_string(c) + "][" +
+               std::to_string(r) + "] = " + format_double(m(c, r));
+      }
+    }
+  }
+  const Eigen::SelfAdjointEigenSolver<Mat6> eigen(0.5 * (m + m.transpose()),
+                                                  Eigen::EigenvaluesOnly);
+  if (eigen.info() != Eigen::Success) return "its eigenvalues could not be computed";
+  const double smallest = eigen.eigenvalues().minCoeff();
+  const double largest = eigen.eigenvalues().cwiseAbs().maxCoeff();
+  if (smallest < -kTolerance * largest) {
+    return "not positive semi-definite: smallest eigenvalue " + format_double(smallest) +
+           " (largest " + format_double(largest) + ")";
+  }
+  return {};
+}
+
+// The byte offset where `text` nests arrays and objects deeper than `limit`, or npos. Strings are
+// skipped (with their escapes), so brackets inside them do not count. nlohmann-json has no depth
+// limit of its own; a plan nests 6 levels (top, path, nodes, node, matrix, row).
+std::size_t nesting_beyond(std::string_view text, int limit) {
+  int depth = 0;
+  bool in_string = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (in_string) {
+      if (c == '\\') {
+        ++i;
+      } else if (c == '"') {
+        in_string = false;
+      }
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      if (++depth > limit) return i;
+    } else if (c == ']' || c == '}') {
+      --depth;
+    }
+  }
+  return std::string_view::npos;
 }
 
 // Strict reading: each accessor checks the type and reports the key path.
@@ -115,7 +220,8 @@ class Reader {
       fail(key, "a list of 3 numbers");
       return out;
     }
-    for (int i = 0; i < 3; ++i) out[i] = number(&(*v)[std::size_t(i)], key + "[" + std::to_string(i) + "]");
+    for (int i = 0; i < 3; ++i)
+      out[i] = number(&(*v)[std::size_t(i)], key + "[" + std::to_string(i) + "]");
     return out;
   }
 
@@ -133,11 +239,21 @@ class Reader {
         return out;
       }
       for (int c = 0; c < 6; ++c) {
-        out(r, c) = number(&row[std::size_t(c)], key + "[" + std::to_string(r) + "][" +
-                                                     std::to_string(c) + "]");
+        out(r, c) = number(&row[std::size_t(c)],
+                           key + "[" + std::to_string(r) + "][" + std::to_string(c) + "]");
       }
     }
     return out;
+  }
+
+  // A 6 x 6 matrix that must be a covariance.
+  Mat6 covariance(const Json* v, const std::string& key) {
+    Mat6 m = matrix(v, key);
+    if (v == nullptr || failed()) return m;
+    if (const std::string problem = covariance_problem(m); !problem.empty()) {
+      fail(key, "a covariance (symmetric positive semi-definite 6 x 6 matrix), " + problem);
+    }
+    return m;
   }
 
   template <class Mode, class Parse>
@@ -162,9 +278,12 @@ class Reader {
     only_keys(j, where, {"index", "position", "t_s", "navigation", "guidance", "P", "E", "wall"});
     const Json* index = member(j, where, "index");
     if (index != nullptr) {
-      if (!index->is_array() || index->size() != 3 || !(*index)[0].is_number_integer() ||
-          !(*index)[1].is_number_integer() || !(*index)[2].is_number_integer()) {
-        fail(join(where, "index"), "a list of 3 integers");
+      const auto in_range = [](const Json& x) {
+        return x.is_number_unsigned() && x.get<std::uint64_t>() <= std::uint64_t(INT_MAX);
+      };
+      if (!index->is_array() || index->size() != 3 || !in_range((*index)[0]) ||
+          !in_range((*index)[1]) || !in_range((*index)[2])) {
+        fail(join(where, "index"), "a list of 3 integers in [0, 2147483647]");
       } else {
         n.index = {(*index)[0].get<int>(), (*index)[1].get<int>(), (*index)[2].get<int>()};
       }
@@ -175,8 +294,8 @@ class Reader {
                                         join(where, "navigation"), parse_navigation_mode, first);
     n.guidance = mode<GuidanceMode>(member(j, where, "guidance", !first), join(where, "guidance"),
                                     parse_guidance_mode, first);
-    n.P = matrix(member(j, where, "P"), join(where, "P"));
-    n.E = matrix(member(j, where, "E"), join(where, "E"));
+    n.P = covariance(member(j, where, "P"), join(where, "P"));
+    n.E = covariance(member(j, where, "E"), join(where, "E"));
     if (const Json* wall = member(j, where, "wall", false)) {
       const std::string w = join(where, "wall");
       if (!wall->is_object()) {
@@ -212,7 +331,8 @@ class Reader {
       return p;
     }
     for (std::size_t i = 0; i < nodes->size() && !failed(); ++i) {
-      p.nodes.push_back(node((*nodes)[i], join(where, "nodes") + "[" + std::to_string(i) + "]", i == 0));
+      p.nodes.push_back(
+          node((*nodes)[i], join(where, "nodes") + "[" + std::to_string(i) + "]", i == 0));
     }
     return p;
   }
@@ -259,13 +379,29 @@ Status write_plan(const Plan& plan, const std::string& path, const PlanWriteOpti
 }
 
 Result<Plan> parse_plan(const std::string& json_text, const std::string& source) {
+  if (json_text.size() > std::size_t(kMaxPlanBytes)) {
+    return make_error(ErrorCode::kInvalidInput, source + ": the file is more than the " +
+                                                    std::to_string(kMaxPlanBytes >> 20) +
+                                                    " MiB a plan may have");
+  }
+  if (const std::size_t at = nesting_beyond(json_text, kMaxNesting); at != std::string::npos) {
+    return make_error(ErrorCode::kInvalidInput, source + ": JSON nested deeper than " +
+                                                    std::to_string(kMaxNesting) +
+                                                    " levels at byte " + std::to_string(at) +
+                                                    " (a plan nests 6): not a plan file");
+  }
   Json j;
   try {
     j = Json::parse(json_text);
   } catch (const Json::parse_error& e) {
-    return make_error(ErrorCode::kInvalidInput,
-                      source + ": not valid JSON (byte " + std::to_string(e.byte) + "): " +
-                          std::string(e.what()).substr(std::string(e.what()).rfind(':') + 1));
+    // e.what() is "[json.exception.parse_error.101] parse error at line L, column C: why";
+    // the position is given as file:line:column like the scenario reader's, the reason kept.
+    const std::string what = e.what();
+    const std::size_t column = what.find(", column ");
+    const std::size_t why = column == std::string::npos ? column : what.find(": ", column);
+    const std::string reason = why == std::string::npos ? what : what.substr(why + 2);
+    return make_error(ErrorCode::kInvalidInput, source + position(json_text, e.byte) +
+                                                    ": not valid JSON: " + printable(reason, 200));
   } catch (const Json::exception& e) {
     // A number beyond a double's range ("1e400") is thrown as out_of_range (406), not as
     // parse_error; found by fuzzing (docs/reliability.md). e.what() is "[json.exception...] why".
@@ -273,14 +409,15 @@ Result<Plan> parse_plan(const std::string& json_text, const std::string& source)
     const std::size_t why = what.find("] ");
     return make_error(ErrorCode::kInvalidInput,
                       source + ": not valid JSON: " +
-                          (why == std::string::npos ? what : what.substr(why + 2)).substr(0, 200));
+                          printable(why == std::string::npos ? what : what.substr(why + 2), 200));
   }
   Reader r(source);
   if (!j.is_object()) {
     return make_error(ErrorCode::kInvalidInput, source + ": expected a JSON object at top level");
   }
-  r.only_keys(j, "", {"format", "scenario", "modes", "execution_model", "status", "message",
-                      "cost_m3", "length_m", "raw", "smoothed", "stats"});
+  r.only_keys(j, "",
+              {"format", "scenario", "modes", "execution_model", "status", "message", "cost_m3",
+               "length_m", "raw", "smoothed", "stats"});
   Plan plan;
   const std::string format = r.text(r.member(j, "", "format"), "format");
   if (!r.failed() && format != kPlanFormat) {
@@ -308,7 +445,8 @@ Result<Plan> parse_plan(const std::string& json_text, const std::string& source)
     if (!stats->is_object()) {
       r.fail("stats", "an object");
     } else {
-      r.only_keys(*stats, "stats", {"expanded", "generated", "edges_evaluated", "time_ms", "peak_bytes"});
+      r.only_keys(*stats, "stats",
+                  {"expanded", "generated", "edges_evaluated", "time_ms", "peak_bytes"});
       plan.stats.expanded = r.count(r.member(*stats, "stats", "expanded"), "stats.expanded");
       plan.stats.generated = r.count(r.member(*stats, "stats", "generated"), "stats.generated");
       plan.stats.edges_evaluated =
@@ -322,18 +460,20 @@ Result<Plan> parse_plan(const std::string& json_text, const std::string& source)
 }
 
 Result<Plan> read_plan(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    return make_error(ErrorCode::kIo, path + ": cannot read: it is a directory");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) return make_error(ErrorCode::kIo, path + ": cannot open for reading");
-  in.seekg(0, std::ios::end);
-  const std::streamoff size = in.tellg();
-  constexpr std::streamoff kMaxBytes = std::streamoff(1) << 30;
-  if (size > kMaxBytes) {
-    return make_error(ErrorCode::kInvalidInput, path + ": larger than 1 GiB, refusing to read");
+  // Read in chunks, at most one past the limit: a pipe or device has no size and may not end.
+  std::string text;
+  std::array<char, 1 << 16> buffer{};
+  while (in && text.size() <= std::size_t(kMaxPlanBytes)) {
+    in.read(buffer.data(), std::streamsize(buffer.size()));
+    text.append(buffer.data(), std::size_t(in.gcount()));
   }
-  in.seekg(0, std::ios::beg);
-  std::string text(std::size_t(std::max<std::streamoff>(size, 0)), '\0');
-  in.read(text.data(), std::streamsize(text.size()));
-  if (!in) return make_error(ErrorCode::kIo, path + ": read failed");
+  if (in.bad()) return make_error(ErrorCode::kIo, path + ": read failed");
   if (text.empty()) return make_error(ErrorCode::kInvalidInput, path + ": the file is empty");
   return parse_plan(text, path);
 }

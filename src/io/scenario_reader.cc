@@ -1,3 +1,4 @@
+#include <unistd.h>
 #include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
@@ -67,18 +68,6 @@ std::string format_node(const NodeIndex& n) {
 std::string format_metres(double m) {
   char text[32];
   std::snprintf(text, sizeof text, "%.6g", m);
-  return text;
-}
-
-std::string format_bytes(double bytes) {
-  constexpr std::array<const char*, 5> kUnits = {"bytes", "KiB", "MiB", "GiB", "TiB"};
-  std::size_t unit = 0;
-  while (bytes >= 1024.0 && unit + 1 < kUnits.size()) {
-    bytes /= 1024.0;
-    ++unit;
-  }
-  char text[48];
-  std::snprintf(text, sizeof text, unit == 0 ? "%.0f %s" : "%.1f %s", bytes, kUnits[unit]);
   return text;
 }
 
@@ -225,11 +214,12 @@ class ScenarioParser {
                  std::to_string(g.size.i) + " x " + std::to_string(g.size.j) + " x " +
                      std::to_string(g.size.k) + " = " + count +
                      " nodes is more than the limit of " + std::to_string(limit) +
-                     " (it would need about " +
-                     format_bytes(approx_nodes * double(kApproxBytesPerNode)) + " at ~" +
+                     " (planning it would need about " +
+                     format_bytes(approx_nodes * double(kApproxBytesPerNode)) + " of memory at ~" +
                      std::to_string(kApproxBytesPerNode) +
-                     " bytes per node for labels and availability maps); use a coarser "
-                     "resolution or a smaller map, or raise the node limit (--max-nodes)");
+                     " bytes per node for the map, availability maps, distance field, cost-to-go "
+                     "and search tables); use a coarser resolution or a smaller map, or raise "
+                     "the node limit (--max-nodes)");
   }
 
   void read_terrain(const Fields& top, Scenario& s) {
@@ -575,6 +565,31 @@ bool clip_to_lattice(const LatticeGeometry& g, double& lo, double& hi, int a, in
 }
 
 }  // namespace
+
+std::string format_bytes(double bytes) {
+  constexpr std::array<const char*, 5> kUnits = {"bytes", "KiB", "MiB", "GiB", "TiB"};
+  std::size_t unit = 0;
+  while (bytes >= 1024.0 && unit + 1 < kUnits.size()) {
+    bytes /= 1024.0;
+    ++unit;
+  }
+  char text[48];
+  std::snprintf(text, sizeof text, unit == 0 ? "%.0f %s" : "%.1f %s", bytes, kUnits[unit]);
+  return text;
+}
+
+std::size_t physical_memory_bytes() {
+  const long pages = sysconf(_SC_PHYS_PAGES);
+  const long page_size = sysconf(_SC_PAGE_SIZE);
+  if (pages <= 0 || page_size <= 0) return 0;
+  return std::size_t(pages) * std::size_t(page_size);
+}
+
+std::size_t default_max_nodes() {
+  const std::size_t memory = physical_memory_bytes();
+  if (memory == 0) return 200'000'000;
+  return memory / 2 / kApproxBytesPerNode;
+}
 
 Result<Scenario> parse_scenario(const std::string& yaml_text, const std::string& source,
                                 const ScenarioLimits& limits) {

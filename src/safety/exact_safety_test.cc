@@ -45,6 +45,19 @@ class QuadraticForm {
   bool valid_ = false;
 };
 
+// Whether the closed-form inverse `inverse` of the positive definite M is accurate enough for
+// the row spans and end tangents below: an upper bound of the condition number,
+// lambda_max_upper_bound(M) * tr(M^-1) (tr(M^-1) >= 1 / lambda_min), under 1e6, so that the
+// inverse's rounding (~1e2 cond eps relative) stays three orders of magnitude below their 1e-7
+// slack. Near-singular shapes (a safety distance of 1e-6 m on one axis, a needle of E) fail it;
+// found by tests/safety/near_singular_test.cc, where they made the row spans skip occupied nodes
+// inside the ellipsoid.
+constexpr double kMaxConditionForInverse = 1e6;
+bool inverse_is_accurate(const Mat3& M, const Mat3& inverse) {
+  const double bound = safety_internal::lambda_max_upper_bound(M) * inverse.trace();
+  return bound > 0.0 && bound < kMaxConditionForInverse;
+}
+
 // Half-extents of the ellipsoid's axis-aligned bounding box: sqrt(M_ii) per axis.
 Vec3 half_extent(const Mat3& M) { return M.diagonal().cwiseMax(0.0).cwiseSqrt(); }
 
@@ -52,15 +65,21 @@ Vec3 half_extent(const Mat3& M) { return M.diagonal().cwiseMax(0.0).cwiseSqrt();
 // row (y, z), q(x) = m00 dx^2 + 2 beta dx + gamma (m = M^-1, beta = m01 dy + m02 dz,
 // gamma = m11 dy^2 + 2 m12 dy dz + m22 dz^2) is lowest, gamma - beta^2 / m00, at
 // dx = -beta / m00. The span is widened to q <= 1 + 1e-7, far above the rounding of m for any
-// reasonably conditioned M, so that it never loses a node that the exact q puts inside.
+// reasonably conditioned M, so that it never loses a node that the exact q puts inside. For an
+// ill-conditioned M (inverse_is_accurate false) every span is the whole row: the box's nodes are
+// all handed to the exact q.
 class EllipsoidRows {
  public:
   // M positive definite. The closed-form (cofactor) inverse is cheap and, for the shapes of
-  // this planner (condition numbers far below 1e7), well within the slack.
+  // this planner (condition numbers far below 1e6), well within the slack.
   EllipsoidRows(const Vec3& c, const Mat3& M) : c_(c), m_(M.inverse()) {
     inverse_m00_ = 1.0 / m_(0, 0);
+    whole_rows_ = !inverse_is_accurate(M, m_);
   }
   safety_internal::RowSpan operator()(double y, double z) const {
+    if (whole_rows_) {
+      return {-std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
+    }
     const double dy = y - c_.y();
     const double dz = z - c_.z();
     const double beta = m_(0, 1) * dy + m_(0, 2) * dz;
@@ -76,6 +95,7 @@ class EllipsoidRows {
   Vec3 c_;
   Mat3 m_;
   double inverse_m00_ = 1.0;
+  bool whole_rows_ = false;
 };
 
 // The swept function f(t) of a node, its value and slope at both ends of the edge, from the
@@ -93,9 +113,12 @@ class EndTangents {
         d_(b - a),
         delta_(M_b - M_a),
         inverse_a_(M_a.inverse()),
-        inverse_b_(M_b.inverse()) {}
+        inverse_b_(M_b.inverse()),
+        accurate_(inverse_is_accurate(M_a, inverse_a_) && inverse_is_accurate(M_b, inverse_b_)) {}
 
+  // kUnknown for every node when an end's inverse is not accurate: EdgeSweep decides.
   Verdict classify(const Vec3& x) const {
+    if (!accurate_) return Verdict::kUnknown;
     const Vec3 r0 = x - a_;
     const Vec3 y0 = inverse_a_ * r0;
     const double f0 = r0.dot(y0);
@@ -115,6 +138,7 @@ class EndTangents {
  private:
   Vec3 a_, b_, d_;
   Mat3 delta_, inverse_a_, inverse_b_;
+  bool accurate_ = true;
 };
 
 }  // namespace

@@ -1,6 +1,7 @@
 #include "corridor/simulation/simulation_report.h"
 
 #include <Eigen/Cholesky>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -283,38 +284,122 @@ Result<SimulationReport> simulate_plan(const PlanningSession& session, const Pla
     return make_error(ErrorCode::kInvalidInput,
                       "unknown execution model '" + plan.execution_model + "' in the plan");
   }
+  const auto started = std::chrono::steady_clock::now();
   const PlanPath& path = plan.smoothed.empty() ? plan.raw : plan.smoothed;
   Result<Flight> flight = flight_from_plan(session, path, *plan_model, "plan");
   if (!flight) return flight.error();
-  Result<MonteCarloResult> mc = simulate_flight(session.context(), *flight, options.simulation);
-  if (!mc) return mc.error();
 
   SimulationReport report;
-  report.scenario = session.scenario().name;
-  report.plan_modes = plan.modes;
-  report.plan_execution_model = std::string(to_string(*plan_model));
-  report.runs = options.simulation.runs;
-  report.seed = options.simulation.seed;
-  report.corner_feedforward = options.simulation.corner_feedforward;
-  report.exact_truth = options.simulation.exact_truth;
-  report.filter_linearization = options.simulation.filter_linearization;
-  report.expectations = consistency_expectations(report.runs, options.confidence);
-  report.plan = summarize_flight(*flight, *mc, options.confidence);
-
+  std::optional<Flight> baseline;
   if (options.baseline) {
     Result<ShortestPath> shortest = shortest_safe_path(session.context());
     if (!shortest) {
       report.baseline_problem = shortest.error().message;
     } else {
       const std::vector<PathStep> steps = baseline_steps(session.context(), shortest->nodes);
-      Result<Flight> baseline = flight_from_steps(session, steps, "baseline");
-      if (!baseline) return baseline.error();
-      Result<MonteCarloResult> flown =
-          simulate_flight(session.context(), *baseline, options.simulation);
-      if (!flown) return flown.error();
-      report.baseline = summarize_flight(*baseline, *flown, options.confidence);
+      Result<Flight> made = flight_from_steps(session, steps, "baseline");
+      if (!made) return made.error();
+      baseline = std::move(*made);
     }
   }
+
+  SimulationOptions simulation = options.simulation;
+  const std::size_t requested = simulation.runs;
+  SimulationStop stop = SimulationStop::kNone;
+  const auto stop_message = [&](std::size_t flown) {
+    std::string why;
+    switch (stop) {
+      case SimulationStop::kTimeLimit:
+        why = "time limit of " + fixed(options.simulation.time_limit_s, 3) + " s reached";
+        break;
+      case SimulationStop::kMemoryLimit:
+        why = "memory limit of " +
+              fixed(double(options.simulation.memory_limit_bytes) / double(std::uint64_t{1} << 20),
+                    1) +
+              " MiB for the run records reached";
+        break;
+      case SimulationStop::kCancelled:
+        why = "interrupted";
+        break;
+      case SimulationStop::kNone:
+        break;
+    }
+    return why + " after " + std::to_string(flown) + " of " + std::to_string(requested) + " runs";
+  };
+  // Both flights' records share the memory budget: cap the runs once, for both.
+  if (simulation.memory_limit_bytes > 0) {
+    const std::size_t sampled = std::min(simulation.sample_trajectories, simulation.runs);
+    SimulationRecordBytes bytes = simulation_record_bytes(*flight, sampled);
+    if (baseline) {
+      const SimulationRecordBytes more = simulation_record_bytes(*baseline, sampled);
+      bytes.per_run += more.per_run;
+      bytes.fixed += more.fixed;
+    }
+    const std::uint64_t limit = simulation.memory_limit_bytes;
+    const std::uint64_t fit = limit > bytes.fixed ? (limit - bytes.fixed) / bytes.per_run : 0;
+    if (fit < simulation.runs) {
+      simulation.runs = std::size_t(fit);
+      stop = SimulationStop::kMemoryLimit;
+    }
+    simulation.memory_limit_bytes = 0;
+  }
+  const auto refuse_partial = [&](std::size_t flown) -> Error {
+    return make_error(ErrorCode::kBudgetExceeded,
+                      stop_message(flown) + (options.simulation.keep_partial
+                                                 ? ": at least 2 runs are needed for a covariance"
+                                                 : ""));
+  };
+  if (stop != SimulationStop::kNone && (!simulation.keep_partial || simulation.runs < 2)) {
+    return refuse_partial(simulation.runs);
+  }
+
+  Result<MonteCarloResult> mc = simulate_flight(session.context(), *flight, simulation);
+  if (!mc) return mc.error();
+  if (mc->stop != SimulationStop::kNone && mc->stop != SimulationStop::kMemoryLimit) {
+    stop = mc->stop;
+    if (mc->runs < 2) return refuse_partial(mc->runs);
+  }
+
+  std::optional<MonteCarloResult> flown;
+  if (baseline && stop != SimulationStop::kNone && stop != SimulationStop::kMemoryLimit) {
+    report.baseline_problem =
+        "not flown: the plan's flight stopped (" + stop_message(mc->runs) + ")";
+  } else if (baseline) {
+    SimulationOptions second = simulation;
+    if (second.time_limit_s > 0.0) {
+      const double spent =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+      second.time_limit_s = std::max(second.time_limit_s - spent, 1e-9);
+    }
+    Result<MonteCarloResult> result = simulate_flight(session.context(), *baseline, second);
+    if (!result) return result.error();
+    if (result->stop != SimulationStop::kNone) {
+      stop = result->stop;
+      if (result->runs >= 2) {
+        mc->keep_first(result->runs);  // both flights over the same first runs
+        flown = std::move(*result);
+      } else {
+        report.baseline_problem = "not flown: " + stop_message(result->runs);
+      }
+    } else {
+      flown = std::move(*result);
+    }
+  }
+
+  report.scenario = session.scenario().name;
+  report.plan_modes = plan.modes;
+  report.plan_execution_model = std::string(to_string(*plan_model));
+  report.runs = mc->runs;
+  report.seed = options.simulation.seed;
+  report.requested_runs = requested;
+  report.stop = stop;
+  if (stop != SimulationStop::kNone) report.stop_message = stop_message(mc->runs);
+  report.corner_feedforward = options.simulation.corner_feedforward;
+  report.exact_truth = options.simulation.exact_truth;
+  report.filter_linearization = options.simulation.filter_linearization;
+  report.expectations = consistency_expectations(report.runs, options.confidence);
+  report.plan = summarize_flight(*flight, *mc, options.confidence);
+  if (flown) report.baseline = summarize_flight(*baseline, *flown, options.confidence);
   return report;
 }
 
@@ -326,6 +411,10 @@ std::string simulation_report_to_json(const SimulationReport& report) {
   j["plan_modes"] = report.plan_modes;
   j["plan_execution_model"] = report.plan_execution_model;
   j["runs"] = report.runs;
+  if (report.stop != SimulationStop::kNone) {
+    j["requested_runs"] = report.requested_runs;
+    j["stopped"] = report.stop_message;
+  }
   j["seed"] = report.seed;
   j["confidence"] = x.confidence;
   j["corner_feedforward"] = report.corner_feedforward;
@@ -360,6 +449,11 @@ std::string simulation_report_to_markdown(const SimulationReport& report,
         (report.filter_linearization == FilterLinearization::kNominal ? "on the reference"
                                                                       : "at its estimate (EKF)") +
         ".\n\n";
+  if (report.stop != SimulationStop::kNone) {
+    md += "**Partial result**: " + report.stop_message +
+          "; every statistic below is over runs 0 to " +
+          std::to_string(report.runs > 0 ? report.runs - 1 : 0) + ".\n\n";
+  }
   md +=
       "## Collisions\n\nShare of runs whose safety ellipsoid S, centred on the true position, "
       "touched an occupied node (Wilson " +

@@ -2,6 +2,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <span>
 #include <thread>
@@ -308,6 +309,38 @@ std::string_view to_string(FilterLinearization linearization) {
   return linearization == FilterLinearization::kNominal ? "nominal" : "estimate";
 }
 
+std::string_view to_string(SimulationStop stop) {
+  switch (stop) {
+    case SimulationStop::kNone:
+      return "none";
+    case SimulationStop::kTimeLimit:
+      return "time limit";
+    case SimulationStop::kMemoryLimit:
+      return "memory limit";
+    case SimulationStop::kCancelled:
+      return "interrupted";
+  }
+  return "none";
+}
+
+void MonteCarloResult::keep_first(std::size_t kept) {
+  kept = std::min(kept, runs);
+  runs = kept;
+  errors.resize(kept * node_count);
+  outcomes.resize(kept);
+  if (trajectories.size() > kept) trajectories.resize(kept);
+}
+
+SimulationRecordBytes simulation_record_bytes(const Flight& flight,
+                                              std::size_t sample_trajectories) {
+  SimulationRecordBytes bytes;
+  bytes.per_run = std::uint64_t(flight.nodes.size()) * sizeof(NodeError) + sizeof(RunOutcome);
+  // A sampled trajectory holds the start and every sub-step: as many points as the corridor.
+  bytes.fixed = std::uint64_t(sample_trajectories) *
+                (std::uint64_t(flight.corridor.size()) * sizeof(Vec3) + sizeof(std::vector<Vec3>));
+  return bytes;
+}
+
 std::size_t MonteCarloResult::collisions() const {
   return std::size_t(std::count_if(outcomes.begin(), outcomes.end(),
                                    [](const RunOutcome& o) { return o.collided; }));
@@ -337,24 +370,57 @@ Result<MonteCarloResult> simulate_flight(const PlanningContext& context, const F
   if (!(flight.speed > 0.0)) return make_error(ErrorCode::kInvalidInput, "speed must be > 0");
 
   MonteCarloResult result;
-  result.runs = options.runs;
+  result.requested_runs = options.runs;
+  std::size_t runs = options.runs;
+  if (options.memory_limit_bytes > 0) {
+    const SimulationRecordBytes bytes =
+        simulation_record_bytes(flight, std::min(options.sample_trajectories, options.runs));
+    const std::uint64_t fit = options.memory_limit_bytes > bytes.fixed
+                                  ? (options.memory_limit_bytes - bytes.fixed) / bytes.per_run
+                                  : 0;
+    if (fit < runs) {
+      if (!options.keep_partial) {
+        return make_error(ErrorCode::kBudgetExceeded,
+                          "memory limit: the records of " + std::to_string(runs) +
+                              " runs need more than " + std::to_string(options.memory_limit_bytes) +
+                              " bytes");
+      }
+      runs = std::size_t(fit);
+      result.stop = SimulationStop::kMemoryLimit;
+    }
+  }
+  result.runs = runs;
   result.seed = options.seed;
   result.node_count = flight.nodes.size();
-  result.errors.resize(options.runs * result.node_count);
-  result.outcomes.resize(options.runs);
-  result.trajectories.resize(std::min(options.sample_trajectories, options.runs));
+  result.errors.resize(runs * result.node_count);
+  result.outcomes.resize(runs);
+  result.trajectories.resize(std::min(options.sample_trajectories, runs));
 
   const ClosedLoop loop(context, flight, options);
+  const auto started = std::chrono::steady_clock::now();
   std::atomic<std::size_t> next_run{0};
-  std::atomic<bool> cancelled{false};
+  std::atomic<int> stop{int(SimulationStop::kNone)};
+  const auto stop_with = [&](SimulationStop why) {
+    int none = int(SimulationStop::kNone);
+    stop.compare_exchange_strong(none, int(why));
+  };
+  // A run is taken from the counter only after the checks, and once taken it is flown: the runs
+  // flown are always 0 .. next_run - 1.
   const auto worker = [&] {
     for (;;) {
+      if (stop.load() != int(SimulationStop::kNone)) return;
       if (options.cancel != nullptr && options.cancel->load()) {
-        cancelled.store(true);
+        stop_with(SimulationStop::kCancelled);
+        return;
+      }
+      if (options.time_limit_s > 0.0 &&
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count() >
+              options.time_limit_s) {
+        stop_with(SimulationStop::kTimeLimit);
         return;
       }
       const std::size_t run = next_run.fetch_add(1);
-      if (run >= options.runs) return;
+      if (run >= runs) return;
       std::vector<Vec3>* trajectory =
           run < result.trajectories.size() ? &result.trajectories[run] : nullptr;
       loop.fly(run, &result.errors[run * result.node_count], result.outcomes[run], trajectory);
@@ -369,7 +435,16 @@ Result<MonteCarloResult> simulate_flight(const PlanningContext& context, const F
     for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
     for (std::thread& thread : pool) thread.join();
   }
-  if (cancelled.load()) return make_error(ErrorCode::kBudgetExceeded, "simulation interrupted");
+  if (const auto why = SimulationStop(stop.load()); why != SimulationStop::kNone) {
+    if (!options.keep_partial) {
+      return make_error(ErrorCode::kBudgetExceeded,
+                        why == SimulationStop::kCancelled
+                            ? std::string("simulation interrupted")
+                            : "simulation stopped: " + std::string(to_string(why)) + " reached");
+    }
+    result.stop = why;
+    result.keep_first(std::min(next_run.load(), runs));
+  }
   return result;
 }
 

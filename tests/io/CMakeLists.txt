@@ -13,3 +13,8 @@ corridor_add_test(plan_io_test
 corridor_add_test(io_fuzz_regression_test
   SOURCES fuzz_regression_test.cc
   DEPENDS corridor::io corridor::plan_io)
+
+# Issue 7 item 1: one table of hostile inputs per reader (scenario, plan, MovingAI), read from files.
+corridor_add_test(io_hostile_input_test
+  SOURCES hostile_input_test.cc
+  DEPENDS corridor::io corridor::plan_io corridor::baseline)

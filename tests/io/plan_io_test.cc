@@ -22,8 +22,11 @@ Plan sample_plan() {
       node.index = {n, 2 * n, 3};
       node.position = Vec3(u(rng), 1.0 / 3.0, 1e-300);
       node.t_s = 0.1 * n;
-      node.P = Mat6::NullaryExpr([&](Eigen::Index, Eigen::Index) { return u(rng) * 1e-7; });
-      node.E = Mat6::NullaryExpr([&](Eigen::Index, Eigen::Index) { return u(rng); });
+      // Random covariances (A A^T: the reader refuses matrices that are not covariances).
+      const Mat6 a = Mat6::NullaryExpr([&](Eigen::Index, Eigen::Index) { return u(rng); });
+      const Mat6 b = Mat6::NullaryExpr([&](Eigen::Index, Eigen::Index) { return u(rng); });
+      node.P = 1e-7 * a * a.transpose();
+      node.E = b * b.transpose();
       if (n > 0) {
         node.navigation = NavigationMode(n % 4);
         node.guidance = GuidanceMode(n % 2);

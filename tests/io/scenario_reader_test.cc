@@ -443,8 +443,9 @@ TEST(ScenarioReader, RefusesEndpointsOutsideTheMap) {
 TEST(ScenarioReader, RefusesTooManyNodesWithTheirMemory) {
   expect_refused(replace_line(kMinimal, 5, "  size: [1000, 1000, 1000]"),
                  {":5:9:", "key 'map.size'", "1000 x 1000 x 1000 = 1000000000 nodes",
-                  "limit of 200000000", "102.4 GiB", "--max-nodes"});
-  // 1000 * 1000 * 1000 * 110 bytes = 1.1e11 bytes = 102.4 GiB.
+                  "limit of 200000000", "154.6 GiB", "--max-nodes"});
+  // 1000 * 1000 * 1000 * 166 bytes (kApproxBytesPerNode) = 1.66e11 bytes = 154.6 GiB.
+  static_assert(kApproxBytesPerNode == 166);
   ScenarioLimits limits;
   limits.max_nodes = 999;
   expect_refused(kMinimal, {"1000 nodes", "limit of 999"}, limits);

@@ -26,8 +26,16 @@
 
 namespace corridor::baseline {
 
-// Grids larger than this are refused: the search needs about 17 bytes per voxel.
+// Grids larger than this are refused whatever the memory: the search numbers padded voxels with
+// 32 bits.
 inline constexpr std::uint64_t kMaxVoxels = std::uint64_t{1} << 31;
+// Memory per (padded) voxel of a grid with its search: the grid's byte and GridAStar's 16-byte
+// NodeState (grid_astar.h). The open and touched lists grow with the voxels a search reaches (up
+// to 20 bytes more per voxel reached).
+inline constexpr std::uint64_t kApproxBytesPerVoxel = 17;
+// The default voxel limit (movingai --max-voxels): what fills half this machine's memory at
+// kApproxBytesPerVoxel, at most kMaxVoxels.
+std::uint64_t default_max_voxels();
 
 class VoxelGrid {
  public:

@@ -90,10 +90,33 @@ struct ScenarioLimits {
   int max_nesting_depth = 64;
 };
 
-// Approximate memory per lattice node of a planning run before the search: the label (1 byte),
-// the availability maps' navigation mask (1), sky-view angle (8), landmark offset (4) and the
-// four wall-face candidates (4 x 24). Used to say what a refused map would have cost.
-inline constexpr std::size_t kApproxBytesPerNode = 110;
+// Approximate memory per lattice node of `corridor plan`, read from what is allocated per node
+// (measured: 124 bytes per node for `corridor check` and 162 for `corridor plan` on a
+// 300 x 300 x 40 lattice, RSS less the program's 8 MB):
+//  - before the search (PlanningSession): the map's label (1 byte); the availability maps'
+//    navigation mask (1), sky-view angle (8, a double), landmark offset (4) and four wall-face
+//    candidates (4 x 24); the distance field (4, a float) and the exact safety test's
+//    next-occupied index (4); the cost-to-go table (8, a double). 1 + 109 + 8 + 8 = 126.
+//    Transients while they are built (the distance transform's 8-byte squared distances, the
+//    cost-to-go's 1-byte cache) are freed before the search's tables exist.
+//  - the search's per-node tables: static clearance bits (8, a uint64) and the state table
+//    (4 navigation x 2 guidance modes x 4 bytes = 32; a hash map of the reached states instead
+//    above 2^27 states). 40.
+// The search's labels and open list (per state reached, bounded by --memory-limit) come on top.
+// Used to say what a refused map would have cost, for the default of --max-nodes and to charge
+// the maps to a command's memory budget.
+inline constexpr std::size_t kApproxSessionBytesPerNode = 126;
+inline constexpr std::size_t kApproxSearchBytesPerNode = 40;
+inline constexpr std::size_t kApproxBytesPerNode =
+    kApproxSessionBytesPerNode + kApproxSearchBytesPerNode;  // 166
+
+// Physical memory of this machine in bytes (0 when unknown).
+std::size_t physical_memory_bytes();
+// The --max-nodes default: the lattice that fills half this machine's memory at
+// kApproxBytesPerNode (200,000,000 when the memory is unknown).
+std::size_t default_max_nodes();
+// "12.3 GiB": bytes for messages, in binary units.
+std::string format_bytes(double bytes);
 
 // Reads and validates a scenario file.
 Result<Scenario> load_scenario(const std::string& path, const ScenarioLimits& limits = {});

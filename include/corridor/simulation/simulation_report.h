@@ -92,8 +92,13 @@ struct SimulationReport {
   std::string scenario;
   std::string plan_modes;            // the plan's mode set
   std::string plan_execution_model;  // the model the plan was made with
-  std::size_t runs = 0;
+  std::size_t runs = 0;              // runs flown (of both flights)
   std::uint64_t seed = 0;
+  // A partial result (SimulationOptions::keep_partial): the runs asked for, why fewer flew, and
+  // that said for a person ("time limit of 2 s reached after 120 of 1000 runs").
+  std::size_t requested_runs = 0;
+  SimulationStop stop = SimulationStop::kNone;
+  std::string stop_message;
   bool corner_feedforward = true;
   bool exact_truth = false;
   FilterLinearization filter_linearization = FilterLinearization::kNominal;
@@ -112,6 +117,12 @@ struct SimulatePlanOptions {
 // Flies the plan's smoothed path (its raw path when it has no smoothed one) and, if asked, the
 // baseline; both with the same seed. The plan must be found and belong to the session's scenario
 // (same name, passes re-evaluation).
+// Limits (options.simulation): memory_limit_bytes bounds the run records of both flights together
+// (the runs are capped before flying), time_limit_s the whole call. With keep_partial a stop
+// gives the report of the runs completed (at least 2; both flights over the same first runs, the
+// baseline dropped when the plan's flight already stopped); the JSON then has `requested_runs`
+// and `stopped` and the Markdown says so. Without it, or with fewer than 2 runs, a stop is a
+// kBudgetExceeded error.
 Result<SimulationReport> simulate_plan(const PlanningSession& session, const Plan& plan,
                                        const SimulatePlanOptions& options);
 

@@ -66,6 +66,15 @@ enum class FilterLinearization {
 };
 std::string_view to_string(FilterLinearization linearization);  // "nominal", "estimate"
 
+// Why a Monte Carlo flew fewer runs than asked for.
+enum class SimulationStop {
+  kNone,         // every run flew
+  kTimeLimit,    // SimulationOptions::time_limit_s ran out
+  kMemoryLimit,  // the run records of every run would not fit memory_limit_bytes
+  kCancelled,    // *cancel became true (Ctrl-C)
+};
+std::string_view to_string(SimulationStop stop);  // "none", "time limit", "memory limit", ...
+
 struct SimulationOptions {
   std::size_t runs = 1000;
   std::uint64_t seed = 1;
@@ -81,6 +90,16 @@ struct SimulationOptions {
   bool exact_truth = false;
   FilterLinearization filter_linearization = FilterLinearization::kNominal;
   const std::atomic<bool>* cancel = nullptr;  // polled between runs
+  // Limits. The time (wall clock from the call, 0: none) is checked before each run starts. The
+  // memory is the run records the result keeps (simulation_record_bytes; 0: none): the runs are
+  // capped at what fits before any is flown.
+  double time_limit_s = 0.0;
+  std::uint64_t memory_limit_bytes = 0;
+  // What a stop (cancel or a limit) gives: false, an error (kBudgetExceeded); true, the runs
+  // completed, with MonteCarloResult::stop set. Those are always runs 0 .. k-1 with their own
+  // draws: runs are started in order and a run once started is finished, so a partial result is
+  // a prefix of the full one, whatever the thread count.
+  bool keep_partial = false;
 };
 
 // The errors of one run at one node: e = [X - X*; V - V*] (reference of the leg into the node;
@@ -98,7 +117,9 @@ struct RunOutcome {
 };
 
 struct MonteCarloResult {
-  std::size_t runs = 0;
+  std::size_t runs = 0;            // runs flown
+  std::size_t requested_runs = 0;  // SimulationOptions::runs
+  SimulationStop stop = SimulationStop::kNone;
   std::uint64_t seed = 0;
   std::size_t node_count = 0;
   std::vector<NodeError> errors;                // run-major: errors[run * node_count + node]
@@ -110,12 +131,23 @@ struct MonteCarloResult {
     return errors[run * node_count + node];
   }
   std::size_t collisions() const;
+  // Keeps runs 0 .. runs - 1 only (runs <= this->runs).
+  void keep_first(std::size_t runs);
 };
+
+// Bytes a MonteCarloResult of `flight` keeps: `per_run` for each run (its node errors and
+// outcome) and `fixed` for the sampled trajectories (the start and every sub-step).
+struct SimulationRecordBytes {
+  std::uint64_t per_run = 0;
+  std::uint64_t fixed = 0;
+};
+SimulationRecordBytes simulation_record_bytes(const Flight& flight,
+                                              std::size_t sample_trajectories);
 
 // Flies `options.runs` runs of `flight` in `context`'s world (terrain for the optical flow, the
 // safety test for collisions, the scenario's noises, gains and vehicle). Errors: no runs, an
-// empty flight, the bias state, a wall-following leg without a wall, a cancelled run
-// (kBudgetExceeded).
+// empty flight, the bias state, a wall-following leg without a wall, a stop (cancel or a limit,
+// kBudgetExceeded) unless options.keep_partial.
 Result<MonteCarloResult> simulate_flight(const PlanningContext& context, const Flight& flight,
                                          const SimulationOptions& options);
 

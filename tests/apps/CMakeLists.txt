@@ -1,0 +1,22 @@
+# End-to-end tests of the `corridor` command line (issue 7): exit codes, one-line messages naming
+# the file, limits with partial results, Ctrl-C and byte-identical outputs. Each case is a
+# function of cli_test.sh, run with bash in its own folder of the build tree.
+set(CLI_CASES
+  CliIo.BadScenarios
+  CliIo.OccupiedStartOrGoal
+  CliIo.MaxNodesRefusalSaysNodesLimitAndMemory
+  CliIo.BadPlans
+  CliMovingAi.BadFiles
+  CliMovingAi.Limits
+  CliPlan.LimitsWritePartialPlans
+  CliPlan.CtrlCStopsCleanlyWithAPartialPlan
+  CliPlan.SameBytesForAnyThreadCount
+  CliSimulate.LimitsWritePartialReports
+  CliSimulate.CtrlCStopsCleanlyWithAPartialReport
+  CliSimulate.SameBytesForAnyThreadCount)
+foreach(case IN LISTS CLI_CASES)
+  add_test(NAME ${case}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh ${case} $<TARGET_FILE:corridor>
+            ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/${case})
+  set_tests_properties(${case} PROPERTIES TIMEOUT 120)
+endforeach()
