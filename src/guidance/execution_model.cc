@@ -1,5 +1,7 @@
 #include "corridor/guidance/execution_model.h"
 
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <climits>
 #include <cmath>
 
@@ -31,6 +33,28 @@ void symmetrize_velocity_block(Mat6& m) {
   }
 }
 
+// The paper's Euler step of the Lyapunov equation (eqs 12 and 19) is
+// (I + hA) E (I + hA)^T - h^2 A E A^T + ..., which is not positive semi-definite once E is
+// anisotropic enough for the h^2 term to exceed its smallest eigenvalues (extreme but valid
+// noise: accel_std 1e-6, optical_flow_std 1e6; tests/guidance/covariance_robustness_test.cc).
+// An indefinite E has no ellipsoid, and its augmented shape could be smaller than S in some
+// direction, so the safety test would no longer be conservative. At the end of every paper
+// edge E is therefore replaced, when (and only when) it is not positive definite, by its nearest
+// positive semi-definite matrix in the Frobenius norm: negative eigenvalues set to zero. With
+// the benchmark's noise this never triggers, so the paper model is unchanged there. Returns
+// whether E was changed.
+bool nearest_psd(Mat6& E) {
+  if (Eigen::LLT<Mat6>(E).info() == Eigen::Success) return false;
+  const Eigen::SelfAdjointEigenSolver<Mat6> eigen(E);
+  if (eigen.info() != Eigen::Success) return false;  // not finite: left for the caller to see
+  if (eigen.eigenvalues().minCoeff() >= 0.0) return false;
+  const Vec6 clamped = eigen.eigenvalues().cwiseMax(0.0);
+  Mat6 psd = eigen.eigenvectors() * clamped.asDiagonal() * eigen.eigenvectors().transpose();
+  symmetrize(psd);
+  E = psd;
+  return true;
+}
+
 }  // namespace
 
 std::string_view to_string(ExecutionModelKind kind) {
@@ -42,8 +66,6 @@ std::optional<ExecutionModelKind> parse_execution_model(std::string_view name) {
   if (name == "joint") return ExecutionModelKind::kJoint;
   return std::nullopt;
 }
-
-double GuidanceParams::derivative_gain() const { return kd ? *kd : 1.4 * std::sqrt(kp); }
 
 int substep_count(double duration_s, double max_substep_s) {
   if (!(duration_s > 0.0) || !(max_substep_s > 0.0)) return 1;
@@ -115,6 +137,9 @@ void EdgePropagator<N>::propagate(const EdgeSpec& edge, const OccupancyMap& terr
       joint_substep(loop, edge.navigation, s, belief, scratch);
     }
     if (trace != nullptr) trace->push_back(belief);
+  }
+  if (kind_ == ExecutionModelKind::kPaper && nearest_psd(belief.E) && trace != nullptr) {
+    trace->back().E = belief.E;
   }
 }
 

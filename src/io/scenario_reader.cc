@@ -64,8 +64,8 @@ std::string format_node(const NodeIndex& n) {
   return out;
 }
 
-// A distance for a message, to a precision a person reads (0.6, not 0.5999999999999996).
-std::string format_metres(double m) {
+// A number for a message, to a precision a person reads (0.6, not 0.5999999999999996).
+std::string readable_number(double m) {
   char text[32];
   std::snprintf(text, sizeof text, "%.6g", m);
   return text;
@@ -106,7 +106,7 @@ std::optional<std::string> outside_reason(const LatticeGeometry& g, const Vec3& 
     const double beyond_m = p[a] < lo ? lo - p[a] : p[a] - hi;
     if (!reason.empty()) reason += "; ";
     reason += std::string(kAxes[std::size_t(a)]) + " = " + format_number(p[a]) + " is " +
-              format_metres(beyond_m) + " m " + (p[a] < lo ? "below" : "above") +
+              readable_number(beyond_m) + " m " + (p[a] < lo ? "below" : "above") +
               " the map's range [" + format_number(lo) + ", " + format_number(hi) + "] (nearest " +
               index_names[std::size_t(a)] + " would be " + format_number(f) +
               ", the lattice has 0.." + std::to_string(sizes[std::size_t(a)] - 1) + ")";
@@ -143,6 +143,8 @@ class ScenarioParser {
     read_noise(top, s);
     read_guidance(top, s.guidance);
     read_filter(top, s.navigation);
+    if (reader_.failed()) return reader_.error();
+    check_closed_loop_stable(top, s);
     if (reader_.failed()) return reader_.error();
 
     for (const auto& [key, p, mark] :
@@ -436,6 +438,45 @@ class ScenarioParser {
     } else {
       reader_.fail(*model, guidance.path_of("execution_model"),
                    "expected joint or paper, got " + yaml::describe(*model));
+    }
+  }
+
+  // The guidance laws are stepped with explicit Euler at the filter's sub-step h (MODEL.md
+  // section 5): per axis e <- [1 h; -h kp, 1 - h kd] e, or with kp = 0 on the axes wall following
+  // does not servo. Gains or a sub-step for which that step grows the error would make E grow
+  // without bound (or turn indefinite under the paper model) on any edge, so they are refused
+  // here rather than planned with.
+  void check_closed_loop_stable(const Fields& top, const Scenario& s) {
+    const double h = s.navigation.substep_s;
+    const double kp = s.guidance.kp;
+    const double kd = s.guidance.derivative_gain();
+    // Spectral radius of [1 h; -h kp, 1 - h kd]: trace t, determinant d.
+    const double t = 2.0 - h * kd;
+    const double d = 1.0 - h * kd + h * h * kp;
+    const double discriminant = 0.25 * t * t - d;
+    const double radius =
+        discriminant < 0.0 ? std::sqrt(d) : std::abs(0.5 * t) + std::sqrt(discriminant);
+    const double free_axis = std::abs(1.0 - h * kd);  // the eigenvalue besides 1 when kp = 0
+    if (radius < 1.0 && free_axis <= 1.0) return;
+    const Fields guidance =
+        reader_.map(top, "guidance", {"kp", "kd", "execution_model", "process_std"});
+    const Fields filter = reader_.map(
+        top, "filter", {"bias_state", "initial_bias_std", "substep_s", "gps_period_substeps"});
+    const char* key = guidance.has("kp") ? "kp" : guidance.has("kd") ? "kd" : nullptr;
+    const std::string what =
+        "the guidance loop is unstable at the filter's sub-step: with kp = " + readable_number(kp) +
+        " 1/s^2, kd = " + readable_number(kd) + " 1/s and h = " + readable_number(h) +
+        " s one step multiplies the flown error by up to " +
+        readable_number(std::max(radius, free_axis)) +
+        "; expected kp h < kd and kp h^2 - 2 kd h + 4 > 0 (smaller gains or filter.substep_s)";
+    if (key != nullptr) {
+      reader_.fail(*guidance.find(key), guidance.path_of(key), what);
+    } else if (filter.has("substep_s")) {
+      reader_.fail(*filter.find("substep_s"), filter.path_of("substep_s"), what);
+    } else {
+      // Unreachable with the defaults (they are stable), kept so that a change of them fails
+      // loudly instead of planning with a diverging loop.
+      reader_.fail_at(YAML::Mark::null_mark(), "guidance: " + what);
     }
   }
 

@@ -217,14 +217,22 @@ void NavigationFilter<N>::update(std::span<const ScalarMeasurement> measurements
     // Only reachable with a non-positive variance, which the MeasurementModel contract forbids.
     if (!(innovation_variance > 0.0) || !std::isfinite(innovation_variance)) continue;
     const Vec k = p_ht * (1.0 / innovation_variance);
-    // Joseph form (I - k h) P (I - k h)^T + r k k^T, expanded with h P = (P h^T)^T:
-    //   P - k p^T - p k^T + (h P h^T + r) k k^T, column by column.
-    // The expansion is an identity for any gain k, so it keeps the Joseph form's first-order
-    // insensitivity to errors in k. It is symmetric up to rounding, which is all the next
-    // measurement's h P = (P h^T)^T needs; the symmetrization after the last one makes it exact.
-    for (int c = 0; c < N; ++c) {
-      P.col(c) += (innovation_variance * k(c) - p_ht(c)) * k - k(c) * p_ht;
+    // Joseph form (I - k h) P (I - k h)^T + r k k^T as two products, with h P = (P h^T)^T:
+    //   Q = (I - k h) P = P - k p^T,  then  Q (I - k h)^T + r k k^T = Q + k (r k - Q h^T)^T.
+    // Forming Q first, as the product form does, keeps r when it is far below the prior: a
+    // position fix 1e-18 times more precise than the prediction leaves P ~ r, where the
+    // expanded form P - k p^T - p k^T + (h P h^T + r) k k^T cancels to rounding noise
+    // (tests/guidance/covariance_robustness_test.cc). The result is symmetric up to rounding,
+    // which is all the next measurement's h P = (P h^T)^T needs; the symmetrization after the
+    // last one makes it exact.
+    for (int c = 0; c < N; ++c) P.col(c) -= p_ht(c) * k;
+    Vec q_ht = Vec::Zero();  // Q h^T
+    for (int t = 0; t < count; ++t) {
+      const int j = nonzero[std::size_t(t)];
+      q_ht += m.h(j) * P.col(j);
     }
+    const Vec correction = m.variance * k - q_ht;
+    for (int c = 0; c < N; ++c) P.col(c) += k(c) * correction;
     if (transfer != nullptr) {
       if (transfer->track_transition) {
         const Eigen::Matrix<double, 1, N> h_t = m.h * transfer->transition.template topRows<6>();

@@ -213,12 +213,12 @@ NavigationParams with_extreme_bias(NavigationParams n) {
   return n;
 }
 
-// The cases of extreme_cases() but the two that fail (the DISABLED_ tests below).
+// The cases of extreme_cases() but the stiff gains, which the scenario reader refuses (the
+// DISABLED_ test below).
 std::vector<Case> passing_cases() {
   std::vector<Case> out;
   for (const Case& c : extreme_cases()) {
-    if (c.name != "stiff gains kp 100, kd 0.01" &&
-        c.name != "gps_std 1e-6 every sub-step, accel_std 1e3") {
+    if (c.name != "stiff gains kp 100, kd 0.01") {
       out.push_back(c);
     }
   }
@@ -247,26 +247,27 @@ TEST(CovarianceRobustness, PaperModelKeepsPAndEPsdWithTheBenchmarkNoise) {
                                    named("benchmark values"));
 }
 
-// FOUND (issue 7, item 5), not fixed here (src/navigation is the lead's): a GPS fix far more
-// precise than the prior loses its own noise term and leaves P indefinite. With accel_std 1e3
-// and gps_std 1e-6 at every sub-step (gps_period_substeps 1), the prior variance before an
-// update is ~1e3 m^2 and R = 1e-12 m^2: NavigationFilter::update's expanded Joseph form
-// P + (s k_c - p_c) k - k_c p (s = h P h^T + R, p = P h^T) cancels P_xx against k_x p_x
-// (k_x = 1 to the last bit) and R k k^T is lost in the rounding of P_xx. After edge 25 of this
-// flight (GPS, wall following; N = 6, joint model) P is [[-1.95e-23, -1.33e-18],
-// [-1.33e-18, -1.95e-23]] in its x-y block and 0 elsewhere, instead of ~1e-12 I. The product
-// (I - k h) P (I - k h)^T + R k k^T keeps R exactly here (1 - k_x = 0).
-TEST(CovarianceRobustness, DISABLED_GpsFarMorePreciseThanThePriorKeepsPPsd) {
+// Found by this test (issue 7, item 5) and fixed: a GPS fix far more precise than the prior
+// lost its own noise term and left P indefinite. With accel_std 1e3 and gps_std 1e-6 at every
+// sub-step (gps_period_substeps 1), the prior variance before an update is ~1e3 m^2 and
+// R = 1e-12 m^2; the expanded Joseph form P + (s k_c - p_c) k - k_c p cancelled P_xx against
+// k_x p_x (k_x = 1 to the last bit) and lost R k k^T in the rounding: after edge 25 (GPS, wall
+// following; N = 6, joint model) P was [[-1.95e-23, -1.33e-18], [-1.33e-18, -1.95e-23]] in its
+// x-y block instead of ~1e-12 I. NavigationFilter::update now forms the product
+// (I - k h) P (I - k h)^T + R k k^T in two steps, which keeps R.
+TEST(CovarianceRobustness, GpsFarMorePreciseThanThePriorKeepsPPsd) {
   expect_psd_with_extreme_noise<6>(unchanged, ExecutionModelKind::kJoint,
+                                   named("gps_std 1e-6 every sub-step, accel_std 1e3"));
+  expect_psd_with_extreme_noise<9>(with_bias, ExecutionModelKind::kJoint,
                                    named("gps_std 1e-6 every sub-step, accel_std 1e3"));
 }
 
-// FOUND, not fixed here (src/guidance is the lead's; the scenario reader accepts any kp, kd > 0):
-// gains for which the explicit-Euler closed loop at the 0.1 s sub-step is unstable
+// Gains for which the explicit-Euler closed loop at the 0.1 s sub-step is unstable
 // (|1 + h lambda| > 1 for a root lambda of s^2 + kd s + kp; kp = 100, kd = 0.01 gives 1.41)
 // make E grow without bound: not finite after edge 89 under the joint model, indefinite after
-// edge 0 under the paper model. Either refuse such gains when reading the scenario or
-// integrate the closed loop exactly.
+// edge 0 under the paper model. The scenario reader refuses them (tests/io/hostile_input_test.cc,
+// "unstable guidance gains"); this pins down why, and stays disabled: the propagator itself
+// takes any gains.
 TEST(CovarianceRobustness, DISABLED_StiffGainsKeepEFiniteAndPsd) {
   expect_psd_with_extreme_noise<6>(unchanged, ExecutionModelKind::kJoint,
                                    named("stiff gains kp 100, kd 0.01"));
@@ -274,14 +275,15 @@ TEST(CovarianceRobustness, DISABLED_StiffGainsKeepEFiniteAndPsd) {
                                    named("stiff gains kp 100, kd 0.01"));
 }
 
-// FOUND, a property of the paper's equations rather than of rounding: the paper model's step
-// E <- E + h (A E + E A^T + ...) (equations 12 and 19, an Euler step of a Lyapunov equation)
-// is (I + h A) E (I + h A)^T - h^2 A E A^T + ..., not PSD once E is anisotropic enough for
-// the h^2 term to exceed its small eigenvalues. With valid but extreme noise (accel_std 1e-6:
-// smallest eigenvalue -3.5e-5 of 0.029 after edge 46 (GPS, waypoint), N = 6; optical_flow_std
-// 1e6; initial std (1e4, 1e-9, 1e4) m and (1e-9, 1e3, 1e-9) m/s; initial bias std 1e3 m/s^2)
-// E becomes indefinite. The joint model is not affected.
-TEST(CovarianceRobustness, DISABLED_PaperModelKeepsEPsdUnderExtremeNoise) {
+// Found by this test: the paper model's step E <- E + h (A E + E A^T + ...) (equations 12 and
+// 19, an Euler step of a Lyapunov equation) is (I + h A) E (I + h A)^T - h^2 A E A^T + ..., not
+// PSD once E is anisotropic enough for the h^2 term to exceed its small eigenvalues. With valid
+// but extreme noise (accel_std 1e-6: smallest eigenvalue -3.5e-5 of 0.029 after edge 46 (GPS,
+// waypoint), N = 6; optical_flow_std 1e6; initial std (1e4, 1e-9, 1e4) m and (1e-9, 1e3, 1e-9)
+// m/s; initial bias std 1e3 m/s^2) E became indefinite. The propagator now ends every paper
+// edge with the nearest PSD matrix when E is not positive definite (execution_model.cc,
+// nearest_psd); the joint model never needed it.
+TEST(CovarianceRobustness, PaperModelKeepsEPsdUnderExtremeNoise) {
   expect_psd_with_extreme_noise<6>(unchanged, ExecutionModelKind::kPaper, passing_cases());
   expect_psd_with_extreme_noise<9>(with_bias, ExecutionModelKind::kPaper, passing_cases());
   expect_psd_with_extreme_noise<9>(with_extreme_bias, ExecutionModelKind::kPaper, passing_cases());

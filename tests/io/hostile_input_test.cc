@@ -99,6 +99,14 @@ TEST(HostileIo, ScenarioReaderRefusesEveryCaseNamingFileLineAndKey) {
   for (int i = 0; i < 10000; ++i) nested += "- ";
   const std::vector<ScenarioCase> cases = {
       {"unknown key", kScenario + "colour: red\n", 8, {"key 'colour'", "unknown key"}},
+      {"unstable guidance gains (explicit Euler at the 0.1 s sub-step)",
+       kScenario + "guidance: {kp: 100, kd: 0.01}\n",
+       8,
+       {"key 'guidance.kp'", "unstable", "kp h < kd"}},
+      {"a sub-step too long for the default gains",
+       kScenario + "filter: {substep_s: 10}\n",
+       8,
+       {"key 'filter.substep_s'", "unstable"}},
       {"unknown nested key", kScenario + "vehicle: {sped: 3}\n", 8, {"key 'vehicle.sped'"}},
       {"missing key",
        replaced(kScenario, "goal: [8, 8, 8]\n", ""),

@@ -29,6 +29,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <memory>
 #include <optional>
 #include <span>
@@ -56,7 +57,7 @@ struct GuidanceParams {
   double process_std = 0.0;  // m/s^2, Qg = process_std^2 I (0 in the benchmark)
   ExecutionModelKind execution_model = ExecutionModelKind::kJoint;
 
-  double derivative_gain() const;
+  double derivative_gain() const { return kd ? *kd : 1.4 * std::sqrt(kp); }
 };
 
 template <int N>
