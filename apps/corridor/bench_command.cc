@@ -1,5 +1,6 @@
 // `corridor bench SCENARIO...`: the paper's experiment over a suite of scenarios; with
 // --timing, the planner's speed against the plain A* instead (report/timing.h).
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -107,7 +108,11 @@ int run_timing_bench(const BenchFlags& flags) {
   }
   std::printf("\nwrote %s and %s\n", (out / "timing.json").string().c_str(),
               (out / "timing.md").string().c_str());
-  return result->interrupted ? kExitInterrupted : kExitOk;
+  if (result->interrupted) return kExitInterrupted;
+  const bool budget = std::any_of(result->rows.begin(), result->rows.end(), [](const auto& row) {
+    return row.status == PlanStatus::kBudgetExceeded;
+  });
+  return budget ? kExitBudget : kExitOk;
 }
 
 int run_bench(const BenchFlags& flags) {
@@ -149,7 +154,16 @@ int run_bench(const BenchFlags& flags) {
     }
     std::printf("\nwrote %s\n", (out / "report.md").string().c_str());
   }
-  return interrupted().load() ? kExitInterrupted : kExitOk;
+  if (interrupted().load()) return kExitInterrupted;
+  // A run that hit --time-limit, --max-expansions or --memory-limit: its plan file says so, and
+  // so does the exit code.
+  const bool budget = std::any_of(result->rows.begin(), result->rows.end(), [](const auto& row) {
+    return row.plan.status == PlanStatus::kBudgetExceeded;
+  });
+  if (budget) {
+    std::fprintf(stderr, "corridor bench: at least one run stopped at a budget (budget_exceeded)\n");
+  }
+  return budget ? kExitBudget : kExitOk;
 }
 
 }  // namespace

@@ -9,6 +9,7 @@ set(CLI_CASES
   CliMovingAi.BadFiles
   CliMovingAi.Limits
   CliPlan.LimitsWritePartialPlans
+  CliBench.BudgetExitsThree
   CliPlan.CtrlCStopsCleanlyWithAPartialPlan
   CliPlan.SameBytesForAnyThreadCount
   CliSimulate.LimitsWritePartialReports

@@ -224,6 +224,15 @@ CliPlan.LimitsWritePartialPlans() {
   stderr_is_one_line_with "budget_exceeded"
 }
 
+CliBench.BudgetExitsThree() {
+  run 3 bench "$gap" --modes TEST1 --execution-model joint --max-expansions 50 -o out
+  stderr_has "budget"
+  file_has out/bench.md "budget_exceeded"
+  run 3 bench "$gap" --modes TEST1 --execution-model joint --max-expansions 50 --timing \
+    --repeat 1 -o timing
+  file_has timing/timing.json '"status": "budget_exceeded"'
+}
+
 CliPlan.CtrlCStopsCleanlyWithAPartialPlan() {
   "$corridor" plan "$source_dir/scenarios/downtown.yaml" -o interrupted.json >out.txt 2>err.txt &
   local pid=$!
