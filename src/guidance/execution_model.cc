@@ -55,6 +55,42 @@ bool nearest_psd(Mat6& E) {
   return true;
 }
 
+// Whether m is (blocks kron I3) exactly, filling `blocks` when it is.
+template <int C>
+bool kronecker_blocks(const Eigen::Matrix<double, 6, C>& m,
+                      Eigen::Matrix<double, 2, C / 3>& blocks) {
+  for (int r = 0; r < 2; ++r) {
+    for (int b = 0; b < C / 3; ++b) {
+      const Mat3 block = m.template block<3, 3>(3 * r, 3 * b);
+      const double s = block(0, 0);
+      if (block != s * Mat3::Identity()) return false;
+      blocks(r, b) = s;
+    }
+  }
+  return true;
+}
+
+// With a = (a_blocks kron I3), a X is a sum of scalar multiples of X's 3-row blocks and
+// X a^T one of its 3-column blocks.
+template <int R, int C, int B>
+void add_block_rows(const Eigen::Matrix<double, 2, B>& a, const Eigen::Matrix<double, R, C>& x,
+                    Eigen::Matrix<double, 6, C>& out) {
+  for (int r = 0; r < 2; ++r) {
+    for (int b = 0; b < B; ++b) {
+      out.template middleRows<3>(3 * r) += a(r, b) * x.template middleRows<3>(3 * b);
+    }
+  }
+}
+template <int C, int B>
+void add_block_cols(const Eigen::Matrix<double, 2, B>& a, const Eigen::Matrix<double, 6, C>& x,
+                    Mat6& out) {
+  for (int c = 0; c < 2; ++c) {
+    for (int b = 0; b < B; ++b) {
+      out.template middleCols<3>(3 * c) += a(c, b) * x.template middleCols<3>(3 * b);
+    }
+  }
+}
+
 }  // namespace
 
 std::string_view to_string(ExecutionModelKind kind) {
@@ -316,6 +352,8 @@ void EdgePropagator<N>::precompute_runs(std::span<const double> edge_durations_s
       run.qe = sum.template topLeftCorner<6, 6>();
       run.qc = sum.template topRightCorner<6, N>();
       run.qp = sum.template bottomRightCorner<N, N>();
+      run.isotropic =
+          kronecker_blocks(run.a11, run.a11_blocks) && kronecker_blocks(run.a12, run.a12_blocks);
       table.runs.push_back(run);
     }
     run_tables_.push_back(std::move(table));
@@ -343,14 +381,26 @@ const typename EdgePropagator<N>::RunTable* EdgePropagator<N>::find_runs(int sub
 template <int N>
 void EdgePropagator<N>::apply_run(const RunTransfer& run, Belief<N>& belief) {
   Mat6 u_e;
-  u_e.noalias() = run.a11 * belief.E;
-  u_e.noalias() += run.a12 * belief.C.transpose();
   Eigen::Matrix<double, 6, N> u_c;
-  u_c.noalias() = run.a11 * belief.C;
-  u_c.noalias() += run.a12 * belief.P;
   Mat6 e = run.qe;
-  e.noalias() += u_e * run.a11.transpose();
-  e.noalias() += u_c * run.a12.transpose();
+  if (run.isotropic) {
+    const Eigen::Matrix<double, N, 6> c_t = belief.C.transpose();
+    u_e.setZero();
+    add_block_rows(run.a11_blocks, belief.E, u_e);
+    add_block_rows(run.a12_blocks, c_t, u_e);
+    u_c.setZero();
+    add_block_rows(run.a11_blocks, belief.C, u_c);
+    add_block_rows(run.a12_blocks, belief.P, u_c);
+    add_block_cols(run.a11_blocks, u_e, e);
+    add_block_cols(run.a12_blocks, u_c, e);
+  } else {
+    u_e.noalias() = run.a11 * belief.E;
+    u_e.noalias() += run.a12 * belief.C.transpose();
+    u_c.noalias() = run.a11 * belief.C;
+    u_c.noalias() += run.a12 * belief.P;
+    e.noalias() += u_e * run.a11.transpose();
+    e.noalias() += u_c * run.a12.transpose();
+  }
   symmetrize(e);
   belief.E = e;
   if constexpr (N == 6) {

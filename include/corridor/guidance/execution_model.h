@@ -124,6 +124,10 @@ class EdgePropagator {
 
   // The joint covariance of [e; x~] after k sub-steps without a measurement (waypoint tracking,
   // sub-step h): e <- a11 e + a12 x~ + n_e, x~ <- phi x~ + n_x, Cov([n_e; n_x]) = [qe qc; . qp].
+  // Waypoint tracking acts alike on the three axes, so a11, a12 and phi are Kronecker products
+  // (scalar 3 x 3 blocks times I3); `isotropic` says so, with the block scalars, and the run
+  // is then applied block by block at a third of the dense products' cost.
+  static constexpr int kBlocks = N / 3;  // 3 x 3 blocks of the estimation error x~
   struct RunTransfer {
     Mat6 a11;
     Eigen::Matrix<double, 6, N> a12;
@@ -131,6 +135,9 @@ class EdgePropagator {
     Mat6 qe;
     Eigen::Matrix<double, 6, N> qc;
     NavMatrix<N> qp;
+    bool isotropic = false;
+    Eigen::Matrix<double, 2, 2> a11_blocks;
+    Eigen::Matrix<double, 2, kBlocks> a12_blocks;
   };
   struct RunTable {
     double h = 0.0;
