@@ -161,7 +161,8 @@ int run_bench(const BenchFlags& flags) {
     return row.plan.status == PlanStatus::kBudgetExceeded;
   });
   if (budget) {
-    std::fprintf(stderr, "corridor bench: at least one run stopped at a budget (budget_exceeded)\n");
+    std::fprintf(stderr,
+                 "corridor bench: at least one run stopped at a budget (budget_exceeded)\n");
   }
   return budget ? kExitBudget : kExitOk;
 }

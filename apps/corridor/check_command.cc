@@ -10,18 +10,22 @@ namespace {
 
 const char* label_name(Label label) {
   switch (label) {
-    case Label::kFree: return "free";
-    case Label::kBuilding: return "building";
-    case Label::kOther: return "other";
-    case Label::kGround: return "ground";
+    case Label::kFree:
+      return "free";
+    case Label::kBuilding:
+      return "building";
+    case Label::kOther:
+      return "other";
+    case Label::kGround:
+      return "ground";
   }
   return "?";
 }
 
 void print_endpoint(const char* name, const Vec3& p, const OccupancyMap& map) {
   const auto n = map.geometry().nearest(p);
-  std::printf("%-11s(%.1f, %.1f, %.1f) m -> node (%d,%d,%d), %s\n", name, p.x(), p.y(), p.z(),
-              n->i, n->j, n->k, label_name(map.label(*n)));
+  std::printf("%-11s(%.1f, %.1f, %.1f) m -> node (%d,%d,%d), %s\n", name, p.x(), p.y(), p.z(), n->i,
+              n->j, n->k, label_name(map.label(*n)));
 }
 
 int run_check(const std::string& path, int threads, std::size_t max_nodes) {
@@ -51,7 +55,8 @@ int run_check(const std::string& path, int threads, std::size_t max_nodes) {
   print_endpoint("start", s.start, map);
   print_endpoint("goal", s.goal, map);
   std::printf("modes      %s\n", describe_modes(s.modes).c_str());
-  std::printf("setup      %.1f ms (map, availability maps, distance field)\n\n", session.setup_ms());
+  std::printf("setup      %.1f ms (map, availability maps, distance field)\n\n",
+              session.setup_ms());
   print_availability_table(session, stdout);
   // An occupied start or goal: the scenario reads, but nothing can be planned from or to it.
   if (Status endpoints = check_endpoints(s, map); !endpoints) {
@@ -65,13 +70,16 @@ int run_check(const std::string& path, int threads, std::size_t max_nodes) {
 
 void add_check_command(CLI::App& app) {
   auto* cmd = app.add_subcommand(
-      "check", "Validate a scenario and print its map, labels and, per altitude layer, the share "
-               "of free nodes where each mode is available.");
+      "check",
+      "Validate a scenario and print its map, labels and, per altitude layer, the share "
+      "of free nodes where each mode is available.");
   auto path = std::make_shared<std::string>();
-  auto threads = std::make_shared<int>(1);
+  auto threads = std::make_shared<int>(default_map_threads());
   auto max_nodes = std::make_shared<std::size_t>(default_max_nodes());
   cmd->add_option("scenario", *path, "Scenario file (YAML, see FORMATS.md)")->required();
-  cmd->add_option("--threads", *threads, "Threads for the availability maps")
+  cmd->add_option("--threads", *threads,
+                  "Threads for the availability maps (identical maps for any count; default: the "
+                  "cores, at most 8)")
       ->check(CLI::Range(1, 256))
       ->capture_default_str();
   cmd->add_option("--max-nodes", *max_nodes,

@@ -1,8 +1,10 @@
 // corridor: plans a UAV's path through a city together with its navigation and guidance modes.
+#include <algorithm>
 #include <csignal>
 #include <cstdio>
 #include <exception>
 #include <new>
+#include <thread>
 
 #include "commands.h"
 #include "corridor/io/scenario.h"
@@ -20,6 +22,8 @@ int& command_exit_code() {
 }
 
 std::size_t default_max_nodes() { return corridor::default_max_nodes(); }
+
+int default_map_threads() { return std::clamp(int(std::thread::hardware_concurrency()), 1, 8); }
 
 std::uint64_t default_memory_limit_mib() {
   const std::size_t memory = physical_memory_bytes();

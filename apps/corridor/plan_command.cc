@@ -19,7 +19,7 @@ struct PlanFlags {
   std::uint64_t memory_limit_mib = 0;
   bool no_smooth = false;
   bool record_time = false;
-  int threads = 1;
+  int threads = default_map_threads();
   std::size_t max_nodes = default_max_nodes();
 };
 
@@ -109,8 +109,10 @@ int run_plan(const PlanFlags& flags) {
     std::fprintf(stderr, "corridor plan: %s\n", plan.message.c_str());
   }
   switch (plan.status) {
-    case PlanStatus::kFound: return kExitOk;
-    case PlanStatus::kNoPath: return kExitNoPath;
+    case PlanStatus::kFound:
+      return kExitOk;
+    case PlanStatus::kNoPath:
+      return kExitNoPath;
     case PlanStatus::kBudgetExceeded:
       return interrupted().load() ? kExitInterrupted : kExitBudget;
   }
@@ -121,9 +123,10 @@ int run_plan(const PlanFlags& flags) {
 
 void add_plan_command(CLI::App& app) {
   auto flags = std::make_shared<PlanFlags>();
-  auto* cmd = app.add_subcommand(
-      "plan", "Plan a path with its navigation and guidance modes and print a summary; "
-              "exit 0 found, 2 no path, 3 budget exceeded.");
+  auto* cmd =
+      app.add_subcommand("plan",
+                         "Plan a path with its navigation and guidance modes and print a summary; "
+                         "exit 0 found, 2 no path, 3 budget exceeded.");
   cmd->add_option("scenario", flags->scenario, "Scenario file (YAML, see FORMATS.md)")->required();
   cmd->add_option("--modes", flags->modes,
                   "Mode set: TEST1 (ins,gps; waypoint), TEST2 (+optical_flow), TEST3 (TEST1 + "
@@ -149,7 +152,9 @@ void add_plan_command(CLI::App& app) {
   cmd->add_flag("--record-time", flags->record_time,
                 "Write the planning time into the plan file (stats.time_ms; otherwise 0, so that "
                 "the same input writes the same bytes)");
-  cmd->add_option("--threads", flags->threads, "Threads for the availability maps")
+  cmd->add_option("--threads", flags->threads,
+                  "Threads for the availability maps (identical maps for any count; default: the "
+                  "cores, at most 8)")
       ->check(CLI::Range(1, 256))
       ->capture_default_str();
   cmd->add_option("--max-nodes", flags->max_nodes,

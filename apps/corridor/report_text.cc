@@ -84,7 +84,8 @@ void print_plan_summary(const Plan& plan, std::FILE* out) {
     std::fprintf(out, "partial    %zu nodes, %.1f m toward the goal (raw path in the plan file)\n",
                  plan.raw.nodes.size(), plan.raw.length_m);
   }
-  std::fprintf(out, "search     %llu expanded, %llu generated, %llu edges evaluated, %.1f ms, "
+  std::fprintf(out,
+               "search     %llu expanded, %llu generated, %llu edges evaluated, %.1f ms, "
                "peak %.1f MiB\n",
                static_cast<unsigned long long>(plan.stats.expanded),
                static_cast<unsigned long long>(plan.stats.generated),
