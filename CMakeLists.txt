@@ -63,6 +63,10 @@ endif()
 
 if(CORRIDOR_BUILD_TESTS)
   enable_testing()
+  # Seconds per test. The sanitizer build (make test-sanitize) runs the planning tests about 10
+  # times slower and raises both.
+  set(CORRIDOR_TEST_TIMEOUT 300 CACHE STRING "ctest timeout per test, seconds")
+  set(CORRIDOR_TEST_DISCOVERY_TIMEOUT 60 CACHE STRING "gtest discovery timeout, seconds")
   find_package(GTest REQUIRED)
   include(GoogleTest)
   # corridor_add_test(NAME SOURCES ... DEPENDS ...): one GoogleTest binary per module.
@@ -75,7 +79,8 @@ if(CORRIDOR_BUILD_TESTS)
     target_compile_definitions(${name} PRIVATE
       CORRIDOR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
       CORRIDOR_BINARY_DIR="${PROJECT_BINARY_DIR}")
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT ${CORRIDOR_TEST_DISCOVERY_TIMEOUT}
+                         PROPERTIES TIMEOUT ${CORRIDOR_TEST_TIMEOUT})
   endfunction()
   add_subdirectory(tests)
 endif()

@@ -32,19 +32,19 @@ test: build
 	@cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
 # The whole suite under AddressSanitizer (with LeakSanitizer) and UndefinedBehaviorSanitizer,
-# built with gcc at -O1 with assertions on, in its own build directory. SANITIZE_EXCLUDE is a
-# ctest -E regex for tests too slow under the sanitizers: the two Experiment.Test4* tests plan
-# every scenario of the suite in two mode sets and exceed ctest's 300 s limit under ASan
-# (docs/reliability.md has the numbers: 448 s and 622 s, both passing); `make test` runs them.
+# built with gcc at -O1 with assertions on, in its own build directory. Every test runs; the
+# planning tests take up to ~10 times their Release time, so the per-test timeout is 900 s here
+# (the slowest took 224 s, docs/reliability.md). SANITIZE_EXCLUDE is an optional ctest -E regex.
 SANITIZE_BUILD ?= build-sanitize
-SANITIZE_EXCLUDE ?= ^Experiment\.Test4NeverCostsMoreThanTest1
+SANITIZE_EXCLUDE ?=
 test-sanitize: deps
 	@cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo \
 	  "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g" -DCORRIDOR_SANITIZE=ON \
-	  -DCORRIDOR_BUILD_BENCHMARKS=OFF $(CMAKE_FLAGS) >/dev/null
+	  -DCORRIDOR_BUILD_BENCHMARKS=OFF -DCORRIDOR_TEST_TIMEOUT=900 \
+	  -DCORRIDOR_TEST_DISCOVERY_TIMEOUT=300 $(CMAKE_FLAGS) >/dev/null
 	@cmake --build $(SANITIZE_BUILD) -j $(JOBS)
 	@cd $(SANITIZE_BUILD) && ASAN_OPTIONS=detect_leaks=1:detect_stack_use_after_return=1 \
-	  LSAN_OPTIONS=suppressions=$(CURDIR)/scripts/lsan-suppressions.txt \
+	  LSAN_OPTIONS=suppressions=$(CURDIR)/scripts/lsan-suppressions.txt:print_suppressions=0 \
 	  UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
 	  ctest --output-on-failure -j $(JOBS) $(if $(SANITIZE_EXCLUDE),-E '$(SANITIZE_EXCLUDE)')
 

@@ -77,7 +77,8 @@ void add_block_rows(const Eigen::Matrix<double, 2, B>& a, const Eigen::Matrix<do
                     Eigen::Matrix<double, 6, C>& out) {
   for (int r = 0; r < 2; ++r) {
     for (int b = 0; b < B; ++b) {
-      out.template middleRows<3>(3 * r) += a(r, b) * x.template middleRows<3>(3 * b);
+      out.template middleRows<3>(Eigen::Index{3} * r) +=
+          a(r, b) * x.template middleRows<3>(Eigen::Index{3} * b);
     }
   }
 }
@@ -86,7 +87,8 @@ void add_block_cols(const Eigen::Matrix<double, 2, B>& a, const Eigen::Matrix<do
                     Mat6& out) {
   for (int c = 0; c < 2; ++c) {
     for (int b = 0; b < B; ++b) {
-      out.template middleCols<3>(3 * c) += a(c, b) * x.template middleCols<3>(3 * b);
+      out.template middleCols<3>(Eigen::Index{3} * c) +=
+          a(c, b) * x.template middleCols<3>(Eigen::Index{3} * b);
     }
   }
 }

@@ -305,7 +305,8 @@ class Search {
   // Propagates the edges of the lazy move `entry` into every state of its successor that can
   // still improve; each traversable edge that improves its state stores a label and queues it.
   void relax(const OpenEntry& entry) {
-    const NodeId nb = NodeId(entry.state / (kNavigationModeCount * kGuidanceModeCount));
+    const NodeId nb =
+        NodeId(entry.state / StateId(std::int64_t(kNavigationModeCount) * kGuidanceModeCount));
     if (!any_state_can_improve(nb, entry.g)) return;
     // Copies: labels_ may reallocate below.
     const SearchLabel<N>& parent = labels_[std::size_t(entry.label)];
@@ -314,7 +315,7 @@ class Search {
     const double from_g = parent.g;
     const NodeId from_node = parent.node;
     const Vec3 pa = g_.position(from_node);
-    const Vec3 pb = pa + moves_[std::size_t(entry.move)].delta_m;
+    const Vec3 pb = pa + moves_[std::size_t(static_cast<unsigned char>(entry.move))].delta_m;
     std::optional<Wall> wall;
     if (modes_.has(GuidanceMode::kWallFollowing)) {
       // The direction exactly as the path evaluator forms it, so both see the same wall.
