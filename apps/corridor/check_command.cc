@@ -8,24 +8,10 @@
 namespace corridor::app {
 namespace {
 
-const char* label_name(Label label) {
-  switch (label) {
-    case Label::kFree:
-      return "free";
-    case Label::kBuilding:
-      return "building";
-    case Label::kOther:
-      return "other";
-    case Label::kGround:
-      return "ground";
-  }
-  return "?";
-}
-
 void print_endpoint(const char* name, const Vec3& p, const OccupancyMap& map) {
   const auto n = map.geometry().nearest(p);
   std::printf("%-11s(%.1f, %.1f, %.1f) m -> node (%d,%d,%d), %s\n", name, p.x(), p.y(), p.z(), n->i,
-              n->j, n->k, label_name(map.label(*n)));
+              n->j, n->k, std::string(to_string(map.label(*n))).c_str());
 }
 
 int run_check(const std::string& path, int threads, std::size_t max_nodes) {

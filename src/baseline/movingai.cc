@@ -9,6 +9,8 @@
 #include <iterator>
 #include <limits>
 
+#include "corridor/core/text.h"
+
 namespace corridor::baseline {
 namespace {
 
@@ -65,23 +67,7 @@ class LineReader {
 };
 
 // A field as a message shows it: quoted, shortened, control and non-ASCII bytes escaped.
-std::string quoted(std::string_view text) {
-  constexpr std::size_t kShown = 40;
-  std::string out = "'";
-  for (std::size_t i = 0; i < text.size() && i < kShown; ++i) {
-    const auto c = static_cast<unsigned char>(text[i]);
-    if (c >= 0x20 && c < 0x7f) {
-      out += char(c);
-    } else {
-      static const char* const kHex = "0123456789abcdef";
-      out += "\\x";
-      out += kHex[c >> 4];
-      out += kHex[c & 15];
-    }
-  }
-  if (text.size() > kShown) out += "...";
-  return out + "'";
-}
+std::string quoted(std::string_view text) { return "'" + escaped_excerpt(text, 40) + "'"; }
 
 std::string where(const std::string& source, int line) {
   return source + ":" + std::to_string(line) + ": ";

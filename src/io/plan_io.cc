@@ -13,6 +13,8 @@
 #include <sstream>
 #include <string_view>
 
+#include "corridor/core/text.h"
+
 namespace corridor {
 namespace {
 
@@ -37,25 +39,6 @@ std::string position(std::string_view text, std::size_t byte) {
     }
   }
   return ":" + std::to_string(line) + ":" + std::to_string(column);
-}
-
-// At most `limit` bytes of `text` with control and non-ASCII bytes written as \xNN, so that a
-// message stays one printable line whatever the file held.
-std::string printable(std::string_view text, std::size_t limit) {
-  std::string out;
-  for (std::size_t i = 0; i < text.size() && i < limit; ++i) {
-    const auto c = static_cast<unsigned char>(text[i]);
-    if (c >= 0x20 && c < 0x7f) {
-      out += char(c);
-    } else {
-      static const char* const kHex = "0123456789abcdef";
-      out += "\\x";
-      out += kHex[c >> 4];
-      out += kHex[c & 15];
-    }
-  }
-  if (text.size() > limit) out += "...";
-  return out;
 }
 
 std::string format_double(double v) {
@@ -400,16 +383,18 @@ Result<Plan> parse_plan(const std::string& json_text, const std::string& source)
     const std::size_t column = what.find(", column ");
     const std::size_t why = column == std::string::npos ? column : what.find(": ", column);
     const std::string reason = why == std::string::npos ? what : what.substr(why + 2);
-    return make_error(ErrorCode::kInvalidInput, source + position(json_text, e.byte) +
-                                                    ": not valid JSON: " + printable(reason, 200));
+    return make_error(
+        ErrorCode::kInvalidInput,
+        source + position(json_text, e.byte) + ": not valid JSON: " + escaped_excerpt(reason, 200));
   } catch (const Json::exception& e) {
     // A number beyond a double's range ("1e400") is thrown as out_of_range (406), not as
     // parse_error; found by fuzzing (docs/reliability.md). e.what() is "[json.exception...] why".
     const std::string what = e.what();
     const std::size_t why = what.find("] ");
-    return make_error(ErrorCode::kInvalidInput,
-                      source + ": not valid JSON: " +
-                          printable(why == std::string::npos ? what : what.substr(why + 2), 200));
+    return make_error(
+        ErrorCode::kInvalidInput,
+        source + ": not valid JSON: " +
+            escaped_excerpt(why == std::string::npos ? what : what.substr(why + 2), 200));
   }
   Reader r(source);
   if (!j.is_object()) {

@@ -71,20 +71,6 @@ std::string readable_number(double m) {
   return text;
 }
 
-std::string_view label_name(Label label) {
-  switch (label) {
-    case Label::kFree:
-      return "free";
-    case Label::kBuilding:
-      return "building";
-    case Label::kOther:
-      return "other";
-    case Label::kGround:
-      return "ground";
-  }
-  return "unknown";
-}
-
 std::string location(const std::string& source, const SourceMark& mark) {
   if (mark.line <= 0) return source + ": ";
   return source + ":" + std::to_string(mark.line) + ":" + std::to_string(mark.column) + ": ";
@@ -714,7 +700,7 @@ Status check_endpoints(const Scenario& scenario, const OccupancyMap& map) {
       return make_error(ErrorCode::kNotPosable,
                         where + format_vec3(p) + " snaps to node " + format_node(*node) + " at " +
                             format_vec3(map.geometry().position(*node)) + ", which is occupied (" +
-                            std::string(label_name(label)) + ")");
+                            std::string(to_string(label)) + ")");
     }
   }
   return Ok{};

@@ -6,6 +6,20 @@
 
 namespace corridor {
 
+std::string_view to_string(Label label) {
+  switch (label) {
+    case Label::kFree:
+      return "free";
+    case Label::kBuilding:
+      return "building";
+    case Label::kOther:
+      return "other";
+    case Label::kGround:
+      return "ground";
+  }
+  return "unknown";
+}
+
 NodeIndex LatticeGeometry::nearest_unclamped(const Vec3& p) const {
   const Vec3 f = ((p - origin).array() / resolution.array()).round();
   return {int(f.x()), int(f.y()), int(f.z())};

@@ -12,6 +12,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <optional>
+#include <string_view>
 #include <vector>
 
 #include "corridor/core/types.h"
@@ -23,6 +24,8 @@ using NodeId = std::uint32_t;
 enum class Label : std::uint8_t { kFree = 0, kBuilding = 1, kOther = 2, kGround = 3 };
 
 inline bool is_occupied(Label label) { return label != Label::kFree; }
+// "free", "building", "other", "ground": the names FORMATS.md gives the labels.
+std::string_view to_string(Label label);
 
 // Geometry of the lattice: where nodes are, how they are numbered. Immutable, cheap to copy.
 struct LatticeGeometry {

@@ -1,0 +1,16 @@
+// Text for messages: how a reader shows a piece of a bad file to a person. Bytes outside
+// printable ASCII are written as \xNN, so that a message stays one line of plain text whatever
+// the file held (binary garbage, control characters, invalid UTF-8).
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <string_view>
+
+namespace corridor {
+
+// The first `limit` bytes of `text` with every byte outside 0x20..0x7e escaped as \xNN, and
+// "..." when `text` was longer.
+std::string escaped_excerpt(std::string_view text, std::size_t limit);
+
+}  // namespace corridor
