@@ -12,20 +12,12 @@
 namespace corridor {
 namespace {
 
+// Averages m with its transpose, from row and column `first` on (the leading block is left alone
+// when its symmetry is known).
 template <int R>
-void symmetrize(Eigen::Matrix<double, R, R>& m) {
-  for (int r = 0; r < R; ++r) {
+void symmetrize(Eigen::Matrix<double, R, R>& m, int first = 0) {
+  for (int r = first; r < R; ++r) {
     for (int c = r + 1; c < R; ++c) {
-      const double mean = 0.5 * (m(r, c) + m(c, r));
-      m(r, c) = mean;
-      m(c, r) = mean;
-    }
-  }
-}
-
-void symmetrize_velocity_block(Mat6& m) {
-  for (int r = 3; r < 6; ++r) {
-    for (int c = r + 1; c < 6; ++c) {
       const double mean = 0.5 * (m(r, c) + m(c, r));
       m(r, c) = mean;
       m(c, r) = mean;
@@ -292,7 +284,7 @@ void EdgePropagator<N>::joint_substep(const ClosedLoopStep& loop, NavigationMode
   }
   // Every block but the velocity one is symmetric by construction (top-right and bottom-left
   // are set as transposes; the noise is symmetrized by the guidance law).
-  symmetrize_velocity_block(next);
+  symmetrize(next, 3);
   belief.E = next;
 
   Eigen::Matrix<double, 6, N> cross;

@@ -127,10 +127,10 @@ class ScenarioParser {
     read_modes(top, s.modes);
     read_availability(top, s.availability);
     read_noise(top, s);
-    read_guidance(top, s.guidance);
-    read_filter(top, s.navigation);
+    const Fields guidance = read_guidance(top, s.guidance);
+    const Fields filter = read_filter(top, s.navigation);
     if (reader_.failed()) return reader_.error();
-    check_closed_loop_stable(top, s);
+    check_closed_loop_stable(guidance, filter, s);
     if (reader_.failed()) return reader_.error();
 
     for (const auto& [key, p, mark] :
@@ -404,19 +404,19 @@ class ScenarioParser {
     reader_.number(noise, "bias_walk_std", kNonNegative, n.bias_walk_std);
   }
 
-  void read_guidance(const Fields& top, GuidanceParams& g) {
-    const Fields guidance =
-        reader_.map(top, "guidance", {"kp", "kd", "execution_model", "process_std"});
+  // Returns the section, for the checks that span sections.
+  Fields read_guidance(const Fields& top, GuidanceParams& g) {
+    Fields guidance = reader_.map(top, "guidance", {"kp", "kd", "execution_model", "process_std"});
     reader_.number(guidance, "kp", kPositive, g.kp);
     reader_.number(guidance, "kd", kPositive, g.kd);
     reader_.number(guidance, "process_std", kNonNegative, g.process_std);
     const YAML::Node* model = reader_.value_of(guidance, "execution_model");
-    if (model == nullptr) return;
+    if (model == nullptr) return guidance;
     // Spelled out here rather than with parse_execution_model so that reading a scenario does
     // not need the guidance library.
     const auto name = reader_.string_node(*model, guidance.path_of("execution_model"),
                                           guidance.find_key("execution_model"));
-    if (!name) return;
+    if (!name) return guidance;
     if (*name == "joint") {
       g.execution_model = ExecutionModelKind::kJoint;
     } else if (*name == "paper") {
@@ -425,6 +425,7 @@ class ScenarioParser {
       reader_.fail(*model, guidance.path_of("execution_model"),
                    "expected joint or paper, got " + yaml::describe(*model));
     }
+    return guidance;
   }
 
   // The guidance laws are stepped with explicit Euler at the filter's sub-step h (MODEL.md
@@ -432,7 +433,7 @@ class ScenarioParser {
   // does not servo. Gains or a sub-step for which that step grows the error would make E grow
   // without bound (or turn indefinite under the paper model) on any edge, so they are refused
   // here rather than planned with.
-  void check_closed_loop_stable(const Fields& top, const Scenario& s) {
+  void check_closed_loop_stable(const Fields& guidance, const Fields& filter, const Scenario& s) {
     const double h = s.navigation.substep_s;
     const double kp = s.guidance.kp;
     const double kd = s.guidance.derivative_gain();
@@ -444,10 +445,6 @@ class ScenarioParser {
         discriminant < 0.0 ? std::sqrt(d) : std::abs(0.5 * t) + std::sqrt(discriminant);
     const double free_axis = std::abs(1.0 - h * kd);  // the eigenvalue besides 1 when kp = 0
     if (radius < 1.0 && free_axis <= 1.0) return;
-    const Fields guidance =
-        reader_.map(top, "guidance", {"kp", "kd", "execution_model", "process_std"});
-    const Fields filter = reader_.map(
-        top, "filter", {"bias_state", "initial_bias_std", "substep_s", "gps_period_substeps"});
     const char* key = guidance.has("kp") ? "kp" : guidance.has("kd") ? "kd" : nullptr;
     const std::string what =
         "the guidance loop is unstable at the filter's sub-step: with kp = " + readable_number(kp) +
@@ -466,14 +463,16 @@ class ScenarioParser {
     }
   }
 
-  void read_filter(const Fields& top, NavigationParams& n) {
-    const Fields filter = reader_.map(
+  // Returns the section, for the checks that span sections.
+  Fields read_filter(const Fields& top, NavigationParams& n) {
+    Fields filter = reader_.map(
         top, "filter", {"bias_state", "initial_bias_std", "substep_s", "gps_period_substeps"});
     reader_.boolean(filter, "bias_state", n.bias_state);
     reader_.number(filter, "initial_bias_std", kNonNegative, n.initial_bias_std);
     reader_.number(filter, "substep_s", kPositive, n.substep_s);
     reader_.integer(filter, "gps_period_substeps", 1, std::numeric_limits<int>::max(),
                     n.gps_period_substeps);
+    return filter;
   }
 
   yaml::Reader reader_;

@@ -275,7 +275,8 @@ class Search {
       // No belief makes the edge cheaper than the one ending in S alone (the cost is monotone in
       // both shapes and every augmented ellipsoid contains S).
       const double g_floor = from.g + context_.cost.edge_cost(pa, from.shape, pb, S_);
-      if (!any_state_can_improve(nb, g_floor)) continue;
+      StateList states;
+      if (improvable_states(nb, g_floor, states) == 0) continue;
       open_.push({g_floor + h, h, g_floor, state_id(nb, NavigationMode(0), GuidanceMode(0)),
                   from_label, std::int8_t(m)});
     }
@@ -288,18 +289,21 @@ class Search {
     return old.closed || old.g <= g;
   }
 
-  bool any_state_can_improve(NodeId node, double g) const {
+  // The states of `node` (its pairs of modes available in this run) whose labels a cost of g
+  // would still improve; returns how many were written to `out`.
+  using StateList = std::array<StateId, std::size_t(kNavigationModeCount) * kGuidanceModeCount>;
+  int improvable_states(NodeId node, double g, StateList& out) const {
     const std::uint8_t navigation = context_.availability.navigation_mask(node) & modes_.navigation;
+    int count = 0;
     for (int nav = 0; nav < kNavigationModeCount; ++nav) {
       if ((navigation & (1u << nav)) == 0) continue;
       for (int guid = 0; guid < kGuidanceModeCount; ++guid) {
         if (!modes_.has(GuidanceMode(guid))) continue;
-        if (!cannot_improve(state_id(node, NavigationMode(nav), GuidanceMode(guid)), g)) {
-          return true;
-        }
+        const StateId state = state_id(node, NavigationMode(nav), GuidanceMode(guid));
+        if (!cannot_improve(state, g)) out[std::size_t(count++)] = state;
       }
     }
-    return false;
+    return count;
   }
 
   // Propagates the edges of the lazy move `entry` into every state of its successor that can
@@ -307,7 +311,9 @@ class Search {
   void relax(const OpenEntry& entry) {
     const NodeId nb =
         NodeId(entry.state / StateId(std::int64_t(kNavigationModeCount) * kGuidanceModeCount));
-    if (!any_state_can_improve(nb, entry.g)) return;
+    StateList states;
+    const int count = improvable_states(nb, entry.g, states);
+    if (count == 0) return;
     // Copies: labels_ may reallocate below.
     const SearchLabel<N>& parent = labels_[std::size_t(entry.label)];
     const Belief<N> from_belief = parent.belief;
@@ -321,45 +327,40 @@ class Search {
       // The direction exactly as the path evaluator forms it, so both see the same wall.
       wall = context_.availability.wall_for_edge(nb, (g_.position(nb) - pa).normalized());
     }
-    const std::uint8_t navigation = context_.availability.navigation_mask(nb) & modes_.navigation;
-    for (int n = 0; n < kNavigationModeCount; ++n) {
-      if ((navigation & (1u << n)) == 0) continue;
-      for (int m = 0; m < kGuidanceModeCount; ++m) {
-        const auto nav = NavigationMode(n);
-        const auto guid = GuidanceMode(m);
-        if (!modes_.has(guid)) continue;
-        if (guid == GuidanceMode::kWallFollowing && !wall) continue;
-        const StateId state = state_id(nb, nav, guid);
-        if (cannot_improve(state, entry.g)) continue;
-        Belief<N> belief = from_belief;
-        ++edges_evaluated_;
-        evaluator_.propagate_along(from_node, nb, nav, guid, wall, belief);
-        const Mat3 shape = evaluator_.shape(belief);
-        if (!context_.safety.posable(pb, shape)) continue;
-        if (!context_.safety.sweep_clear(pa, from_shape, pb, shape)) continue;
-        const double g = from_g + context_.cost.edge_cost(pa, from_shape, pb, shape);
-        if (cannot_improve(state, g)) continue;
+    // Each state is relaxed once here, so whether it can improve was settled above.
+    for (int k = 0; k < count; ++k) {
+      const StateId state = states[std::size_t(k)];
+      const auto nav = NavigationMode((state / kGuidanceModeCount) % kNavigationModeCount);
+      const auto guid = GuidanceMode(state % kGuidanceModeCount);
+      if (guid == GuidanceMode::kWallFollowing && !wall) continue;
+      Belief<N> belief = from_belief;
+      ++edges_evaluated_;
+      evaluator_.propagate_along(from_node, nb, nav, guid, wall, belief);
+      const Mat3 shape = evaluator_.shape(belief);
+      if (!context_.safety.posable(pb, shape)) continue;
+      if (!context_.safety.sweep_clear(pa, from_shape, pb, shape)) continue;
+      const double g = from_g + context_.cost.edge_cost(pa, from_shape, pb, shape);
+      if (cannot_improve(state, g)) continue;
 
-        SearchLabel<N> label;
-        label.belief = belief;
-        label.shape = shape;
-        label.g = g;
-        label.h = entry.h;
-        label.parent = entry.label;
-        label.node = nb;
-        label.navigation = nav;
-        label.guidance = guid;
-        std::int32_t index = states_.find(state);
-        if (index == StateTable::kNone) {
-          index = std::int32_t(labels_.size());
-          labels_.push_back(label);
-          states_.set(state, index);
-        } else {
-          labels_[std::size_t(index)] = label;
-        }
-        ++generated_;
-        open_.push({g + entry.h, entry.h, g, state, index, -1});
+      SearchLabel<N> label;
+      label.belief = belief;
+      label.shape = shape;
+      label.g = g;
+      label.h = entry.h;
+      label.parent = entry.label;
+      label.node = nb;
+      label.navigation = nav;
+      label.guidance = guid;
+      std::int32_t index = states_.find(state);
+      if (index == StateTable::kNone) {
+        index = std::int32_t(labels_.size());
+        labels_.push_back(label);
+        states_.set(state, index);
+      } else {
+        labels_[std::size_t(index)] = label;
       }
+      ++generated_;
+      open_.push({g + entry.h, entry.h, g, state, index, -1});
     }
   }
 
