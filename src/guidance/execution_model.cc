@@ -2,8 +2,10 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
+#include <bit>
 #include <climits>
 #include <cmath>
+#include <cstdint>
 
 #include "corridor/map/lattice.h"
 
@@ -128,18 +130,31 @@ Belief<N> EdgePropagator<N>::initial_belief(const Vec3& position_std,
 template <int N>
 void EdgePropagator<N>::propagate(const EdgeSpec& edge, const OccupancyMap& terrain,
                                   Belief<N>& belief, std::vector<ScalarMeasurement>& scratch,
-                                  std::vector<Belief<N>>* trace) const {
+                                  std::vector<Belief<N>>* trace, WallRunCache<N>* wall_runs) const {
   const Vec3 delta = edge.to - edge.from;
   const double length = delta.norm();
   if (!(length > 0.0) || !(edge.speed > 0.0)) return;
   const double duration = length / edge.speed;
   const int n = substep_count(duration, filter_.params().substep_s);
   const double h = duration / double(n);
-  if (trace == nullptr && kind_ == ExecutionModelKind::kJoint &&
-      edge.guidance == GuidanceMode::kWaypoint) {
+  if (trace == nullptr && kind_ == ExecutionModelKind::kJoint) {
     if (const RunTable* table = find_runs(n, h)) {
-      propagate_with_runs(edge, terrain, *table, belief, scratch);
-      return;
+      if (edge.guidance == GuidanceMode::kWaypoint) {
+        const auto apply = [table](int k, Belief<N>& b) {
+          apply_run(table->runs[std::size_t(k - 1)], b);
+        };
+        propagate_with_runs(edge, terrain, table->loop, n, h, apply, belief, scratch);
+        return;
+      }
+      // Without a wall the loop below reports the broken precondition.
+      if (wall_runs != nullptr && edge.wall) {
+        const typename WallRunCache<N>::Table& wall = wall_table(edge, n, h, *wall_runs);
+        const auto apply = [table, &wall](int k, Belief<N>& b) {
+          apply_wall_run(wall.runs[std::size_t(k - 1)], table->runs[std::size_t(k - 1)], b);
+        };
+        propagate_with_runs(edge, terrain, wall.loop, n, h, apply, belief, scratch);
+        return;
+      }
     }
   }
 
@@ -397,13 +412,19 @@ void EdgePropagator<N>::apply_run(const RunTransfer& run, Belief<N>& belief) {
   }
   symmetrize(e);
   belief.E = e;
+  apply_filter_run(run, u_c, belief);
+  belief.C += run.qc;
+}
+
+template <int N>
+void EdgePropagator<N>::apply_filter_run(const RunTransfer& run,
+                                         const Eigen::Matrix<double, 6, N>& c, Belief<N>& belief) {
   if constexpr (N == 6) {
-    // phi = [I tI; 0 I], t = k h: C' = U_C phi^T and phi P phi^T in blocks, as the filter's
+    // phi = [I tI; 0 I], t = k h: C' = c phi^T and phi P phi^T in blocks, as the filter's
     // prediction forms them (exactly symmetric).
     const double t = run.phi(0, 3);
-    belief.C = u_c;
-    belief.C.template leftCols<3>() += t * u_c.template rightCols<3>();
-    belief.C += run.qc;
+    belief.C = c;
+    belief.C.template leftCols<3>() += t * c.template rightCols<3>();
     NavMatrix<N>& P = belief.P;
     const Mat3 xv = P.template block<3, 3>(0, 3);
     const Mat3 vv = P.template block<3, 3>(3, 3);
@@ -412,8 +433,7 @@ void EdgePropagator<N>::apply_run(const RunTransfer& run, Belief<N>& belief) {
     P.template block<3, 3>(3, 0) = P.template block<3, 3>(0, 3).transpose();
     P += run.qp;
   } else {
-    belief.C = run.qc;
-    belief.C.noalias() += u_c * run.phi.transpose();
+    belief.C.noalias() = c * run.phi.transpose();
     NavMatrix<N> phi_p;
     phi_p.noalias() = run.phi * belief.P;
     NavMatrix<N> p = run.qp;
@@ -422,16 +442,76 @@ void EdgePropagator<N>::apply_run(const RunTransfer& run, Belief<N>& belief) {
   }
 }
 
-// The sub-step loop of `propagate` with every run of measurement-free sub-steps folded into one
-// precomputed transfer; a sub-step with measurements ends its run and is then updated.
+// Wall following's E evolves on its own (coupling zero, no feedback from x~), so its run is a
+// congruence of E alone and a left factor on C; the filter's phi and qp are the waypoint table's
+// (they do not depend on the guidance), and qc is zero (the noises of e and x~ are independent
+// and nothing mixes them).
 template <int N>
+void EdgePropagator<N>::apply_wall_run(const typename WallRunCache<N>::Run& wall,
+                                       const RunTransfer& filter, Belief<N>& belief) {
+  Mat6 u;
+  u.noalias() = wall.a * belief.E;
+  Mat6 e = wall.q;
+  e.noalias() += u * wall.a.transpose();
+  symmetrize(e);
+  belief.E = e;
+  Eigen::Matrix<double, 6, N> c;
+  c.noalias() = wall.a * belief.C;
+  apply_filter_run(filter, c, belief);
+}
+
+template <int N>
+const typename WallRunCache<N>::Table& EdgePropagator<N>::wall_table(const EdgeSpec& edge,
+                                                                     int substeps, double h,
+                                                                     WallRunCache<N>& cache) const {
+  const Vec3 delta = edge.to - edge.from;
+  // Exactly the velocity `propagate_with_runs` gives the sub-steps.
+  const Vec3 velocity = (edge.speed / delta.norm()) * delta;
+  const Wall& w = *edge.wall;
+  const typename WallRunCache<N>::Key key{{w.normal.x(), w.normal.y(), w.normal.z(), w.distance,
+                                           velocity.x(), velocity.y(), velocity.z(), h},
+                                          substeps};
+  if (const auto it = cache.tables_.find(key); it != cache.tables_.end()) return it->second;
+
+  typename WallRunCache<N>::Table table;
+  GuidanceEdge guidance_edge;
+  guidance_edge.h = h;
+  guidance_edge.nominal_velocity = velocity;
+  guidance_edge.wall = &w;
+  table.loop =
+      guidance_models_[std::size_t(GuidanceMode::kWallFollowing)]->closed_loop(guidance_edge);
+  const Mat6& a = table.loop.transition;
+  Mat6 power = Mat6::Identity();
+  Mat6 sum = Mat6::Zero();
+  table.runs.reserve(std::size_t(substeps));
+  for (int k = 1; k <= substeps; ++k) {
+    power = (a * power).eval();
+    sum = (a * sum * a.transpose()).eval() + table.loop.joint_noise;
+    symmetrize(sum);
+    table.runs.push_back({power, sum});
+  }
+  if (cache.tables_.size() < cache.capacity_) {
+    // Node, key, table and its runs; the bucket array adds a pointer per table.
+    cache.bytes_ +=
+        48 + sizeof(key) + sizeof(table) + table.runs.capacity() * sizeof(table.runs[0]);
+    return cache.tables_.emplace(key, std::move(table)).first->second;
+  }
+  cache.spare_ = std::move(table);
+  return cache.spare_;
+}
+
+// The sub-step loop of `propagate` with every run of measurement-free sub-steps folded into one
+// transfer; a sub-step with measurements ends its run and is then updated.
+template <int N>
+template <class ApplyRun>
 void EdgePropagator<N>::propagate_with_runs(const EdgeSpec& edge, const OccupancyMap& terrain,
-                                            const RunTable& table, Belief<N>& belief,
+                                            const ClosedLoopStep& loop, int substeps, double h,
+                                            ApplyRun apply, Belief<N>& belief,
                                             std::vector<ScalarMeasurement>& scratch) const {
-  const int n = table.substeps;
+  const int n = substeps;
   const Vec3 delta = edge.to - edge.from;
   SubStep s;
-  s.h = table.h;
+  s.h = h;
   s.velocity = (edge.speed / delta.norm()) * delta;
   s.landmarks = edge.landmarks;
   const bool needs_height = edge.navigation == NavigationMode::kOpticalFlow;
@@ -447,9 +527,9 @@ void EdgePropagator<N>::propagate_with_runs(const EdgeSpec& edge, const Occupanc
     if (scratch.empty() && i < n) continue;
     if (run == 1) {
       // A lone sub-step: the structured closed-loop step is cheaper than the dense transfer.
-      joint_substep(table.loop, edge.navigation, s, belief, scratch);
+      joint_substep(loop, edge.navigation, s, belief, scratch);
     } else {
-      apply_run(table.runs[std::size_t(run - 1)], belief);
+      apply(run, belief);
       if (!scratch.empty()) {
         FilterTransfer<N> transfer;
         transfer.track_transition = false;
@@ -461,6 +541,23 @@ void EdgePropagator<N>::propagate_with_runs(const EdgeSpec& edge, const Occupanc
   }
 }
 
+template <int N>
+std::size_t WallRunCache<N>::KeyHash::operator()(const Key& key) const {
+  // FNV-1a over the bits: the key is compared exactly, so hashing the bits is consistent.
+  std::uint64_t hash = 1469598103934665603ull;
+  const auto mix = [&hash](std::uint64_t bits) {
+    for (int b = 0; b < 8; ++b) {
+      hash ^= (bits >> (8 * b)) & 0xffu;
+      hash *= 1099511628211ull;
+    }
+  };
+  for (const double v : key.values) mix(std::bit_cast<std::uint64_t>(v));
+  mix(std::uint64_t(std::uint32_t(key.substeps)));
+  return std::size_t(hash);
+}
+
+template class WallRunCache<6>;
+template class WallRunCache<9>;
 template class EdgePropagator<6>;
 template class EdgePropagator<9>;
 

@@ -95,7 +95,7 @@ class EdgeEvaluator {
       }
       edge.landmarks = landmarks_;
     }
-    propagator_.propagate(edge, context_.map, belief, measurements_);
+    propagator_.propagate(edge, context_.map, belief, measurements_, nullptr, &wall_runs_);
   }
 
   // Every check of one segment of a path (availability along it, propagation, traversability
@@ -124,6 +124,7 @@ class EdgeEvaluator {
   }
 
   const EdgePropagator<N>& propagator() const { return propagator_; }
+  std::size_t cache_bytes() const { return wall_runs_.bytes(); }
 
  private:
   const PlanningContext& context_;
@@ -131,6 +132,7 @@ class EdgeEvaluator {
   Mat3 safety_shape_;
   std::vector<Vec3> landmarks_;
   std::vector<ScalarMeasurement> measurements_;
+  WallRunCache<N> wall_runs_;
 };
 
 }  // namespace corridor::internal

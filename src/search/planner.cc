@@ -250,7 +250,7 @@ class Search {
 
   std::uint64_t bytes_in_use() const {
     return labels_.capacity() * sizeof(SearchLabel<N>) + open_.size() * sizeof(OpenEntry) +
-           states_.bytes() + statics_.bytes();
+           states_.bytes() + statics_.bytes() + evaluator_.cache_bytes();
   }
 
   // Lazy edge evaluation: expanding a label only queues its moves, each keyed by the floor of its
@@ -323,24 +323,31 @@ class Search {
     const Vec3 pa = g_.position(from_node);
     const Vec3 pb = pa + moves_[std::size_t(static_cast<unsigned char>(entry.move))].delta_m;
     std::optional<Wall> wall;
-    if (modes_.has(GuidanceMode::kWallFollowing)) {
-      // The direction exactly as the path evaluator forms it, so both see the same wall.
-      wall = context_.availability.wall_for_edge(nb, (g_.position(nb) - pa).normalized());
-    }
+    bool wall_looked_up = false;
     // Each state is relaxed once here, so whether it can improve was settled above.
     for (int k = 0; k < count; ++k) {
       const StateId state = states[std::size_t(k)];
       const auto nav = NavigationMode((state / kGuidanceModeCount) % kNavigationModeCount);
       const auto guid = GuidanceMode(state % kGuidanceModeCount);
-      if (guid == GuidanceMode::kWallFollowing && !wall) continue;
+      if (guid == GuidanceMode::kWallFollowing) {
+        if (!wall_looked_up) {
+          // Once per move, and only when a wall-following state can improve. The direction
+          // exactly as the path evaluator forms it, so both see the same wall.
+          wall = context_.availability.wall_for_edge(nb, (g_.position(nb) - pa).normalized());
+          wall_looked_up = true;
+        }
+        if (!wall) continue;
+      }
       Belief<N> belief = from_belief;
       ++edges_evaluated_;
       evaluator_.propagate_along(from_node, nb, nav, guid, wall, belief);
       const Mat3 shape = evaluator_.shape(belief);
-      if (!context_.safety.posable(pb, shape)) continue;
-      if (!context_.safety.sweep_clear(pa, from_shape, pb, shape)) continue;
+      // The cost first: most edges that get this far do not improve their state (the floor is
+      // about 20 % below their cost), and the safety tests cost several times more.
       const double g = from_g + context_.cost.edge_cost(pa, from_shape, pb, shape);
       if (cannot_improve(state, g)) continue;
+      if (!context_.safety.posable(pb, shape)) continue;
+      if (!context_.safety.sweep_clear(pa, from_shape, pb, shape)) continue;
 
       SearchLabel<N> label;
       label.belief = belief;

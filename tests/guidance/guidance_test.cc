@@ -5,6 +5,7 @@
 #include <cmath>
 #include <ostream>
 #include <random>
+#include <type_traits>
 #include <vector>
 
 #include "corridor/guidance/execution_model.h"
@@ -60,11 +61,14 @@ std::vector<EdgeSpec> edges_of(const std::vector<Vec3>& path, NavigationMode nav
 
 template <int N>
 Belief<N> fly(const EdgePropagator<N>& propagator, const std::vector<EdgeSpec>& edges,
-              const Belief<N>& start, std::vector<Belief<N>>* trace = nullptr) {
+              const Belief<N>& start, std::type_identity_t<std::vector<Belief<N>>*> trace = nullptr,
+              std::type_identity_t<WallRunCache<N>*> wall_runs = nullptr) {
   const OccupancyMap map = flat_map();
   Belief<N> belief = start;
   std::vector<ScalarMeasurement> scratch;
-  for (const EdgeSpec& edge : edges) propagator.propagate(edge, map, belief, scratch, trace);
+  for (const EdgeSpec& edge : edges) {
+    propagator.propagate(edge, map, belief, scratch, trace, wall_runs);
+  }
   return belief;
 }
 
@@ -448,6 +452,73 @@ TEST(JointModel, PrecomputedRunsEqualTheSubStepLoop) {
   nav.bias_state = true;
   nav.initial_bias_std = 0.1;
   expect_runs_equal_the_substep_loop<9>(nav);
+}
+
+// Wall following's runs (E alone, C from the left, the filter's P): equal to the loop for every
+// navigation mode; the same numbers from a cached table, a fresh one and one built past the
+// cache's capacity; the loop without a cache or with a trace.
+template <int N>
+void expect_wall_runs_equal_the_substep_loop(const NavigationParams& nav) {
+  const EdgePropagator<N> loop(nav, GuidanceParams{}, ExecutionModelKind::kJoint);
+  EdgePropagator<N> fast(nav, GuidanceParams{}, ExecutionModelKind::kJoint);
+  const std::vector<Vec3> path = test_path();
+  std::vector<double> durations;
+  for (std::size_t k = 0; k + 1 < path.size(); ++k) {
+    durations.push_back((path[k + 1] - path[k]).norm() / EdgeSpec{}.speed);
+  }
+  fast.precompute_runs(durations);
+  const Belief<N> start = loop.initial_belief(Vec3(2, 2, 2), Vec3(0.4, 0.4, 0.4));
+  for (int m = 0; m < kNavigationModeCount; ++m) {
+    std::vector<EdgeSpec> edges = edges_of(path, NavigationMode(m), GuidanceMode::kWallFollowing);
+    const std::vector<Vec3> landmarks = {Vec3(10, 3, 0), Vec3(25, 8, 0)};
+    for (EdgeSpec& edge : edges) edge.landmarks = landmarks;
+    const std::string what = std::string(to_string(NavigationMode(m))) + " N=" + std::to_string(N);
+
+    const Belief<N> a = fly(loop, edges, start);
+    WallRunCache<N> cache;
+    const Belief<N> b = fly(fast, edges, start, nullptr, &cache);
+    EXPECT_EQ(cache.size(), edges.size()) << what;  // every edge has its own wall offset
+    EXPECT_GT(cache.bytes(), edges.size() * sizeof(Mat6)) << what;
+    EXPECT_LT((a.E - b.E).norm(), 1e-12 * a.E.norm()) << what;
+    EXPECT_LT((a.C - b.C).norm(), 1e-12 * a.C.norm()) << what;
+    EXPECT_LT((a.P - b.P).norm(), 1e-12 * a.P.norm()) << what;
+    EXPECT_EQ(b.E, b.E.transpose()) << what;
+    EXPECT_EQ(b.P, b.P.transpose()) << what;
+
+    // From the cache now: the same bits.
+    const Belief<N> again = fly(fast, edges, start, nullptr, &cache);
+    EXPECT_EQ(cache.size(), edges.size()) << what;
+    EXPECT_EQ(again.E, b.E) << what;
+    EXPECT_EQ(again.C, b.C) << what;
+    EXPECT_EQ(again.P, b.P) << what;
+    // A full cache builds each table for its edge: the same bits again.
+    WallRunCache<N> full(2);
+    const Belief<N> past_capacity = fly(fast, edges, start, nullptr, &full);
+    EXPECT_EQ(full.size(), 2u) << what;
+    EXPECT_EQ(past_capacity.E, b.E) << what;
+    EXPECT_EQ(past_capacity.C, b.C) << what;
+    // Without a cache the propagator flies the loop.
+    const Belief<N> uncached = fly(fast, edges, start);
+    EXPECT_EQ(uncached.E, a.E) << what;
+    EXPECT_EQ(uncached.C, a.C) << what;
+  }
+  // A traced flight never takes the fast path.
+  WallRunCache<N> cache;
+  std::vector<Belief<N>> trace;
+  fly(fast, edges_of(path, NavigationMode::kIns, GuidanceMode::kWallFollowing), start, &trace,
+      &cache);
+  EXPECT_GT(trace.size(), path.size());
+  EXPECT_EQ(cache.size(), 0u);
+}
+
+TEST(JointModel, WallFollowingRunsEqualTheSubStepLoop) {
+  NavigationParams nav;
+  expect_wall_runs_equal_the_substep_loop<6>(nav);
+  nav.gps_period_substeps = 3;
+  expect_wall_runs_equal_the_substep_loop<6>(nav);
+  nav.bias_state = true;
+  nav.initial_bias_std = 0.1;
+  expect_wall_runs_equal_the_substep_loop<9>(nav);
 }
 
 // MODEL.md section 5: INS-only waypoint flight from P_start (2 m, 0.4 m/s) for 10 s gives a

@@ -22,10 +22,14 @@
 // will fly (the lattice's 26 moves), so that such an edge costs one congruence per run instead
 // of one closed-loop step per sub-step: INS-only edges become one product, GPS edges one per
 // GPS period. The result equals the sub-step loop up to rounding (relative 1e-15).
+// Wall following does not read the estimate, so its flown error evolves on its own (no coupling
+// to x~): a run is E <- a E a^T + q, C <- a C phi^T and the filter's P <- phi P phi^T + qp, with
+// a and q depending on the wall and the edge's velocity as well as h. Those are built on first
+// use into a `WallRunCache` that the caller owns and passes to `propagate`.
 //
 // Thread safety: all classes here are immutable after construction (and after
 // `precompute_runs`, which must be called before the propagator is shared); the scratch buffer
-// passed to `propagate` must not be shared between threads.
+// and the wall-run cache passed to `propagate` must not be shared between threads.
 #pragma once
 
 #include <array>
@@ -34,6 +38,7 @@
 #include <optional>
 #include <span>
 #include <string_view>
+#include <unordered_map>
 #include <vector>
 
 #include "corridor/core/modes.h"
@@ -84,6 +89,46 @@ struct EdgeSpec {
 int substep_count(double duration_s, double max_substep_s);
 
 template <int N>
+class EdgePropagator;
+
+// The E-part of wall-following runs (see the file comment), keyed by everything the closed loop
+// depends on: the wall's normal and distance, the edge's velocity, the sub-step length and
+// count. Filled by `EdgePropagator::propagate`; a table costs about half an edge to build and
+// 10 KiB to keep (for 14 sub-steps), and is reused by every edge along the same wall at the same
+// offset and heading. Past `capacity` tables are built per edge and not kept, which gives the
+// same numbers. Not thread-safe: one per thread, like the scratch buffer.
+template <int N>
+class WallRunCache {
+ public:
+  explicit WallRunCache(std::size_t capacity = 2048) : capacity_(capacity) {}
+  std::size_t size() const { return tables_.size(); }
+  std::size_t bytes() const { return bytes_; }  // approximate heap memory held
+
+ private:
+  friend class EdgePropagator<N>;
+  struct Key {
+    std::array<double, 8> values;  // normal, distance, velocity, h (exact bits compared)
+    int substeps;
+    bool operator==(const Key&) const = default;
+  };
+  struct KeyHash {
+    std::size_t operator()(const Key& key) const;
+  };
+  struct Run {
+    Mat6 a;  // transition of k sub-steps
+    Mat6 q;  // their summed noise
+  };
+  struct Table {
+    ClosedLoopStep loop;
+    std::vector<Run> runs;  // runs[k - 1]: k sub-steps
+  };
+  std::size_t capacity_;
+  std::size_t bytes_ = 0;
+  std::unordered_map<Key, Table, KeyHash> tables_;
+  Table spare_;  // the table of the last edge when the cache is full
+};
+
+template <int N>
 class EdgePropagator {
  public:
   EdgePropagator(const NavigationParams& navigation, const GuidanceParams& guidance,
@@ -100,9 +145,12 @@ class EdgePropagator {
   // unchanged with nothing traced. Per-edge constants (guidance matrices, sub-step length) are
   // formed once; the sub-step loop does not allocate (besides `trace`) once `scratch` has grown.
   // Precondition: under wall following edge.wall is set (checked: a missing wall aborts).
+  // With `wall_runs`, untraced wall-following edges under kJoint whose duration has precomputed
+  // runs take the run fast path too (equal to the loop up to rounding); the same edge always
+  // gives the same numbers whether its table was cached or not.
   void propagate(const EdgeSpec& edge, const OccupancyMap& terrain, Belief<N>& belief,
-                 std::vector<ScalarMeasurement>& scratch,
-                 std::vector<Belief<N>>* trace = nullptr) const;
+                 std::vector<ScalarMeasurement>& scratch, std::vector<Belief<N>>* trace = nullptr,
+                 WallRunCache<N>* wall_runs = nullptr) const;
 
   // Forms the run transfers (see the file comment) for edges of these durations (s, at the
   // scenario's speed). Effective under kJoint only; untraced waypoint edges whose duration
@@ -147,7 +195,19 @@ class EdgePropagator {
   };
   const RunTable* find_runs(int substeps, double h) const;
   static void apply_run(const RunTransfer& run, Belief<N>& belief);
-  void propagate_with_runs(const EdgeSpec& edge, const OccupancyMap& terrain, const RunTable& table,
+  // C <- c phi^T + qc and the filter's part of the run, P <- phi P phi^T + qp.
+  static void apply_filter_run(const RunTransfer& run, const Eigen::Matrix<double, 6, N>& c,
+                               Belief<N>& belief);
+  // A wall-following run: E <- a E a^T + q, C <- a C phi^T, P as the filter's run.
+  static void apply_wall_run(const typename WallRunCache<N>::Run& wall, const RunTransfer& filter,
+                             Belief<N>& belief);
+  const typename WallRunCache<N>::Table& wall_table(const EdgeSpec& edge, int substeps, double h,
+                                                    WallRunCache<N>& cache) const;
+  // The sub-step loop with every run of measurement-free sub-steps folded into one transfer,
+  // `apply(k, belief)`; `loop` flies the lone sub-steps.
+  template <class ApplyRun>
+  void propagate_with_runs(const EdgeSpec& edge, const OccupancyMap& terrain,
+                           const ClosedLoopStep& loop, int substeps, double h, ApplyRun apply,
                            Belief<N>& belief, std::vector<ScalarMeasurement>& scratch) const;
 
   NavigationFilter<N> filter_;
