@@ -191,62 +191,94 @@ void NavigationFilter<N>::predict(double h, NavMatrix<N>& P, FilterTransfer<N>* 
   }
 }
 
+namespace {
+
+// One scalar measurement whose row has `Count` non-zero entries, at `support`. Rows are sparse
+// (one entry for GPS, two for optical flow and landmarks) and zero over the bias: products with
+// them are sums over their non-zero entries, the same numbers a dense product forms, and with the
+// count known at compile time those sums are unrolled.
+template <int N, int Count>
+void joseph_update(const ScalarMeasurement& m, const std::array<int, 6>& support, NavMatrix<N>& P,
+                   FilterTransfer<N>* transfer) {
+  using Vec = Eigen::Matrix<double, N, 1>;
+  Vec p_ht = Vec::Zero();  // P h^T
+  for (int t = 0; t < Count; ++t) {
+    const int j = support[std::size_t(t)];
+    p_ht += m.h(j) * P.col(j);
+  }
+  double innovation_variance = m.variance;
+  for (int t = 0; t < Count; ++t) {
+    const int j = support[std::size_t(t)];
+    innovation_variance += m.h(j) * p_ht(j);
+  }
+  // Only reachable with a non-positive variance, which the MeasurementModel contract forbids.
+  if (!(innovation_variance > 0.0) || !std::isfinite(innovation_variance)) return;
+  const Vec k = p_ht * (1.0 / innovation_variance);
+  // Joseph form (I - k h) P (I - k h)^T + r k k^T as two products, with h P = (P h^T)^T:
+  //   Q = (I - k h) P = P - k p^T,  then  Q (I - k h)^T + r k k^T = Q + (r k - Q h^T) k^T.
+  // Forming Q first, as the product form does, keeps r when it is far below the prior: a
+  // position fix 1e-18 times more precise than the prediction leaves P ~ r, where the expanded
+  // form P - k p^T - p k^T + (h P h^T + r) k k^T cancels to rounding noise
+  // (tests/guidance/covariance_robustness_test.cc). The result is symmetric up to rounding,
+  // which is all the next measurement's h P = (P h^T)^T needs; the symmetrization after the last
+  // one makes it exact. Q h^T only needs Q's columns on the row's support, so those are formed
+  // first and both products are then applied in one pass over P, with the roundings of forming
+  // all of Q.
+  Vec q_ht = Vec::Zero();  // Q h^T
+  for (int t = 0; t < Count; ++t) {
+    const int j = support[std::size_t(t)];
+    q_ht += m.h(j) * (P.col(j) - p_ht(j) * k);
+  }
+  const Vec correction = m.variance * k - q_ht;
+  for (int c = 0; c < N; ++c) P.col(c) = (P.col(c) - p_ht(c) * k) + k(c) * correction;
+  if (transfer == nullptr) return;
+  if (transfer->track_transition) {
+    const Eigen::Matrix<double, 1, N> h_t = m.h * transfer->transition.template topRows<6>();
+    transfer->transition.noalias() -= k * h_t;
+  }
+  if (transfer->cross != nullptr) {
+    Eigen::Matrix<double, 6, N>& cross = *transfer->cross;
+    Vec6 cross_ht = Vec6::Zero();
+    for (int t = 0; t < Count; ++t) {
+      const int j = support[std::size_t(t)];
+      cross_ht += m.h(j) * cross.col(j);
+    }
+    for (int c = 0; c < N; ++c) cross.col(c) -= k(c) * cross_ht;
+  }
+}
+
+}  // namespace
+
 template <int N>
 void NavigationFilter<N>::update(std::span<const ScalarMeasurement> measurements, NavMatrix<N>& P,
                                  FilterTransfer<N>* transfer) const {
-  using Vec = Eigen::Matrix<double, N, 1>;
   for (const ScalarMeasurement& m : measurements) {
-    // Rows are sparse (one entry for GPS, two for optical flow and landmarks) and zero over the
-    // bias: products with them are sums over their non-zero entries, the same numbers a dense
-    // product forms.
-    std::array<int, 6> nonzero{};
+    std::array<int, 6> support{};
     int count = 0;
     for (int j = 0; j < 6; ++j) {
-      if (m.h(j) != 0.0) nonzero[std::size_t(count++)] = j;
+      if (m.h(j) != 0.0) support[std::size_t(count++)] = j;
     }
-    Vec p_ht = Vec::Zero();  // P h^T
-    for (int t = 0; t < count; ++t) {
-      const int j = nonzero[std::size_t(t)];
-      p_ht += m.h(j) * P.col(j);
-    }
-    double innovation_variance = m.variance;
-    for (int t = 0; t < count; ++t) {
-      const int j = nonzero[std::size_t(t)];
-      innovation_variance += m.h(j) * p_ht(j);
-    }
-    // Only reachable with a non-positive variance, which the MeasurementModel contract forbids.
-    if (!(innovation_variance > 0.0) || !std::isfinite(innovation_variance)) continue;
-    const Vec k = p_ht * (1.0 / innovation_variance);
-    // Joseph form (I - k h) P (I - k h)^T + r k k^T as two products, with h P = (P h^T)^T:
-    //   Q = (I - k h) P = P - k p^T,  then  Q (I - k h)^T + r k k^T = Q + k (r k - Q h^T)^T.
-    // Forming Q first, as the product form does, keeps r when it is far below the prior: a
-    // position fix 1e-18 times more precise than the prediction leaves P ~ r, where the
-    // expanded form P - k p^T - p k^T + (h P h^T + r) k k^T cancels to rounding noise
-    // (tests/guidance/covariance_robustness_test.cc). The result is symmetric up to rounding,
-    // which is all the next measurement's h P = (P h^T)^T needs; the symmetrization after the
-    // last one makes it exact.
-    for (int c = 0; c < N; ++c) P.col(c) -= p_ht(c) * k;
-    Vec q_ht = Vec::Zero();  // Q h^T
-    for (int t = 0; t < count; ++t) {
-      const int j = nonzero[std::size_t(t)];
-      q_ht += m.h(j) * P.col(j);
-    }
-    const Vec correction = m.variance * k - q_ht;
-    for (int c = 0; c < N; ++c) P.col(c) += k(c) * correction;
-    if (transfer != nullptr) {
-      if (transfer->track_transition) {
-        const Eigen::Matrix<double, 1, N> h_t = m.h * transfer->transition.template topRows<6>();
-        transfer->transition.noalias() -= k * h_t;
-      }
-      if (transfer->cross != nullptr) {
-        Eigen::Matrix<double, 6, N>& cross = *transfer->cross;
-        Vec6 cross_ht = Vec6::Zero();
-        for (int t = 0; t < count; ++t) {
-          const int j = nonzero[std::size_t(t)];
-          cross_ht += m.h(j) * cross.col(j);
-        }
-        for (int c = 0; c < N; ++c) cross.col(c) -= k(c) * cross_ht;
-      }
+    switch (count) {
+      case 0:
+        break;  // a zero row carries no information
+      case 1:
+        joseph_update<N, 1>(m, support, P, transfer);
+        break;
+      case 2:
+        joseph_update<N, 2>(m, support, P, transfer);
+        break;
+      case 3:
+        joseph_update<N, 3>(m, support, P, transfer);
+        break;
+      case 4:
+        joseph_update<N, 4>(m, support, P, transfer);
+        break;
+      case 5:
+        joseph_update<N, 5>(m, support, P, transfer);
+        break;
+      default:
+        joseph_update<N, 6>(m, support, P, transfer);
+        break;
     }
   }
   if (!measurements.empty()) symmetrize<N>(P);

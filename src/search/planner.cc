@@ -1,5 +1,6 @@
 #include "corridor/search/planner.h"
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
@@ -14,6 +15,7 @@
 #include "search/edge_evaluator.h"
 #include "search/format.h"
 #include "search/moves.h"
+#include "search/open_list.h"
 
 namespace corridor {
 
@@ -62,8 +64,12 @@ class StaticClearance {
   std::vector<std::uint64_t> bits_;
 };
 
+using internal::LowerPriority;
+using internal::OpenEntry;
+using internal::OpenList;
+using internal::StateId;
+
 // Search state id: node, navigation mode and guidance mode of the edge into it.
-using StateId = std::uint64_t;
 StateId state_id(NodeId node, NavigationMode nav, GuidanceMode guid) {
   return (StateId(node) * kNavigationModeCount + StateId(nav)) * kGuidanceModeCount + StateId(guid);
 }
@@ -110,29 +116,6 @@ struct SearchLabel {
   bool closed = false;
 };
 
-// An open-list entry is either a label to expand, or a lazy move: the edges from an expanded
-// parent along one lattice move, not yet propagated, keyed by a lower bound of their cost (the
-// same for every pair of modes of the successor).
-struct OpenEntry {
-  double f;
-  double h;
-  double g;            // label: its cost; lazy move: the floor of the cost through the move
-  StateId state;       // label: its state; lazy move: the successor node's first state
-  std::int32_t label;  // label: its index; lazy move: the parent's label
-  std::int8_t move;    // lazy move: the lattice move from the parent; -1 for a label
-};
-// std::priority_queue pops the largest: "a after b" means a has lower priority. At equal keys a
-// label goes before a lazy move into the same node.
-struct LowerPriority {
-  bool operator()(const OpenEntry& a, const OpenEntry& b) const {
-    if (a.f != b.f) return a.f > b.f;
-    if (a.h != b.h) return a.h > b.h;
-    if (a.state != b.state) return a.state > b.state;
-    if (a.move != b.move) return a.move > b.move;
-    return a.label > b.label;
-  }
-};
-
 template <int N>
 class Search {
  public:
@@ -147,7 +130,8 @@ class Search {
         moves_(internal::lattice_moves(g_, context.cost, evaluator_.safety_shape_matrix())),
         statics_(context, evaluator_.safety_shape_matrix()),
         S_(evaluator_.safety_shape_matrix()),
-        states_(g_.node_count() * kNavigationModeCount * kGuidanceModeCount) {}
+        states_(g_.node_count() * kNavigationModeCount * kGuidanceModeCount),
+        open_(open_bucket_width()) {}
 
   // Runs A* from start to goal; fills `result` with status, path and stats.
   void run(NodeId start, NodeId goal, SearchResult& result) {
@@ -169,8 +153,7 @@ class Search {
     std::optional<std::string> budget;
     std::uint64_t expansions = 0;
     while (!open_.empty()) {
-      const OpenEntry top = open_.top();
-      open_.pop();
+      const OpenEntry top = open_.pop();
       if (top.move >= 0) {
         relax(top);
         continue;
@@ -246,6 +229,17 @@ class Search {
              " MiB reached";
     }
     return std::nullopt;
+  }
+
+  // An eighth of the cheapest edge's floor: the f of a successor lies a few buckets ahead of its
+  // parent's. Only speed depends on it, never the order of the entries.
+  double open_bucket_width() const {
+    double cheapest = std::numeric_limits<double>::infinity();
+    const Vec3 origin = g_.position(NodeId(0));
+    for (const Move& move : moves_) {
+      cheapest = std::min(cheapest, context_.cost.edge_cost(origin, S_, origin + move.delta_m, S_));
+    }
+    return cheapest / 8.0;
   }
 
   std::uint64_t bytes_in_use() const {
@@ -423,7 +417,7 @@ class Search {
   Mat3 S_;
   StateTable states_;
   std::vector<SearchLabel<N>> labels_;
-  std::priority_queue<OpenEntry, std::vector<OpenEntry>, LowerPriority> open_;
+  OpenList open_;
   std::uint64_t generated_ = 0;
   std::uint64_t edges_evaluated_ = 0;
   std::uint64_t peak_bytes_ = 0;

@@ -1,3 +1,10 @@
 corridor_add_test(search_test
   SOURCES planner_test.cc
   DEPENDS corridor::pipeline corridor::plan_io)
+
+# The open list is private to the module (src/search/open_list.h); its order is what makes the
+# plans the same as with one heap, so it is tested against one directly.
+corridor_add_test(search_open_list_test
+  SOURCES open_list_test.cc
+  DEPENDS corridor::core)
+target_include_directories(search_open_list_test PRIVATE ${PROJECT_SOURCE_DIR}/src)
