@@ -409,6 +409,24 @@ TEST(JointModel, EqualsTheDenseJointCovariancePropagation) {
                                            GuidanceMode::kWallFollowing);
 }
 
+// Edge durations at the default speed, as the planner's evaluator precomputes runs for them.
+std::vector<double> edge_durations(const std::vector<Vec3>& path) {
+  std::vector<double> durations;
+  for (std::size_t k = 0; k + 1 < path.size(); ++k) {
+    durations.push_back((path[k + 1] - path[k]).norm() / EdgeSpec{}.speed);
+  }
+  return durations;
+}
+
+// The test path's edges with two landmarks in view of each (used by the landmark mode only).
+std::vector<EdgeSpec> edges_seeing_landmarks(const std::vector<Vec3>& path,
+                                             NavigationMode navigation, GuidanceMode guidance) {
+  static const std::vector<Vec3> landmarks = {Vec3(10, 3, 0), Vec3(25, 8, 0)};
+  std::vector<EdgeSpec> edges = edges_of(path, navigation, guidance);
+  for (EdgeSpec& edge : edges) edge.landmarks = landmarks;
+  return edges;
+}
+
 // The precomputed run transfers (the planner's fast path) against the sub-step loop, for every
 // navigation mode: INS-only edges are one transfer, GPS edges one per GPS period, optical flow
 // and landmark edges fall back to single sub-steps.
@@ -417,18 +435,14 @@ void expect_runs_equal_the_substep_loop(const NavigationParams& nav) {
   const EdgePropagator<N> loop(nav, GuidanceParams{}, ExecutionModelKind::kJoint);
   EdgePropagator<N> fast(nav, GuidanceParams{}, ExecutionModelKind::kJoint);
   const std::vector<Vec3> path = test_path();
-  std::vector<double> durations;
-  for (std::size_t k = 0; k + 1 < path.size(); ++k) {
-    durations.push_back((path[k + 1] - path[k]).norm() / EdgeSpec{}.speed);
-  }
+  const std::vector<double> durations = edge_durations(path);
   fast.precompute_runs(durations);
   for (const double d : durations) ASSERT_TRUE(fast.has_runs_for(d));
   EXPECT_FALSE(fast.has_runs_for(durations.front() * 1.5));
   const Belief<N> start = loop.initial_belief(Vec3(2, 2, 2), Vec3(0.4, 0.4, 0.4));
   for (int m = 0; m < kNavigationModeCount; ++m) {
-    std::vector<EdgeSpec> edges = edges_of(path, NavigationMode(m), GuidanceMode::kWaypoint);
-    const std::vector<Vec3> landmarks = {Vec3(10, 3, 0), Vec3(25, 8, 0)};
-    for (EdgeSpec& edge : edges) edge.landmarks = landmarks;
+    const std::vector<EdgeSpec> edges =
+        edges_seeing_landmarks(path, NavigationMode(m), GuidanceMode::kWaypoint);
     const Belief<N> a = fly(loop, edges, start);
     const Belief<N> b = fly(fast, edges, start);
     const std::string what = std::string(to_string(NavigationMode(m))) + " N=" + std::to_string(N);
@@ -444,15 +458,6 @@ void expect_runs_equal_the_substep_loop(const NavigationParams& nav) {
   EXPECT_GT(trace.size(), path.size());
 }
 
-TEST(JointModel, PrecomputedRunsEqualTheSubStepLoop) {
-  NavigationParams nav;
-  expect_runs_equal_the_substep_loop<6>(nav);
-  nav.gps_period_substeps = 3;
-  expect_runs_equal_the_substep_loop<6>(nav);
-  nav.bias_state = true;
-  nav.initial_bias_std = 0.1;
-  expect_runs_equal_the_substep_loop<9>(nav);
-}
 
 // Wall following's runs (E alone, C from the left, the filter's P): equal to the loop for every
 // navigation mode; the same numbers from a cached table, a fresh one and one built past the
@@ -462,16 +467,12 @@ void expect_wall_runs_equal_the_substep_loop(const NavigationParams& nav) {
   const EdgePropagator<N> loop(nav, GuidanceParams{}, ExecutionModelKind::kJoint);
   EdgePropagator<N> fast(nav, GuidanceParams{}, ExecutionModelKind::kJoint);
   const std::vector<Vec3> path = test_path();
-  std::vector<double> durations;
-  for (std::size_t k = 0; k + 1 < path.size(); ++k) {
-    durations.push_back((path[k + 1] - path[k]).norm() / EdgeSpec{}.speed);
-  }
+  const std::vector<double> durations = edge_durations(path);
   fast.precompute_runs(durations);
   const Belief<N> start = loop.initial_belief(Vec3(2, 2, 2), Vec3(0.4, 0.4, 0.4));
   for (int m = 0; m < kNavigationModeCount; ++m) {
-    std::vector<EdgeSpec> edges = edges_of(path, NavigationMode(m), GuidanceMode::kWallFollowing);
-    const std::vector<Vec3> landmarks = {Vec3(10, 3, 0), Vec3(25, 8, 0)};
-    for (EdgeSpec& edge : edges) edge.landmarks = landmarks;
+    const std::vector<EdgeSpec> edges =
+        edges_seeing_landmarks(path, NavigationMode(m), GuidanceMode::kWallFollowing);
     const std::string what = std::string(to_string(NavigationMode(m))) + " N=" + std::to_string(N);
 
     const Belief<N> a = fly(loop, edges, start);
@@ -511,13 +512,18 @@ void expect_wall_runs_equal_the_substep_loop(const NavigationParams& nav) {
   EXPECT_EQ(cache.size(), 0u);
 }
 
-TEST(JointModel, WallFollowingRunsEqualTheSubStepLoop) {
+// Waypoint and wall-following runs, with the default GPS period, a shorter one, and the bias
+// state.
+TEST(JointModel, PrecomputedRunsEqualTheSubStepLoop) {
   NavigationParams nav;
+  expect_runs_equal_the_substep_loop<6>(nav);
   expect_wall_runs_equal_the_substep_loop<6>(nav);
   nav.gps_period_substeps = 3;
+  expect_runs_equal_the_substep_loop<6>(nav);
   expect_wall_runs_equal_the_substep_loop<6>(nav);
   nav.bias_state = true;
   nav.initial_bias_std = 0.1;
+  expect_runs_equal_the_substep_loop<9>(nav);
   expect_wall_runs_equal_the_substep_loop<9>(nav);
 }
 
