@@ -7,7 +7,7 @@
 # while one between low blocks is not (2 atan(15 / 6) = 136 deg). The map is 440 m x 440 m x 48 m,
 # 4.8 times the paper's area, at a horizontal resolution of 4 m (111 x 111 x 17 = 209 457 nodes,
 # 1.5 times the paper's node count): a city-scale map at the paper's 2 m would have 830 297 nodes,
-# which this version plans in minutes rather than seconds (docs/performance.md).
+# which this version plans in about 25 s and 1 GiB (TEST4; docs/performance.md).
 # What it shows: a diagonal crossing of the city (566 m straight line) where the plan has to
 # string together streets with open sky, wall following along tall blocks and detours, and the
 # planner's scaling beyond the paper's map.
