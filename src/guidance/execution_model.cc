@@ -87,6 +87,29 @@ void add_block_cols(const Eigen::Matrix<double, 2, B>& a, const Eigen::Matrix<do
   }
 }
 
+// For k = 1..n, the transition a^k and the summed noise of k steps of x <- a x + w, Cov(w) =
+// noise, passed in order of k to visit(power, sum): the run transfers of both guidance modes.
+template <int D, class Visit>
+void for_each_run(const Eigen::Matrix<double, D, D>& a, const Eigen::Matrix<double, D, D>& noise,
+                  int n, Visit visit) {
+  using Matrix = Eigen::Matrix<double, D, D>;
+  Matrix power = Matrix::Identity();
+  Matrix sum = Matrix::Zero();
+  for (int k = 1; k <= n; ++k) {
+    power = (a * power).eval();
+    sum = (a * sum * a.transpose()).eval() + noise;
+    symmetrize(sum);
+    visit(power, sum);
+  }
+}
+
+// The nominal velocity of an edge's sub-steps; every path through `propagate` forms it here, so
+// the wall-run cache's key is the velocity the closed loop sees.
+Vec3 nominal_velocity(const EdgeSpec& edge) {
+  const Vec3 delta = edge.to - edge.from;
+  return (edge.speed / delta.norm()) * delta;
+}
+
 }  // namespace
 
 std::string_view to_string(ExecutionModelKind kind) {
@@ -160,7 +183,7 @@ void EdgePropagator<N>::propagate(const EdgeSpec& edge, const OccupancyMap& terr
 
   SubStep s;
   s.h = h;
-  s.velocity = (edge.speed / length) * delta;
+  s.velocity = nominal_velocity(edge);
   s.landmarks = edge.landmarks;
 
   GuidanceEdge guidance_edge;
@@ -348,12 +371,7 @@ void EdgePropagator<N>::precompute_runs(std::span<const double> edge_durations_s
     noise.template topLeftCorner<6, 6>() = table.loop.joint_noise;
     noise.template bottomRightCorner<N, N>() = qp;
 
-    JointMatrix power = JointMatrix::Identity();
-    JointMatrix sum = JointMatrix::Zero();
-    for (int k = 1; k <= n; ++k) {
-      power = (step * power).eval();
-      sum = (step * sum * step.transpose()).eval() + noise;
-      sum = (0.5 * (sum + sum.transpose())).eval();
+    for_each_run(step, noise, n, [&](const JointMatrix& power, const JointMatrix& sum) {
       RunTransfer run;
       run.a11 = power.template topLeftCorner<6, 6>();
       run.a12 = power.template topRightCorner<6, N>();
@@ -364,7 +382,7 @@ void EdgePropagator<N>::precompute_runs(std::span<const double> edge_durations_s
       run.isotropic =
           kronecker_blocks(run.a11, run.a11_blocks) && kronecker_blocks(run.a12, run.a12_blocks);
       table.runs.push_back(run);
-    }
+    });
     run_tables_.push_back(std::move(table));
   }
 }
@@ -464,9 +482,7 @@ template <int N>
 const typename WallRunCache<N>::Table& EdgePropagator<N>::wall_table(const EdgeSpec& edge,
                                                                      int substeps, double h,
                                                                      WallRunCache<N>& cache) const {
-  const Vec3 delta = edge.to - edge.from;
-  // Exactly the velocity `propagate_with_runs` gives the sub-steps.
-  const Vec3 velocity = (edge.speed / delta.norm()) * delta;
+  const Vec3 velocity = nominal_velocity(edge);
   const Wall& w = *edge.wall;
   const typename WallRunCache<N>::Key key{{w.normal.x(), w.normal.y(), w.normal.z(), w.distance,
                                            velocity.x(), velocity.y(), velocity.z(), h},
@@ -480,16 +496,11 @@ const typename WallRunCache<N>::Table& EdgePropagator<N>::wall_table(const EdgeS
   guidance_edge.wall = &w;
   table.loop =
       guidance_models_[std::size_t(GuidanceMode::kWallFollowing)]->closed_loop(guidance_edge);
-  const Mat6& a = table.loop.transition;
-  Mat6 power = Mat6::Identity();
-  Mat6 sum = Mat6::Zero();
   table.runs.reserve(std::size_t(substeps));
-  for (int k = 1; k <= substeps; ++k) {
-    power = (a * power).eval();
-    sum = (a * sum * a.transpose()).eval() + table.loop.joint_noise;
-    symmetrize(sum);
-    table.runs.push_back({power, sum});
-  }
+  for_each_run(table.loop.transition, table.loop.joint_noise, substeps,
+               [&](const Mat6& power, const Mat6& sum) {
+                 table.runs.push_back({power, sum});
+               });
   if (cache.tables_.size() < cache.capacity_) {
     // Node, key, table and its runs; the bucket array adds a pointer per table.
     cache.bytes_ +=
@@ -505,14 +516,13 @@ const typename WallRunCache<N>::Table& EdgePropagator<N>::wall_table(const EdgeS
 template <int N>
 template <class ApplyRun>
 void EdgePropagator<N>::propagate_with_runs(const EdgeSpec& edge, const OccupancyMap& terrain,
-                                            const ClosedLoopStep& loop, int substeps, double h,
+                                            const ClosedLoopStep& loop, int n, double h,
                                             ApplyRun apply, Belief<N>& belief,
                                             std::vector<ScalarMeasurement>& scratch) const {
-  const int n = substeps;
   const Vec3 delta = edge.to - edge.from;
   SubStep s;
   s.h = h;
-  s.velocity = (edge.speed / delta.norm()) * delta;
+  s.velocity = nominal_velocity(edge);
   s.landmarks = edge.landmarks;
   const bool needs_height = edge.navigation == NavigationMode::kOpticalFlow;
   const MeasurementModel& model = filter_.model(edge.navigation);

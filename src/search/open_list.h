@@ -112,15 +112,15 @@ class OpenList {
     } while (ring_[current_ % kRing].empty());
     std::vector<OpenEntry>& slot = ring_[current_ % kRing];
     in_ring_ -= slot.size();
-    heap_.swap(slot);  // heap_ was empty: the slot keeps its capacity for later buckets
+    heap_.swap(slot);  // heap_ was empty: the buffers trade places, nothing is allocated
     std::make_heap(heap_.begin(), heap_.end(), LowerPriority{});
   }
 
   double width_;
   std::uint64_t current_ = 0;
   std::vector<OpenEntry> heap_;  // bucket current_, a heap
-  std::vector<std::vector<OpenEntry>>
-      ring_;  // bucket b at b % kRing, current_ < b < current_ + kRing
+  // Bucket b, current_ < b < current_ + kRing, at ring_[b % kRing].
+  std::vector<std::vector<OpenEntry>> ring_;
   std::size_t in_ring_ = 0;
   std::priority_queue<OpenEntry, std::vector<OpenEntry>, LowerPriority> far_;
   std::size_t size_ = 0;

@@ -8,6 +8,7 @@
 #include <limits>
 #include <optional>
 #include <queue>
+#include <tuple>
 #include <unordered_map>
 #include <vector>
 
@@ -69,10 +70,17 @@ using internal::OpenEntry;
 using internal::OpenList;
 using internal::StateId;
 
-// Search state id: node, navigation mode and guidance mode of the edge into it.
+// Search state id: node, navigation mode and guidance mode of the edge into it, and back.
 StateId state_id(NodeId node, NavigationMode nav, GuidanceMode guid) {
   return (StateId(node) * kNavigationModeCount + StateId(nav)) * kGuidanceModeCount + StateId(guid);
 }
+NodeId node_of(StateId state) {
+  return NodeId(state / (StateId(kNavigationModeCount) * StateId(kGuidanceModeCount)));
+}
+NavigationMode navigation_of(StateId state) {
+  return NavigationMode((state / kGuidanceModeCount) % kNavigationModeCount);
+}
+GuidanceMode guidance_of(StateId state) { return GuidanceMode(state % kGuidanceModeCount); }
 
 // state id -> label index; a flat table when it fits, a hash map on very large maps.
 class StateTable {
@@ -269,8 +277,8 @@ class Search {
       // No belief makes the edge cheaper than the one ending in S alone (the cost is monotone in
       // both shapes and every augmented ellipsoid contains S).
       const double g_floor = from.g + context_.cost.edge_cost(pa, from.shape, pb, S_);
-      StateList states;
-      if (improvable_states(nb, g_floor, states) == 0) continue;
+      StateList first;
+      if (improvable_states(nb, g_floor, first, 1) == 0) continue;
       open_.push({g_floor + h, h, g_floor, state_id(nb, NavigationMode(0), GuidanceMode(0)),
                   from_label, std::int8_t(m)});
     }
@@ -284,9 +292,11 @@ class Search {
   }
 
   // The states of `node` (its pairs of modes available in this run) whose labels a cost of g
-  // would still improve; returns how many were written to `out`.
+  // would still improve, at most `limit` of them (1 asks whether there is any); returns how many
+  // were written to `out`.
   using StateList = std::array<StateId, std::size_t(kNavigationModeCount) * kGuidanceModeCount>;
-  int improvable_states(NodeId node, double g, StateList& out) const {
+  int improvable_states(NodeId node, double g, StateList& out,
+                        int limit = int(std::tuple_size_v<StateList>)) const {
     const std::uint8_t navigation = context_.availability.navigation_mask(node) & modes_.navigation;
     int count = 0;
     for (int nav = 0; nav < kNavigationModeCount; ++nav) {
@@ -294,7 +304,9 @@ class Search {
       for (int guid = 0; guid < kGuidanceModeCount; ++guid) {
         if (!modes_.has(GuidanceMode(guid))) continue;
         const StateId state = state_id(node, NavigationMode(nav), GuidanceMode(guid));
-        if (!cannot_improve(state, g)) out[std::size_t(count++)] = state;
+        if (cannot_improve(state, g)) continue;
+        out[std::size_t(count++)] = state;
+        if (count == limit) return count;
       }
     }
     return count;
@@ -303,8 +315,7 @@ class Search {
   // Propagates the edges of the lazy move `entry` into every state of its successor that can
   // still improve; each traversable edge that improves its state stores a label and queues it.
   void relax(const OpenEntry& entry) {
-    const NodeId nb =
-        NodeId(entry.state / StateId(std::int64_t(kNavigationModeCount) * kGuidanceModeCount));
+    const NodeId nb = node_of(entry.state);
     StateList states;
     const int count = improvable_states(nb, entry.g, states);
     if (count == 0) return;
@@ -321,8 +332,8 @@ class Search {
     // Each state is relaxed once here, so whether it can improve was settled above.
     for (int k = 0; k < count; ++k) {
       const StateId state = states[std::size_t(k)];
-      const auto nav = NavigationMode((state / kGuidanceModeCount) % kNavigationModeCount);
-      const auto guid = GuidanceMode(state % kGuidanceModeCount);
+      const NavigationMode nav = navigation_of(state);
+      const GuidanceMode guid = guidance_of(state);
       if (guid == GuidanceMode::kWallFollowing) {
         if (!wall_looked_up) {
           // Once per move, and only when a wall-following state can improve. The direction
@@ -343,7 +354,14 @@ class Search {
       if (!context_.safety.posable(pb, shape)) continue;
       if (!context_.safety.sweep_clear(pa, from_shape, pb, shape)) continue;
 
-      SearchLabel<N> label;
+      // Written in place: a new label at the end, or over the state's worse one.
+      std::int32_t index = states_.find(state);
+      if (index == StateTable::kNone) {
+        index = std::int32_t(labels_.size());
+        labels_.emplace_back();
+        states_.set(state, index);
+      }
+      SearchLabel<N>& label = labels_[std::size_t(index)];
       label.belief = belief;
       label.shape = shape;
       label.g = g;
@@ -352,14 +370,7 @@ class Search {
       label.node = nb;
       label.navigation = nav;
       label.guidance = guid;
-      std::int32_t index = states_.find(state);
-      if (index == StateTable::kNone) {
-        index = std::int32_t(labels_.size());
-        labels_.push_back(label);
-        states_.set(state, index);
-      } else {
-        labels_[std::size_t(index)] = label;
-      }
+      label.closed = false;
       ++generated_;
       open_.push({g + entry.h, entry.h, g, state, index, -1});
     }

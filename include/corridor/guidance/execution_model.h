@@ -203,11 +203,11 @@ class EdgePropagator {
                              Belief<N>& belief);
   const typename WallRunCache<N>::Table& wall_table(const EdgeSpec& edge, int substeps, double h,
                                                     WallRunCache<N>& cache) const;
-  // The sub-step loop with every run of measurement-free sub-steps folded into one transfer,
-  // `apply(k, belief)`; `loop` flies the lone sub-steps.
+  // The loop over the edge's n sub-steps of length h with every run of measurement-free
+  // sub-steps folded into one transfer, `apply(k, belief)`; `loop` flies the lone sub-steps.
   template <class ApplyRun>
   void propagate_with_runs(const EdgeSpec& edge, const OccupancyMap& terrain,
-                           const ClosedLoopStep& loop, int substeps, double h, ApplyRun apply,
+                           const ClosedLoopStep& loop, int n, double h, ApplyRun apply,
                            Belief<N>& belief, std::vector<ScalarMeasurement>& scratch) const;
 
   NavigationFilter<N> filter_;
