@@ -73,7 +73,16 @@ Json node_json(const PlanNode& node) {
                  {"distance", node.wall->distance},
                  {"face_centre", vec3_json(node.wall->face_centre)}};
   }
+  if (node.lat_lon) j["lat_lon"] = Json::array({node.lat_lon->x(), node.lat_lon->y()});
   return j;
+}
+
+Json georeference_json(const Georeference& g) {
+  return {{"crs", g.crs},
+          {"origin_crs", vec3_json(g.origin_crs)},
+          {"origin_lat_lon_h", vec3_json(g.origin_lat_lon_h)},
+          {"height_datum", g.height_datum},
+          {"local_frame", std::string(to_string(g.local_frame))}};
 }
 
 Json path_json(const PlanPath& path) {
@@ -229,6 +238,50 @@ class Reader {
     return out;
   }
 
+  // [lat, lon] in WGS84 degrees: latitude in [-90, 90], longitude in [-180, 180].
+  Vec2 lat_lon_pair(const Json* v, const std::string& key) {
+    Vec2 out = Vec2::Zero();
+    if (v == nullptr) return out;
+    if (!v->is_array() || v->size() != 2) {
+      fail(key, "[latitude, longitude] in degrees");
+      return out;
+    }
+    out.x() = number(&(*v)[0], key + "[0]");
+    out.y() = number(&(*v)[1], key + "[1]");
+    if (!failed() && (std::abs(out.x()) > 90.0 || std::abs(out.y()) > 180.0)) {
+      fail(key, "a latitude in [-90, 90] and a longitude in [-180, 180]");
+    }
+    return out;
+  }
+
+  std::optional<Georeference> georeference(const Json* v, const std::string& key) {
+    if (v == nullptr) return std::nullopt;
+    if (!v->is_object()) {
+      fail(key, "an object");
+      return std::nullopt;
+    }
+    only_keys(*v, key, {"crs", "origin_crs", "origin_lat_lon_h", "height_datum", "local_frame"});
+    Georeference g;
+    g.crs = text(member(*v, key, "crs"), join(key, "crs"));
+    g.origin_crs = vec3(member(*v, key, "origin_crs"), join(key, "origin_crs"));
+    g.origin_lat_lon_h = vec3(member(*v, key, "origin_lat_lon_h"), join(key, "origin_lat_lon_h"));
+    if (!failed() &&
+        (std::abs(g.origin_lat_lon_h.x()) > 90.0 || std::abs(g.origin_lat_lon_h.y()) > 180.0)) {
+      fail(join(key, "origin_lat_lon_h"), "a latitude in [-90, 90] and a longitude in [-180, 180]");
+    }
+    g.height_datum = text(member(*v, key, "height_datum"), join(key, "height_datum"));
+    const std::string frame = text(member(*v, key, "local_frame"), join(key, "local_frame"));
+    if (!failed()) {
+      if (const auto f = parse_local_frame(frame)) {
+        g.local_frame = *f;
+      } else {
+        fail(join(key, "local_frame"), "\"crs\" or \"enu\", got '" + escaped_excerpt(frame, 40) + "'");
+      }
+    }
+    if (!failed() && g.crs.empty()) fail(join(key, "crs"), "a CRS name such as EPSG:7415");
+    return g;
+  }
+
   // A 6 x 6 matrix that must be a covariance.
   Mat6 covariance(const Json* v, const std::string& key) {
     Mat6 m = matrix(v, key);
@@ -258,7 +311,8 @@ class Reader {
       fail(where, "an object");
       return n;
     }
-    only_keys(j, where, {"index", "position", "t_s", "navigation", "guidance", "P", "E", "wall"});
+    only_keys(j, where,
+              {"index", "position", "t_s", "navigation", "guidance", "P", "E", "wall", "lat_lon"});
     const Json* index = member(j, where, "index");
     if (index != nullptr) {
       const auto in_range = [](const Json& x) {
@@ -293,6 +347,9 @@ class Reader {
         }
         n.wall = parsed;
       }
+    }
+    if (const Json* lat_lon = member(j, where, "lat_lon", false)) {
+      n.lat_lon = lat_lon_pair(lat_lon, join(where, "lat_lon"));
     }
     return n;
   }
@@ -337,6 +394,7 @@ std::string plan_to_json(const Plan& plan, const PlanWriteOptions& options) {
   j["scenario"] = plan.scenario;
   j["modes"] = plan.modes;
   j["execution_model"] = plan.execution_model;
+  if (plan.georeference) j["georeference"] = georeference_json(*plan.georeference);
   j["status"] = std::string(to_string(plan.status));
   if (!plan.message.empty()) j["message"] = plan.message;
   j["cost_m3"] = plan.smoothed.cost_m3;
@@ -401,8 +459,8 @@ Result<Plan> parse_plan(const std::string& json_text, const std::string& source)
     return make_error(ErrorCode::kInvalidInput, source + ": expected a JSON object at top level");
   }
   r.only_keys(j, "",
-              {"format", "scenario", "modes", "execution_model", "status", "message", "cost_m3",
-               "length_m", "raw", "smoothed", "stats"});
+              {"format", "scenario", "modes", "execution_model", "georeference", "status",
+               "message", "cost_m3", "length_m", "raw", "smoothed", "stats"});
   Plan plan;
   const std::string format = r.text(r.member(j, "", "format"), "format");
   if (!r.failed() && format != kPlanFormat) {
@@ -411,6 +469,7 @@ Result<Plan> parse_plan(const std::string& json_text, const std::string& source)
   plan.scenario = r.text(r.member(j, "", "scenario"), "scenario");
   plan.modes = r.text(r.member(j, "", "modes"), "modes");
   plan.execution_model = r.text(r.member(j, "", "execution_model"), "execution_model");
+  plan.georeference = r.georeference(r.member(j, "", "georeference", false), "georeference");
   const std::string status = r.text(r.member(j, "", "status"), "status");
   if (status == "found") {
     plan.status = PlanStatus::kFound;

@@ -123,6 +123,51 @@ TEST(PlanIo, RefusesGarbageTruncationAndWrongShapes) {
   EXPECT_NE(plan.error().message.find("6 x 6"), std::string::npos) << plan.error().message;
 }
 
+Plan georeferenced_plan() {
+  Plan plan = sample_plan();
+  plan.georeference = Georeference{"EPSG:7415", Vec3(90409.0, 435440.0, -0.5),
+                                   Vec3(51.9037, 4.4486, -0.5), "NAP", LocalFrame::kCrs};
+  for (PlanNode& node : plan.smoothed.nodes) node.lat_lon = Vec2(51.9041, 4.4492 + 1e-9);
+  return plan;
+}
+
+TEST(PlanIo, GeoreferenceRoundTripsExactly) {
+  const Plan plan = georeferenced_plan();
+  const std::string text = plan_to_json(plan);
+  EXPECT_NE(text.find("\"local_frame\": \"crs\""), std::string::npos);
+  EXPECT_NE(text.find("\"lat_lon\": ["), std::string::npos);
+  const auto back = parse_plan(text, "<plan>");
+  ASSERT_TRUE(back.ok()) << back.error().message;
+  ASSERT_TRUE(back->georeference.has_value());
+  EXPECT_EQ(back->georeference->crs, "EPSG:7415");
+  EXPECT_EQ(back->georeference->height_datum, "NAP");
+  EXPECT_EQ(back->georeference->origin_crs, plan.georeference->origin_crs);
+  EXPECT_EQ(back->smoothed.nodes[1].lat_lon, plan.smoothed.nodes[1].lat_lon);
+  EXPECT_FALSE(back->raw.nodes[1].lat_lon.has_value());
+  EXPECT_EQ(plan_to_json(*back), text);
+  EXPECT_EQ(plan_to_json(sample_plan()).find("georeference"), std::string::npos);
+}
+
+TEST(PlanIo, RefusesBadGeoreferences) {
+  const std::string good = plan_to_json(georeferenced_plan());
+  const BadPlan cases[] = {
+      {"\"local_frame\": \"crs\"", "\"local_frame\": \"ned\"", "georeference.local_frame"},
+      {"\"crs\": \"EPSG:7415\"", "\"crs\": \"\"", "georeference.crs"},
+      {"\"height_datum\": \"NAP\"", "\"height_datum\": 5", "georeference.height_datum"},
+      {"\"lat_lon\": [\n          51.9041", "\"lat_lon\": [\n          91.9041",
+       "smoothed.nodes[0].lat_lon"},
+  };
+  for (const BadPlan& c : cases) {
+    std::string text = good;
+    const auto at = text.find(c.find);
+    ASSERT_NE(at, std::string::npos) << c.find;
+    text.replace(at, std::strlen(c.find), c.replace);
+    const auto plan = parse_plan(text, "bad.json");
+    ASSERT_FALSE(plan.ok()) << c.replace;
+    EXPECT_NE(plan.error().message.find(c.message), std::string::npos) << plan.error().message;
+  }
+}
+
 TEST(PlanIo, ReadingAMissingFileSaysSo) {
   const auto plan = read_plan("/nonexistent/plan.json");
   ASSERT_FALSE(plan.ok());

@@ -8,6 +8,7 @@
 #include <string_view>
 #include <vector>
 
+#include "corridor/core/georeference.h"
 #include "corridor/core/modes.h"
 #include "corridor/core/types.h"
 #include "corridor/core/wall.h"
@@ -35,6 +36,7 @@ struct PlanNode {
   Mat6 P = Mat6::Zero();                     // localization covariance, state [X, V]
   Mat6 E = Mat6::Zero();                     // flown-path error covariance, state [X, V]
   std::optional<Wall> wall;                  // under wall following
+  std::optional<Vec2> lat_lon;               // WGS84 degrees, when the plan is georeferenced
 };
 
 struct PlanPath {
@@ -63,6 +65,7 @@ struct Plan {
   PlanPath raw;
   PlanPath smoothed;
   PlanStats stats;
+  std::optional<Georeference> georeference;  // where the local frame is; none for box worlds
 };
 
 }  // namespace corridor
