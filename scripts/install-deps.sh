@@ -11,6 +11,9 @@ packages=(
   libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libcairo2-dev
+  # city maps and georeferencing (issue 13)
+  libproj-dev proj-data proj-bin libgeographiclib-dev
+  libosmium2-dev libprotozero-dev libbz2-dev zlib1g-dev libexpat1-dev liboctomap-dev
 )
 for extra in "$@"; do
   case "$extra" in

@@ -1,0 +1,3 @@
+corridor_add_test(geo_test
+  SOURCES geo_test.cc
+  DEPENDS corridor::geo)
