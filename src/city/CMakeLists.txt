@@ -1,0 +1,3 @@
+corridor_add_library(city
+  SOURCES city_model.cc
+  DEPENDS corridor::map)
