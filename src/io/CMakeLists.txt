@@ -3,7 +3,8 @@ corridor_add_library(io
   SOURCES
     scenario_reader.cc
     yaml_fields.cc
-  DEPENDS corridor::core corridor::map yaml-cpp)
+    city_map_reader.cc
+  DEPENDS corridor::core corridor::map corridor::city corridor::geo yaml-cpp)
 
 # Plan files: a separate library because a plan is the search's result type (search/plan.h is
 # header-only), while the search itself reads scenarios through corridor::io.

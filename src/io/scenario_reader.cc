@@ -18,7 +18,9 @@
 #include <string_view>
 #include <tuple>
 
+#include "corridor/io/city_map.h"
 #include "corridor/io/scenario.h"
+#include "io/city_map_reader.h"
 #include "io/yaml_fields.h"
 
 namespace corridor {
@@ -104,25 +106,36 @@ std::optional<std::string> outside_reason(const LatticeGeometry& g, const Vec3& 
 class ScenarioParser {
  public:
   ScenarioParser(const std::string& source, const ScenarioLimits& limits)
-      : reader_(source), source_(source), limits_(limits) {}
+      : reader_(source),
+        source_(source),
+        limits_(limits),
+        city_(reader_, source, limits.max_nodes) {}
 
   Result<Scenario> parse(const YAML::Node& root) {
     Scenario s;
     s.source = source_;
-    const Fields top =
-        reader_.map(root, "",
-                    {"name", "description", "map", "terrain", "obstacles", "landmarks", "start",
-                     "goal", "vehicle", "modes", "availability", "noise", "guidance", "filter"});
+    const Fields top = reader_.map(
+        root, "",
+        {"name", "description", "map", "terrain", "obstacles", "landmarks", "start", "goal",
+         "vehicle", "modes", "availability", "noise", "guidance", "filter", "limits"});
     for (const char* key : {"name", "map", "start", "goal"}) reader_.require(top, key);
 
     read_name(top, s);
     reader_.string(top, "description", s.description);
-    read_map(top, s);
-    read_terrain(top, s);
+    const bool city_map = city_keys::names_city_file(top);  // city_map_reader.h
+    if (city_map) {
+      city_.read_map(top);
+    } else {
+      read_map(top, s);
+      read_terrain(top, s);
+    }
     read_obstacles(top, s);
     read_landmarks(top, s);
-    read_endpoint(top, "start", s.start, s.start_mark);
-    read_endpoint(top, "goal", s.goal, s.goal_mark);
+    city_.read_limits(top);
+    for (auto [key, p, mark] : {std::tuple{"start", &s.start, &s.start_mark},
+                                std::tuple{"goal", &s.goal, &s.goal_mark}}) {
+      if (!city_.read_endpoint(top, key)) read_endpoint(top, key, *p, *mark);
+    }
     read_vehicle(top, s.vehicle);
     read_modes(top, s.modes);
     read_availability(top, s.availability);
@@ -131,6 +144,8 @@ class ScenarioParser {
     const Fields filter = read_filter(top, s.navigation);
     if (reader_.failed()) return reader_.error();
     check_closed_loop_stable(guidance, filter, s);
+    if (reader_.failed()) return reader_.error();
+    city_.finish(s);  // reads map.source; endpoints and limits into the local frame
     if (reader_.failed()) return reader_.error();
 
     for (const auto& [key, p, mark] :
@@ -478,6 +493,7 @@ class ScenarioParser {
   yaml::Reader reader_;
   std::string source_;
   ScenarioLimits limits_;
+  city_keys::CityScenarioReader city_;
 };
 
 Error syntax_error(const std::string& source, const YAML::Exception& e) {
@@ -659,10 +675,10 @@ Result<Scenario> load_scenario(const std::string& path, const ScenarioLimits& li
   return parse_scenario(text, path, limits);
 }
 
-OccupancyMap build_occupancy_map(const Scenario& scenario) {
+OccupancyMap build_occupancy_map(const Scenario& scenario, bool with_limits) {
   const LatticeGeometry& g = scenario.lattice;
-  OccupancyMap map(g);
-  if (scenario.terrain_elevation) {
+  OccupancyMap map = scenario.city ? scenario.city->map : OccupancyMap(g);
+  if (scenario.terrain_elevation && !scenario.city) {
     const double z = *scenario.terrain_elevation;
     if (z >= g.origin.z() - g.resolution.z()) {
       apply_flat_terrain(map, z);
@@ -681,6 +697,7 @@ OccupancyMap build_occupancy_map(const Scenario& scenario) {
     }
     if (overlaps) apply_box(map, box);
   }
+  if (with_limits) apply_airspace_limits(map, scenario.limits);
   return map;
 }
 

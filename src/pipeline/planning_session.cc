@@ -2,6 +2,7 @@
 
 #include <chrono>
 
+#include "corridor/io/city_map.h"
 #include "corridor/smoothing/smoother.h"
 
 namespace corridor {
@@ -13,14 +14,34 @@ double now_ms() {
       .count();
 }
 
+// Operating limits are airspace, not matter: the availability maps (GPS sky view, optical flow,
+// landmarks, walls) see the map without them.
+AvailabilityMaps compute_availability(const Scenario& s, const OccupancyMap& map, int threads) {
+  if (s.limits.empty()) return AvailabilityMaps::compute(map, s.landmarks, s.availability, threads);
+  const OccupancyMap physical = build_occupancy_map(s, /*with_limits=*/false);
+  return AvailabilityMaps::compute(physical, s.landmarks, s.availability, threads);
+}
+
+// A georeferenced scenario's plan records its frame and every node's WGS84 position.
+void georeference_plan(const Scenario& s, Plan& plan) {
+  if (!s.georeference) return;
+  plan.georeference = s.georeference;
+  if (!s.city || !s.city->frame) return;
+  for (PlanPath* path : {&plan.raw, &plan.smoothed}) {
+    for (PlanNode& node : path->nodes) {
+      if (const Result<Vec2> ll = s.city->frame->local_to_lat_lon(node.position))
+        node.lat_lon = *ll;
+    }
+  }
+}
+
 }  // namespace
 
 PlanningSession::PlanningSession(Scenario scenario, const SessionOptions& options)
     : construction_start_ms_(now_ms()),
       scenario_(std::move(scenario)),
       map_(build_occupancy_map(scenario_)),
-      availability_(AvailabilityMaps::compute(map_, scenario_.landmarks, scenario_.availability,
-                                              options.threads)),
+      availability_(compute_availability(scenario_, map_, options.threads)),
       safety_(std::make_unique<DistanceFieldSafetyTest>(map_)),
       cost_(std::make_unique<TubeVolumeCost>(scenario_.vehicle.safety_distance)),
       context_{scenario_, map_, availability_, *safety_, *cost_} {
@@ -36,6 +57,7 @@ Plan PlanningSession::plan(const PlannerOptions& options) const {
   plan.scenario = scenario_.name;
   plan.modes = options.modes.name;
   plan.execution_model = std::string(to_string(options.execution_model));
+  if (scenario_.georeference) plan.georeference = scenario_.georeference;
 
   const SearchResult search = StrategyPlanner(context_).solve(options);
   plan.status = search.status;
@@ -62,6 +84,7 @@ Plan PlanningSession::plan(const PlannerOptions& options) const {
       plan.smoothed = plan.raw;
     }
   }
+  georeference_plan(scenario_, plan);
   plan.stats.time_ms += now_ms() - t0;
   return plan;
 }

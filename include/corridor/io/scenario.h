@@ -30,11 +30,13 @@
 #pragma once
 
 #include <cstddef>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "corridor/availability/availability_maps.h"
+#include "corridor/core/georeference.h"
 #include "corridor/core/modes.h"
 #include "corridor/core/result.h"
 #include "corridor/core/types.h"
@@ -45,10 +47,10 @@
 namespace corridor {
 
 struct VehicleParams {
-  double speed = 3.5;                                  // V0, m/s, > 0
-  Vec3 safety_distance = Vec3(8.0, 8.0, 6.0);          // semi-axes of S, m, > 0
-  Vec3 initial_position_std = Vec3(2.0, 2.0, 2.0);     // m, >= 0
-  Vec3 initial_velocity_std = Vec3(0.4, 0.4, 0.4);     // m/s, >= 0
+  double speed = 3.5;                               // V0, m/s, > 0
+  Vec3 safety_distance = Vec3(8.0, 8.0, 6.0);       // semi-axes of S, m, > 0
+  Vec3 initial_position_std = Vec3(2.0, 2.0, 2.0);  // m, >= 0
+  Vec3 initial_velocity_std = Vec3(0.4, 0.4, 0.4);  // m/s, >= 0
 };
 
 // Where a value was written in the scenario file, 1-based; line 0 when unknown (built in code).
@@ -57,10 +59,31 @@ struct SourceMark {
   int column = 0;
 };
 
+// Operating limits (FORMATS.md `limits:`), in the local frame: obstacles to the planner (label
+// other) that neither shadow GPS nor carry walls (the availability maps are computed without
+// them). A height is either above the ground of the node's column or a local z.
+struct HeightLimit {
+  double z = 0.0;
+  bool above_ground = true;  // agl; else a local z (amsl - origin height)
+};
+struct NoFlyZone {
+  std::vector<Vec2> polygon;  // local x, y, at least 3 vertices, simple
+  HeightLimit bottom;
+  HeightLimit top;
+};
+struct AirspaceLimits {
+  std::optional<HeightLimit> ceiling;  // nothing above
+  std::optional<HeightLimit> floor;    // nothing below (besides the ground)
+  std::vector<NoFlyZone> no_fly;
+  bool empty() const { return !ceiling && !floor && no_fly.empty(); }
+};
+
+struct CityMap;  // corridor/io/city_map.h: a map read from a city file (map.source)
+
 struct Scenario {
   std::string name;
-  std::string source;          // the file it was read from (for messages), or "<string>"
-  std::string description;     // optional free text: what the scenario is meant to show
+  std::string source;       // the file it was read from (for messages), or "<string>"
+  std::string description;  // optional free text: what the scenario is meant to show
 
   LatticeGeometry lattice;
   std::optional<double> terrain_elevation = 0.0;  // flat terrain; nullopt: no terrain
@@ -71,6 +94,13 @@ struct Scenario {
   Vec3 goal = Vec3::Zero();
   SourceMark start_mark;  // for messages about the endpoints found after reading (occupied...)
   SourceMark goal_mark;
+
+  // City scenarios (map.source, FORMATS.md "City maps and georeferenced scenarios"): the
+  // imported labels and terrain (`build_occupancy_map` starts from them) and where the local
+  // frame is on the Earth. Boxes and landmarks stay in the local frame.
+  std::shared_ptr<const CityMap> city;
+  std::optional<Georeference> georeference;
+  AirspaceLimits limits;
 
   VehicleParams vehicle;
   ModeSet modes = ModeSet::all();  // the modes the vehicle has
@@ -124,8 +154,10 @@ Result<Scenario> load_scenario(const std::string& path, const ScenarioLimits& li
 Result<Scenario> parse_scenario(const std::string& yaml_text, const std::string& source,
                                 const ScenarioLimits& limits = {});
 
-// Builds the labelled lattice: terrain first, then the boxes in file order.
-OccupancyMap build_occupancy_map(const Scenario& scenario);
+// Builds the labelled lattice: terrain (or the city map) first, then the boxes in file order,
+// then the operating limits (unless `with_limits` is false: the physical map, which the
+// availability maps see).
+OccupancyMap build_occupancy_map(const Scenario& scenario, bool with_limits = true);
 
 // Refuses a start or goal whose nearest node is outside the lattice or occupied, naming the
 // endpoint, the node and its label (with the file position of the key when known).

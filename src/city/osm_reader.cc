@@ -1,0 +1,246 @@
+#include "corridor/city/osm_reader.h"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <osmium/area/assembler.hpp>
+#include <osmium/area/multipolygon_manager.hpp>
+#include <osmium/handler.hpp>
+#include <osmium/handler/node_locations_for_ways.hpp>
+#include <osmium/index/map/flex_mem.hpp>
+#include <osmium/io/any_input.hpp>
+#include <osmium/relations/manager_util.hpp>
+#include <osmium/tags/tags_filter.hpp>
+#include <osmium/visitor.hpp>
+#include <stdexcept>
+
+namespace corridor::city {
+namespace {
+
+bool is_building(const osmium::TagList& tags) {
+  const char* building = tags.get_value_by_key("building");
+  const char* part = tags.get_value_by_key("building:part");
+  return (building != nullptr && std::strcmp(building, "no") != 0) ||
+         (part != nullptr && std::strcmp(part, "no") != 0);
+}
+
+// The first building way whose nodes are not all in the file.
+class MissingNodeCheck : public osmium::handler::Handler {
+ public:
+  explicit MissingNodeCheck(OsmReadStats& stats) : stats_(stats) {}
+  void node(const osmium::Node&) { ++stats_.nodes; }
+  void relation(const osmium::Relation&) { ++stats_.relations; }
+  void way(const osmium::Way& way) {
+    ++stats_.ways;
+    for (const osmium::NodeRef& n : way.nodes()) {
+      if (n.location().valid()) continue;
+      if (!is_building(way.tags())) {
+        ++stats_.ways_with_missing_nodes;
+        return;
+      }
+      if (error.empty()) {
+        error = "way " + std::to_string(way.id()) + " (a building) refers to node " +
+                std::to_string(n.ref()) +
+                ", which the file does not contain: the extract cuts this building. Extract "
+                "with complete ways (osmium extract --strategy complete_ways, or Overpass "
+                "'(way[building](bbox);>;);'), or cut the map with map.bounds instead";
+      }
+      return;
+    }
+    if (is_building(way.tags()) && !way.ends_have_same_location() && way.nodes().size() > 1) {
+      ++stats_.buildings_not_closed;
+    }
+  }
+  std::string error;
+
+ private:
+  OsmReadStats& stats_;
+};
+
+struct Heights {
+  double base = 0.0;  // above the ground
+  double top = 0.0;   // above the ground
+  const char* source = "default";
+};
+
+Heights building_heights(const osmium::TagList& tags, const OsmReadOptions& o,
+                         OsmReadStats& stats) {
+  Heights h;
+  const char* height = tags.get_value_by_key("height");
+  const std::optional<double> height_m =
+      height != nullptr ? parse_osm_metres(height) : std::nullopt;
+  if (height != nullptr && !height_m) ++stats.height_unparsable;
+  const char* levels = tags.get_value_by_key("building:levels");
+  const std::optional<double> level_count =
+      levels != nullptr ? parse_osm_metres(levels) : std::nullopt;
+  if (height_m && *height_m > 0.0) {
+    h.top = *height_m;
+    h.source = "height";
+  } else if (level_count && *level_count > 0.0) {
+    h.top = *level_count * o.level_height_m;
+    if (const char* roof = tags.get_value_by_key("roof:height")) {
+      if (const auto r = parse_osm_metres(roof); r && *r > 0.0) h.top += *r;
+    }
+    h.source = "levels";
+  } else {
+    h.top = o.default_building_height_m;
+  }
+  if (const char* min = tags.get_value_by_key("min_height")) {
+    if (const auto m = parse_osm_metres(min); m && *m >= 0.0 && *m < h.top) h.base = *m;
+  } else if (const char* min_level = tags.get_value_by_key("building:min_level")) {
+    if (const auto m = parse_osm_metres(min_level); m && *m >= 0.0) {
+      h.base = std::min(*m * o.level_height_m, 0.5 * h.top);
+    }
+  }
+  return h;
+}
+
+std::vector<Vec3> ring_points(const osmium::NodeRefList& ring, double z) {
+  std::vector<Vec3> points;
+  for (const osmium::NodeRef& n : ring) {
+    const Vec3 p(n.location().lon(), n.location().lat(), z);
+    if (points.empty() || points.back() != p) points.push_back(p);
+  }
+  if (points.size() > 1 && points.front() == points.back()) points.pop_back();
+  return points;
+}
+
+// Floor, roof and walls of one area: a closed shell (every edge shared by two faces).
+CitySolid extrude(const osmium::Area& area, double z0, double z1) {
+  CitySolid solid;
+  for (const osmium::OuterRing& outer : area.outer_rings()) {
+    CitySurface floor, roof;
+    floor.semantic = SurfaceSemantic::kGround;
+    roof.semantic = SurfaceSemantic::kRoof;
+    floor.outer = ring_points(outer, z0);
+    roof.outer = ring_points(outer, z1);
+    if (floor.outer.size() < 3) continue;
+    std::vector<std::vector<Vec3>> rings = {floor.outer};
+    for (const osmium::InnerRing& inner : area.inner_rings(outer)) {
+      std::vector<Vec3> hole = ring_points(inner, z0);
+      if (hole.size() < 3) continue;
+      rings.push_back(hole);
+      floor.inner.push_back(hole);
+      roof.inner.push_back(ring_points(inner, z1));
+    }
+    for (const std::vector<Vec3>& ring : rings) {
+      for (std::size_t a = 0; a < ring.size(); ++a) {
+        const Vec3& p = ring[a];
+        const Vec3& q = ring[(a + 1) % ring.size()];
+        CitySurface wall;
+        wall.semantic = SurfaceSemantic::kWall;
+        wall.outer = {p, q, Vec3(q.x(), q.y(), z1), Vec3(p.x(), p.y(), z1)};
+        solid.surfaces.push_back(std::move(wall));
+      }
+    }
+    solid.surfaces.push_back(std::move(floor));
+    solid.surfaces.push_back(std::move(roof));
+  }
+  return solid;
+}
+
+}  // namespace
+
+std::optional<double> parse_osm_metres(const char* text) {
+  if (text == nullptr) return std::nullopt;
+  errno = 0;
+  char* end = nullptr;
+  const double v = std::strtod(text, &end);
+  if (end == text || errno != 0 || !std::isfinite(v)) return std::nullopt;
+  while (*end == ' ') ++end;
+  if (*end == 'm' && end[1] == '\0') return v;
+  if (*end != '\0') return std::nullopt;  // "40 ft", "3;4", "12'6\""
+  return v;
+}
+
+Result<CityModel> read_osm(const std::string& path, const OsmReadOptions& options,
+                           OsmReadStats* stats_out) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    return make_error(ErrorCode::kIo, path + ": cannot open: not a readable file");
+  }
+  OsmReadStats stats;
+  CityModel model;
+  model.source_file = path;
+  model.format = "osm";
+  model.crs = "EPSG:4326";
+  model.crs_as_written = "WGS84 longitude/latitude (OSM)";
+  try {
+    const osmium::io::File file(path);
+    osmium::area::Assembler::config_type config;
+    osmium::TagsFilter filter{false};
+    filter.add_rule(true, osmium::TagMatcher{"building"});
+    filter.add_rule(true, osmium::TagMatcher{"building:part"});
+    osmium::area::MultipolygonManager<osmium::area::Assembler> manager{config, filter};
+    osmium::relations::read_relations(file, manager);
+
+    using Index = osmium::index::map::FlexMem<osmium::unsigned_object_id_type, osmium::Location>;
+    Index index;
+    osmium::handler::NodeLocationsForWays<Index> locations{index};
+    locations.ignore_errors();
+    MissingNodeCheck check(stats);
+
+    osmium::io::Reader reader{file, osmium::io::read_meta::no};
+    osmium::io::Header header = reader.header();
+    model.version = header.get("version", "0.6");
+    auto on_areas = [&](osmium::memory::Buffer&& buffer) {
+      for (const osmium::Area& area : buffer.select<osmium::Area>()) {
+        if (!is_building(area.tags())) continue;
+        const Heights h = building_heights(area.tags(), options, stats);
+        CityObject object;
+        object.id =
+            std::string(area.from_way() ? "way/" : "relation/") + std::to_string(area.orig_id());
+        object.type = area.tags().has_key("building:part") && !area.tags().has_key("building")
+                          ? "building:part"
+                          : "building";
+        object.label = Label::kBuilding;
+        CitySolid solid = extrude(area, options.ground_z + h.base, options.ground_z + h.top);
+        if (solid.surfaces.empty()) {
+          ++stats.areas_failed;
+          continue;
+        }
+        object.solids.push_back(std::move(solid));
+        object.ground_z = options.ground_z;
+        object.ground_source = GroundSource::kNone;
+        object.measured_height_m = h.top;
+        object.height_source = h.source;
+        if (options.bounds && !options.bounds->intersects(object_box(object))) {
+          ++model.objects_outside_bounds;
+          continue;
+        }
+        ++model.count_by_type[object.type];
+        ++model.count_by_height_source[object.height_source];
+        ++model.count_by_ground_source[std::string(to_string(object.ground_source))];
+        model.objects.push_back(std::move(object));
+      }
+    };
+    osmium::apply(reader, locations, check, manager.handler(on_areas));
+    reader.close();
+    if (!check.error.empty()) {
+      return make_error(ErrorCode::kInvalidInput, path + ": " + check.error);
+    }
+    manager.for_each_incomplete_relation(
+        [&](const osmium::relations::RelationHandle&) { ++stats.incomplete_relations; });
+    stats.areas_failed += static_cast<long long>(manager.stats().area_really_complex_case +
+                                                 manager.stats().no_way_in_mp_relation);
+  } catch (const std::bad_alloc&) {
+    return make_error(ErrorCode::kInvalidInput, path + ": out of memory while reading OSM data");
+  } catch (const std::exception& e) {
+    std::string what = e.what();
+    if (what.size() > 300) what.resize(300);
+    return make_error(ErrorCode::kInvalidInput,
+                      path + ": not readable as OpenStreetMap data (" + what + ")");
+  }
+  if (model.objects.empty()) {
+    return make_error(ErrorCode::kInvalidInput,
+                      path + ": no buildings (closed ways or multipolygons tagged building=*)" +
+                          (model.objects_outside_bounds > 0 ? " inside map.bounds" : ""));
+  }
+  update_box(model);
+  if (stats_out != nullptr) *stats_out = stats;
+  return model;
+}
+
+}  // namespace corridor::city
