@@ -57,6 +57,14 @@ struct CitySolid {
   std::vector<CitySurface> surfaces;
 };
 
+// What an object's `flat_surfaces` are to the voxelizer.
+enum class FlatRole : std::uint8_t {
+  kOutline,  // LoD0 footprints / roof outlines: drawn, never obstacles, not ground
+  kGround,   // terrain-like objects (Road, LandUse, WaterBody, TINRelief ...): the ground itself
+  kSheet,    // open surfaces of any other object (a bridge deck, a GenericCityObject):
+             // obstacles as a one-node-thick sheet where a vertical line crosses them
+};
+
 // Where an object's ground height came from.
 enum class GroundSource : std::uint8_t {
   kNone,           // not known
@@ -77,7 +85,8 @@ struct CityObject {
   std::string lod;                 // LoD of the geometry used, as written ("2.2"); empty if none
   std::vector<CitySolid> solids;   // the volumes (union of them is the obstacle)
   std::vector<CitySurface> flat_surfaces;  // geometry bounding no volume (see top)
-  std::optional<double> ground_z;          // source height datum
+  FlatRole flat_role = FlatRole::kOutline;
+  std::optional<double> ground_z;  // source height datum
   GroundSource ground_source = GroundSource::kNone;
   std::optional<double> measured_height_m;  // a height the source states (e.g. OSM `height`,
                                             // 3DBAG `b3_h_dak_max` - ground), for reports
@@ -117,7 +126,10 @@ struct CityModel {
   int objects_outside_bounds = 0;                     // dropped by the `bounds` cut
   int objects_without_volume = 0;                     // kept, but with flat surfaces only
   int lod_fallbacks = 0;  // objects without the requested LoD: highest one used
-  CityBox box;            // of every kept object's geometry
+  // Ids of objects with a solid open along some vertical lines (a missing floor or roof face;
+  // repaired by the voxelizer, see voxelize.h), file order.
+  std::vector<std::string> open_solid_objects;
+  CityBox box;  // of every kept object's geometry
 
   std::size_t building_count() const;  // objects labelled kBuilding with at least one solid
 };
