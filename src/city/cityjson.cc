@@ -348,8 +348,9 @@ Closure closure_of(const detail::ShellClosure& c, bool building) {
   return Closure::kOpen;
 }
 
-bool shell_accepted(const std::vector<CitySurface>& shell, bool building) {
-  return closure_of(detail::check_shell(shell), building) != Closure::kOpen;
+// An open surface list of a non-building object is a volume only when fully closed.
+bool closed_volume(const std::vector<CitySurface>& surfaces) {
+  return closure_of(detail::check_shell(surfaces), false) == Closure::kClosed;
 }
 
 std::string percent(double share) {
@@ -419,7 +420,7 @@ void read_geometry(const json& g, std::size_t index, const ObjectReader& reader,
     // A building's MultiSurface at LoD 1 or more must bound its volume (finish_object checks
     // it); any other object's is a volume when it is closed, else open surfaces.
     const bool volume = volumetric_lod && !is_terrain_type(o.type) &&
-                        (building || (list.size() >= 3 && shell_accepted(list, false)));
+                        (building || (list.size() >= 3 && closed_volume(list)));
     if (volume) {
       o.solids.push_back(CitySolid{std::move(list)});
     } else {
