@@ -1,8 +1,12 @@
 // `corridor check SCENARIO`: validates a scenario and shows what the planner will see.
 #include <cstdio>
+#include <map>
+#include <string>
 
 #include "commands.h"
+#include "corridor/io/city_map.h"
 #include "corridor/pipeline/planning_session.h"
+#include "corridor/report/city_figure.h"
 #include "report_text.h"
 
 namespace corridor::app {
@@ -14,7 +18,84 @@ void print_endpoint(const char* name, const Vec3& p, const OccupancyMap& map) {
               n->j, n->k, std::string(to_string(map.label(*n))).c_str());
 }
 
-int run_check(const std::string& path, int threads, std::size_t max_nodes) {
+std::string counts_text(const std::map<std::string, int>& counts) {
+  std::string out;
+  for (const auto& [key, n] : counts) {
+    if (!out.empty()) out += ", ";
+    out += key + " " + std::to_string(n);
+  }
+  return out.empty() ? "none" : out;
+}
+
+// What a city scenario's import read: source, CRS and frame, objects, height sources, limits.
+void print_city_import(const Scenario& s, std::FILE* out) {
+  const CityMap& city = *s.city;
+  std::fprintf(out, "source     %s (%s%s%s)\n", city.source_file.c_str(), city.format.c_str(),
+               city.model.version.empty() ? "" : " ", city.model.version.c_str());
+  if (s.georeference) {
+    const Georeference& g = *s.georeference;
+    std::fprintf(out, "crs        %s (from %s), local frame %s, heights in %s\n", g.crs.c_str(),
+                 city.crs_origin.c_str(), std::string(to_string(g.local_frame)).c_str(),
+                 g.height_datum.c_str());
+    std::fprintf(out, "origin     (%.3f, %.3f, %.3f) in %s = %.7f N, %.7f E, %.3f m %s\n",
+                 g.origin_crs.x(), g.origin_crs.y(), g.origin_crs.z(), g.crs.c_str(),
+                 g.origin_lat_lon_h.x(), g.origin_lat_lon_h.y(), g.origin_lat_lon_h.z(),
+                 g.height_datum.c_str());
+  } else {
+    std::fprintf(out,
+                 "crs        none: local coordinates of the source; node (0,0,0) at "
+                 "(%.3f, %.3f, %.3f)\n",
+                 city.origin_source.x(), city.origin_source.y(), city.origin_source.z());
+  }
+  const city::CityModel& m = city.model;
+  if (city.format != "octomap") {
+    std::fprintf(out, "objects    %zu kept (%d outside bounds): %s\n", m.objects.size(),
+                 m.objects_outside_bounds, counts_text(m.count_by_type).c_str());
+    if (!m.count_by_height_source.empty()) {
+      std::fprintf(out, "heights    buildings by height source: %s\n",
+                   counts_text(m.count_by_height_source).c_str());
+    }
+    std::fprintf(out, "ground     objects by ground source: %s\n",
+                 counts_text(m.count_by_ground_source).c_str());
+    if (!m.lods_present.empty()) {
+      std::string lods;
+      for (const std::string& l : m.lods_present) lods += (lods.empty() ? "" : ", ") + l;
+      std::fprintf(out, "lod        present: %s; objects on a fallback LoD: %d\n", lods.c_str(),
+                   m.lod_fallbacks);
+    }
+    if (!m.open_solid_objects.empty()) {
+      std::fprintf(out,
+                   "repaired   %zu objects with solids open along vertical lines (filled "
+                   "over their height)\n",
+                   m.open_solid_objects.size());
+    }
+  }
+  for (const auto& [key, n] : city.notes) {
+    if (n != 0) std::fprintf(out, "           %s: %lld\n", key.c_str(), n);
+  }
+  const OccupancyMap imported = city.map;
+  std::size_t counts[4] = {0, 0, 0, 0};
+  for (Label l : imported.labels()) ++counts[int(l)];
+  std::fprintf(out, "voxels     imported: free %zu, building %zu, other %zu, ground %zu\n",
+               counts[0], counts[1], counts[2], counts[3]);
+  const AirspaceLimits& lim = s.limits;
+  const double origin_z = s.georeference ? s.georeference->origin_crs.z() : 0.0;
+  auto limit = [&](const char* name, const std::optional<HeightLimit>& h) {
+    if (!h) return;
+    if (h->above_ground) {
+      std::fprintf(out, "limits     %s %.1f m above the ground\n", name, h->z);
+    } else {
+      std::fprintf(out, "limits     %s at local z %.1f m (%.1f m %s)\n", name, h->z,
+                   h->z + origin_z, city.height_datum.c_str());
+    }
+  };
+  limit("ceiling", lim.ceiling);
+  limit("floor", lim.floor);
+  if (!lim.no_fly.empty()) std::fprintf(out, "limits     %zu no-fly volumes\n", lim.no_fly.size());
+}
+
+int run_check(const std::string& path, int threads, std::size_t max_nodes,
+              const std::string& figure) {
   auto scenario = load_scenario(path, {max_nodes});
   if (!scenario) {
     std::fprintf(stderr, "%s\n", scenario.error().message.c_str());
@@ -38,12 +119,20 @@ int run_check(const std::string& path, int threads, std::size_t max_nodes) {
   std::printf("labels     free %zu, building %zu, other %zu, ground %zu\n", counts[0], counts[1],
               counts[2], counts[3]);
   std::printf("obstacles  %zu boxes; %zu landmarks\n", s.boxes.size(), s.landmarks.size());
+  if (s.city) print_city_import(s, stdout);
   print_endpoint("start", s.start, map);
   print_endpoint("goal", s.goal, map);
   std::printf("modes      %s\n", describe_modes(s.modes).c_str());
   std::printf("setup      %.1f ms (map, availability maps, distance field)\n\n",
               session.setup_ms());
   print_availability_table(session, stdout);
+  if (!figure.empty()) {
+    if (Status written = report::render_city_figure(session, figure); !written) {
+      std::fprintf(stderr, "%s\n", written.error().message.c_str());
+      return written.error().code == ErrorCode::kInvalidInput ? kExitBadInput : kExitIo;
+    }
+    std::printf("\nwrote      %s\n", figure.c_str());
+  }
   // An occupied start or goal: the scenario reads, but nothing can be planned from or to it.
   if (Status endpoints = check_endpoints(s, map); !endpoints) {
     std::fprintf(stderr, "%s\n", endpoints.error().message.c_str());
@@ -62,6 +151,7 @@ void add_check_command(CLI::App& app) {
   auto path = std::make_shared<std::string>();
   auto threads = std::make_shared<int>(default_map_threads());
   auto max_nodes = std::make_shared<std::size_t>(default_max_nodes());
+  auto figure = std::make_shared<std::string>();
   cmd->add_option("scenario", *path, "Scenario file (YAML, see FORMATS.md)")->required();
   cmd->add_option("--threads", *threads,
                   "Threads for the availability maps (identical maps for any count; default: the "
@@ -72,7 +162,10 @@ void add_check_command(CLI::App& app) {
                   "Refuse maps with more nodes than this (default: what half this machine's "
                   "memory holds)")
       ->capture_default_str();
-  cmd->callback([=] { command_exit_code() = run_check(*path, *threads, *max_nodes); });
+  cmd->add_option("--figure", *figure,
+                  "City scenarios: write a PNG of the voxelized heights seen from above with the "
+                  "source's building outlines over them");
+  cmd->callback([=] { command_exit_code() = run_check(*path, *threads, *max_nodes, *figure); });
 }
 
 }  // namespace corridor::app

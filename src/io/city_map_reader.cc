@@ -6,10 +6,14 @@
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <limits>
 
+#include "corridor/city/cityjson.h"
 #include "corridor/city/octomap_reader.h"
 #include "corridor/city/osm_reader.h"
+#include "corridor/city/voxelize.h"
 #include "corridor/io/city_map.h"
 
 namespace corridor {
@@ -536,16 +540,16 @@ Result<city::CityModel> read_city_model(const std::string& path, const std::stri
                                         const city::OsmReadOptions& osm_options,
                                         city::OsmReadStats& osm_stats) {
   if (format == "osm") return city::read_osm(path, osm_options, &osm_stats);
-  (void)lod;
-  return make_error(ErrorCode::kInvalidInput, path + ": CityJSON reading is not merged yet");
-}
-
-// Labels and terrain of the local-frame model on the lattice (city/voxelize.h).
-OccupancyMap voxelize_model(const city::CityModel& model, const LatticeGeometry& g) {
-  OccupancyMap map(g);  // INTERIM until the voxelizer is merged
-  (void)model;
-  apply_flat_terrain(map, 0.0);
-  return map;
+  city::CityReadOptions options;
+  if (!lod.empty()) options.lod = lod;
+  const bool seq_by_name = path.size() >= 6 && path.compare(path.size() - 6, 6, ".jsonl") == 0;
+  if ((format == "cityjsonseq") == seq_by_name) return city::read_cityjson(path, options);
+  // A format stated against the extension: read the text and parse it as stated.
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return make_error(ErrorCode::kIo, path + ": cannot open");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return format == "cityjsonseq" ? city::parse_cityjson_seq(text, path, options)
+                                 : city::parse_cityjson(text, path, options);
 }
 
 }  // namespace
@@ -805,7 +809,24 @@ void CityScenarioReader::resolve_city(Scenario& s) {
     } else {
       city::translate(city->model, -origin_source);
     }
-    city->map = voxelize_model(city->model, g);
+    city->map = OccupancyMap(g);
+    city::VoxelizeOptions options;
+    options.default_ground_z = 0.0;  // the lowest ground in bounds
+    const Result<city::VoxelizeReport> report = city::voxelize(city->model, city->map, options);
+    if (!report) {
+      reader_.fail(bounds_or_map, bounds_path, city->source_file + ": " + report.error().message);
+      return;
+    }
+    city->notes["columns with terrain from ground surfaces"] =
+        static_cast<long long>(report->columns_ground_surface);
+    city->notes["columns with terrain from a building's ground"] =
+        static_cast<long long>(report->columns_ground_building);
+    city->notes["columns with terrain from the nearest column"] =
+        static_cast<long long>(report->columns_ground_nearest);
+    city->notes["columns with the default terrain"] =
+        static_cast<long long>(report->columns_ground_default);
+    city->notes["open solid columns filled"] = static_cast<long long>(report->open_columns);
+    city->notes["objects in the lattice"] = static_cast<long long>(report->objects_in_lattice);
   }
   if (osm) {
     city->notes["osm buildings not closed"] = osm_stats.buildings_not_closed;

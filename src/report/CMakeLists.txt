@@ -1,5 +1,5 @@
 corridor_add_library(report
-  SOURCES drawing.cc figures.cc benchmark.cc benchmark_report.cc timing.cc
+  SOURCES drawing.cc figures.cc benchmark.cc benchmark_report.cc timing.cc city_figure.cc
   DEPENDS corridor::pipeline corridor::plan_io corridor::simulation corridor::baseline
     PkgConfig::CAIRO)
 # The timing report names the build it measured (timing.h: MachineInfo::build_type).
