@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -81,12 +82,13 @@ inline int ray_crossings(const CitySolid& solid, const Vec3& p, const Vec3& d) {
   return hits;
 }
 
-// Inside by majority over three steep, non-vertical rays of different azimuths: a wall face
-// missing from real data fools at most one of them near it.
+// Inside by majority over three steep (about 3 degrees off vertical), non-vertical rays of
+// different azimuths, up and down: real LoD2 data lacks wall strips, which a steep ray crosses
+// only within a few decimetres of the wall.
 inline bool inside_by_rays(const CitySolid& solid, const Vec3& p) {
-  static const Vec3 kDirections[3] = {Vec3(0.31, 0.17, 1.0).normalized(),
-                                      Vec3(-0.23, 0.29, -1.0).normalized(),
-                                      Vec3(0.11, -0.37, 1.0).normalized()};
+  static const Vec3 kDirections[3] = {Vec3(0.051, 0.027, 1.0).normalized(),
+                                      Vec3(-0.043, 0.049, -1.0).normalized(),
+                                      Vec3(0.031, -0.061, 1.0).normalized()};
   int votes = 0;
   for (const Vec3& d : kDirections) votes += ray_crossings(solid, p, d) % 2;
   return votes >= 2;
