@@ -4,3 +4,6 @@ corridor_add_test(cityjson_test
 corridor_add_test(city_voxelize_test
   SOURCES voxelize_test.cc
   DEPENDS corridor::city)
+corridor_add_test(city_walls_test
+  SOURCES walls_test.cc
+  DEPENDS corridor::city corridor::availability)
