@@ -16,3 +16,5 @@ corridor_add_benchmark(planner_benchmark SOURCES planner_benchmark.cc
   DEPENDS corridor::pipeline corridor::baseline)
 target_compile_definitions(planner_benchmark PRIVATE
   CORRIDOR_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+corridor_add_benchmark(city_import_benchmark SOURCES city_import_benchmark.cc DEPENDS corridor::city)
+target_compile_definitions(city_import_benchmark PRIVATE CORRIDOR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

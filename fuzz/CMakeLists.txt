@@ -11,3 +11,4 @@ endfunction()
 
 corridor_add_fuzzer(fuzz_scenario SOURCES fuzz_scenario.cc DEPENDS corridor::io)
 corridor_add_fuzzer(fuzz_plan SOURCES fuzz_plan.cc DEPENDS corridor::plan_io)
+corridor_add_fuzzer(fuzz_cityjson SOURCES fuzz_cityjson.cc DEPENDS corridor::city)

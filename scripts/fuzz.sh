@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets with clang (CORRIDOR_FUZZ=ON) and runs each for a bounded time.
 #
-#   scripts/fuzz.sh [TARGET...]      TARGET: scenario, plan (default: both)
+#   scripts/fuzz.sh [TARGET...]      TARGET: scenario, plan, cityjson (default: all)
 #
 # Environment: FUZZ_BUILD (build-fuzz), FUZZ_SECONDS (60, per target), FUZZ_JOBS (build jobs,
 # nproc). The corpus a run grows is kept in $FUZZ_BUILD/corpus/<target>/ (not in the repository);
@@ -14,7 +14,7 @@ build=${FUZZ_BUILD:-build-fuzz}
 seconds=${FUZZ_SECONDS:-60}
 jobs=${FUZZ_JOBS:-$(nproc)}
 targets=("$@")
-[ ${#targets[@]} -eq 0 ] && targets=(scenario plan)
+[ ${#targets[@]} -eq 0 ] && targets=(scenario plan cityjson)
 
 scripts/install-deps.sh fuzz
 cmake -S . -B "$build" -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_BUILD_TYPE=RelWithDebInfo \
@@ -27,7 +27,8 @@ for t in "${targets[@]}"; do
   case "$t" in
     scenario) seeds=(fuzz/corpus/scenario scenarios); max_len=8192 ;;
     plan) seeds=(fuzz/corpus/plan); max_len=16384 ;;
-    *) echo "unknown fuzz target '$t' (scenario, plan)" >&2; exit 2 ;;
+    cityjson) seeds=(fuzz/corpus/cityjson); max_len=16384 ;;
+    *) echo "unknown fuzz target '$t' (scenario, plan, cityjson)" >&2; exit 2 ;;
   esac
   corpus="$build/corpus/$t"
   artifacts="$build/artifacts/$t"
