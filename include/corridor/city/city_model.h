@@ -6,9 +6,11 @@
 // set of planar `CitySurface`s (polygons with holes) that together bound it; a point is inside
 // the solid when a ray from it crosses those surfaces an odd number of times. A solid's outer
 // shell and its inner shells (cavities) are simply all listed in `surfaces`, so the parity rule
-// gives cavities for free. Readers only produce solids whose every shell is closed (each edge
-// shared by an even number of surface edges), so parity is well defined; a reader that builds
-// volumes itself (OSM extrusion) must produce the same: floor, roof and one wall per ring edge.
+// gives cavities for free. Readers produce solids closed along vertical lines (every vertical
+// line crosses their non-vertical surfaces an even number of times), up to the defects real
+// data has, which they list in `CityModel::open_solid_objects` and the voxelizer repairs
+// conservatively (voxelize.h). A reader that builds volumes itself (OSM extrusion) must emit
+// closed ones: a floor, a roof and one wall per ring edge, holes as inner rings.
 //
 // Geometry that bounds no volume (LoD0 footprints, roads, land use, water surfaces) is kept in
 // `CityObject::flat_surfaces`: never an obstacle, but drawn in figures and used for the ground
