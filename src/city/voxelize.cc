@@ -15,6 +15,14 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
+// `v` clamped to [lo, hi] before it becomes an int: coordinates far outside the lattice (or
+// infinite: "below everything") must not overflow the conversion.
+int clamped_index(double v, int lo, int hi) {
+  if (!(v > double(lo))) return lo;
+  if (!(v < double(hi))) return hi;
+  return int(v);
+}
+
 // A surface's plane z = c.z - (n.x (x - c.x) + n.y (y - c.y)) / n.z, clamped to its z range.
 struct Plane {
   Vec3 centre = Vec3::Zero();
@@ -77,10 +85,14 @@ void scan_surface(const CitySurface& surface, const LatticeGeometry& g, std::vec
   const double dx = g.resolution.x();
   const double dy = g.resolution.y();
   // Rows with lo.y <= y_j < hi.y can be crossed (the half-open rule), columns with x inside.
-  const int j0 = std::max(0, int(std::ceil((lo.y() - oy) / dy)));
-  const int j1 = std::min(g.size.j - 1, int(std::floor((hi.y() - oy) / dy)));
-  const int i_min = std::max(0, int(std::ceil((lo.x() - ox) / dx)));
-  const int i_max = std::min(g.size.i - 1, int(std::floor((hi.x() - ox) / dx)));
+  if (hi.y() < oy || hi.x() < ox || lo.y() > oy + (g.size.j - 1) * dy ||
+      lo.x() > ox + (g.size.i - 1) * dx) {
+    return;
+  }
+  const int j0 = clamped_index(std::ceil((lo.y() - oy) / dy), 0, g.size.j - 1);
+  const int j1 = clamped_index(std::floor((hi.y() - oy) / dy), 0, g.size.j - 1);
+  const int i_min = clamped_index(std::ceil((lo.x() - ox) / dx), 0, g.size.i - 1);
+  const int i_max = clamped_index(std::floor((hi.x() - ox) / dx), 0, g.size.i - 1);
   if (j0 > j1 || i_min > i_max) return;
   for (int j = j0; j <= j1; ++j) {
     const double y = oy + j * dy;
@@ -92,8 +104,8 @@ void scan_surface(const CitySurface& surface, const LatticeGeometry& g, std::vec
     std::sort(xs.begin(), xs.end());
     for (std::size_t a = 0; a + 1 < xs.size(); a += 2) {
       // Inside: xs[a] <= x_i < xs[a + 1].
-      const int i0 = std::max(i_min, int(std::ceil((xs[a] - ox) / dx)));
-      const int i1 = std::min(i_max, int(std::ceil((xs[a + 1] - ox) / dx)) - 1);
+      const int i0 = clamped_index(std::ceil((xs[a] - ox) / dx), i_min, i_max + 1);
+      const int i1 = clamped_index(std::ceil((xs[a + 1] - ox) / dx) - 1.0, i_min - 1, i_max);
       for (int i = i0; i <= i1; ++i) {
         const double x = ox + i * dx;
         // ceil on the quotient may be one off near a crossing: check the rule exactly.
@@ -174,8 +186,8 @@ void solid_intervals(const CitySolid& solid, const LatticeGeometry& g, Scratch& 
 std::pair<int, int> node_range(double z_lo, double z_hi, const LatticeGeometry& g) {
   const double tol = 1e-9;
   const double dz = g.resolution.z();
-  const int k0 = std::max(0, int(std::ceil((z_lo - g.origin.z()) / dz - tol)));
-  const int k1 = std::min(g.size.k - 1, int(std::floor((z_hi - g.origin.z()) / dz + tol)));
+  const int k0 = clamped_index(std::ceil((z_lo - g.origin.z()) / dz - tol), 0, g.size.k);
+  const int k1 = clamped_index(std::floor((z_hi - g.origin.z()) / dz + tol), -1, g.size.k - 1);
   return {k0, k1};
 }
 
@@ -326,8 +338,9 @@ Result<VoxelizeReport> voxelize(const CityModel& model, OccupancyMap& map,
       for (const Crossing& c : sheets[n]) {
         const int i = int(c.column % std::uint32_t(g.size.i));
         const int j = int(c.column / std::uint32_t(g.size.i));
-        const int k = int(std::lround((c.z - g.origin.z()) / g.resolution.z()));
-        if (k < 0 || k >= g.size.k) continue;
+        const double kz = std::round((c.z - g.origin.z()) / g.resolution.z());
+        if (!(kz >= 0.0 && kz < double(g.size.k))) continue;
+        const int k = int(kz);
         const NodeId id = g.id({i, j, k});
         if (map.label(id) != Label::kBuilding) map.set_label(id, o.label);
         labelled = true;
