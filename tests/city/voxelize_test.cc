@@ -343,3 +343,39 @@ TEST(Voxelize, EdgesAndVerticesThroughNodeCentresCountOnce) {
 
 }  // namespace
 }  // namespace corridor::city
+
+namespace corridor::city {
+namespace {
+
+// fuzz_cityjson found int overflows on far-away coordinates and on the terrain's infinite lower
+// bound; an object 1e7 m off a millimetre lattice must simply be outside it.
+TEST(Voxelize, FarAwayObjectsAtFineResolution) {
+  const std::string text = R"({"type": "CityJSON", "version": "2.0",
+    "transform": {"scale": [0.001, 0.001, 0.001], "translate": [0, 0, 0]},
+    "CityObjects": {
+      "near": {"type": "Building", "geometry": [{"type": "Solid", "lod": "1", "boundaries":
+        [[[[0,3,2,1]], [[4,5,6,7]], [[0,1,5,4]], [[1,2,6,5]], [[2,3,7,6]], [[3,0,4,7]]]]}]},
+      "far": {"type": "Building", "geometry": [{"type": "Solid", "lod": "1", "boundaries":
+        [[[[8,11,10,9]], [[12,13,14,15]], [[8,9,13,12]], [[9,10,14,13]], [[10,11,15,14]],
+          [[11,8,12,15]]]]}]}},
+    "vertices": [[0,0,0],[10,0,0],[10,10,0],[0,10,0],[0,0,10],[10,0,10],[10,10,10],[0,10,10],
+      [-9000000000,-9000000000,0],[9000000000,-9000000000,0],[9000000000,9000000000,0],
+      [-9000000000,9000000000,0],[-9000000000,-9000000000,9000000000],
+      [9000000000,-9000000000,9000000000],[9000000000,9000000000,9000000000],
+      [-9000000000,9000000000,9000000000]]})";
+  const Result<CityModel> m = parse_cityjson(text, "far.json");
+  ASSERT_TRUE(m.ok()) << m.error().message;
+  LatticeGeometry g;
+  g.origin = Vec3(0.0005, 0.0005, 0.0005);
+  g.resolution = Vec3(0.001, 0.001, 0.001);
+  g.size = {12, 12, 12};
+  OccupancyMap map(g);
+  const Result<VoxelizeReport> r = voxelize(*m, map);
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  // The far box (9e6 m wide, all around) covers every column from z 0 to 9e6: all building.
+  EXPECT_EQ(r->building_nodes, g.node_count());
+  EXPECT_EQ(r->objects_in_lattice, 2u);
+}
+
+}  // namespace
+}  // namespace corridor::city
