@@ -1,0 +1,111 @@
+#include "corridor/mission/exports.h"
+
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+
+namespace corridor::mission {
+
+const char* to_string(ExportFormat format) {
+  switch (format) {
+    case ExportFormat::kQgcPlan:
+      return "qgc-plan";
+    case ExportFormat::kWpl:
+      return "wpl";
+    case ExportFormat::kGeoJson:
+      return "geojson";
+    case ExportFormat::kKml:
+      return "kml";
+    case ExportFormat::kCsv:
+      return "csv";
+  }
+  return "qgc-plan";
+}
+
+std::optional<ExportFormat> parse_export_format(const std::string& name) {
+  for (ExportFormat f : {ExportFormat::kQgcPlan, ExportFormat::kWpl, ExportFormat::kGeoJson,
+                         ExportFormat::kKml, ExportFormat::kCsv}) {
+    if (name == to_string(f)) return f;
+  }
+  return std::nullopt;
+}
+
+std::optional<ExportFormat> format_from_extension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return char(std::tolower(c)); });
+  if (ext == ".plan") return ExportFormat::kQgcPlan;
+  if (ext == ".waypoints" || ext == ".txt") return ExportFormat::kWpl;
+  if (ext == ".geojson") return ExportFormat::kGeoJson;
+  if (ext == ".kml") return ExportFormat::kKml;
+  if (ext == ".csv") return ExportFormat::kCsv;
+  return std::nullopt;
+}
+
+Result<std::string> export_plan(const ExportInput& input, ExportFormat format) {
+  auto mission = build_mission(*input.plan, *input.frame, input.options);
+  if (!mission) return mission.error();
+  // The mission formats give home an absolute altitude (plannedHomePosition, WPL item 0).
+  if ((format == ExportFormat::kQgcPlan || format == ExportFormat::kWpl) && !mission->home_msl_m) {
+    return make_error(ErrorCode::kInvalidInput,
+                      std::string(to_string(format)) +
+                          " needs home's height above mean sea level: " +
+                          input.frame->mean_sea_level_height_m(mission->home).error().message);
+  }
+  switch (format) {
+    case ExportFormat::kQgcPlan:
+      return qgc_plan_text(*input.plan, *input.frame, *mission, input.options);
+    case ExportFormat::kWpl:
+      return wpl_text(*mission, input.options);
+    case ExportFormat::kGeoJson:
+      return geojson_text(*input.plan, *input.frame, *mission);
+    case ExportFormat::kKml:
+      return kml_text(*input.plan, *input.frame, *mission);
+    case ExportFormat::kCsv:
+      return csv_text(*input.plan, *input.frame, *mission);
+  }
+  return make_error(ErrorCode::kInternal, "unknown export format");
+}
+
+Status write_file_atomically(const std::string& path, const std::string& text) {
+  namespace fs = std::filesystem;
+  const fs::path target(path);
+  std::error_code ec;
+  if (fs::is_directory(target, ec)) {
+    return make_error(ErrorCode::kIo, path + ": is a folder, expected a file name");
+  }
+  const fs::path folder = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  std::string temp = (folder / ("." + target.filename().string() + ".XXXXXX")).string();
+  const int fd = mkstemp(temp.data());
+  if (fd < 0) {
+    return make_error(ErrorCode::kIo, path + ": cannot write in " + folder.string() + " (" +
+                                          std::strerror(errno) + ")");
+  }
+  std::FILE* out = fdopen(fd, "wb");
+  bool ok = out != nullptr && std::fwrite(text.data(), 1, text.size(), out) == text.size();
+  ok = (out != nullptr && std::fflush(out) == 0 && fsync(fileno(out)) == 0) && ok;
+  const int saved_errno = errno;
+  if (out != nullptr) {
+    ok = std::fclose(out) == 0 && ok;
+  } else {
+    ::close(fd);
+  }
+  // mkstemp makes the file 0600; an export is an ordinary file (0666 less the umask).
+  const mode_t mask = umask(0);
+  umask(mask);
+  fs::permissions(temp, fs::perms(0666 & ~mask), ec);
+  if (!ok || std::rename(temp.c_str(), path.c_str()) != 0) {
+    const int error = ok ? errno : saved_errno;
+    std::remove(temp.c_str());
+    return make_error(ErrorCode::kIo, path + ": cannot write (" + std::strerror(error) + ")");
+  }
+  return Ok{};
+}
+
+}  // namespace corridor::mission

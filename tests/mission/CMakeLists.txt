@@ -1,0 +1,17 @@
+corridor_add_test(mission_test
+  SOURCES mission_test.cc
+  DEPENDS corridor::mission)
+
+# `corridor export` end to end: every format read back by check_exports.py (python3-jsonschema)
+# and GeoJSON by @mapbox/geojsonhint (npm, into tools/geojsonhint/node_modules; skipped only
+# when npm is absent), hostile plans refused with nothing written.
+set(EXPORT_CLI_CASES
+  ExportCli.AllFormatsReadBackStrictly
+  ExportCli.GeoJsonPassesGeojsonhint
+  ExportCli.HostilePlansWriteNothing)
+foreach(case IN LISTS EXPORT_CLI_CASES)
+  add_test(NAME ${case}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/export_cli_test.sh ${case} $<TARGET_FILE:corridor>
+            ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/${case})
+  set_tests_properties(${case} PROPERTIES TIMEOUT 180 SKIP_RETURN_CODE 77)
+endforeach()

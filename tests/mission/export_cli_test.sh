@@ -1,0 +1,187 @@
+#!/usr/bin/env bash
+# End-to-end tests of `corridor export` (issue 14): a planned scenario exported to every format
+# and read back by the strict readers of check_exports.py (QGroundControl's loader rules and a
+# JSON Schema, QGC WPL 110, RFC 7946, KML, CSV) and by @mapbox/geojsonhint; hostile plans refused
+# with one message and nothing written.
+#
+#   export_cli_test.sh CASE CORRIDOR SOURCE_DIR WORK_DIR
+#
+# Exit 77 is "skipped" (ctest SKIP_RETURN_CODE), used only when npm is absent.
+set -u
+
+case_name=$1
+corridor=$2
+source_dir=$3
+work=$4
+rm -rf "$work" && mkdir -p "$work" && cd "$work" || exit 1
+origin=52.0,4.36,45.0
+
+fail() {
+  echo "FAIL: $*" >&2
+  for f in out.txt err.txt; do
+    [ -f "$f" ] && { echo "--- $f" >&2; head -c 3000 "$f" >&2; }
+  done
+  exit 1
+}
+
+run() {
+  local expected=$1
+  shift
+  "$corridor" "$@" >out.txt 2>err.txt
+  local code=$?
+  [ "$code" -eq "$expected" ] || fail "corridor $* exited $code, expected $expected"
+}
+
+stderr_is_one_line_with() {
+  local lines
+  lines=$(wc -l <err.txt)
+  [ "$lines" -eq 1 ] || fail "stderr has $lines lines, expected 1"
+  for text in "$@"; do
+    grep -qF -- "$text" err.txt || fail "stderr lacks '$text'"
+  done
+}
+
+# A plan of the canyon scenario with all modes (GPS, then optical flow / wall following in the
+# GPS-denied canyon).
+planned() {
+  run 0 plan "$source_dir/scenarios/canyon.yaml" --modes TEST4 -o plan.json
+}
+
+export_all() {
+  mkdir -p exports
+  for ext in plan waypoints geojson kml csv; do
+    run 0 export plan.json -o "exports/out.$ext" --origin "$origin"
+  done
+}
+
+ExportCli.AllFormatsReadBackStrictly() {
+  planned
+  export_all
+  python3 "$source_dir/tests/mission/check_exports.py" plan.json exports --origin "$origin" \
+    >out.txt 2>err.txt || fail "check_exports.py refused the exports"
+  cat out.txt
+  # The readers can fail: a waypoint 3e-7 degrees off, an item with six params, a WPL line with
+  # a space for a tab.
+  cp -r exports bad
+  python3 - bad <<'EOF'
+import json, sys
+d = sys.argv[1]
+doc = json.load(open(d + "/out.plan"))
+doc["mission"]["items"][0]["params"].pop()
+json.dump(doc, open(d + "/out.plan", "w"))
+lines = open(d + "/out.waypoints").read().split("\n")
+f = lines[4].split("\t")
+f[8] = "%.10f" % (float(f[8]) + 3e-7)
+lines[4] = "\t".join(f)
+lines[5] = lines[5].replace("\t", " ", 1)
+open(d + "/out.waypoints", "w").write("\n".join(lines))
+EOF
+  if python3 "$source_dir/tests/mission/check_exports.py" plan.json bad --origin "$origin" \
+    >out.txt 2>err.txt; then
+    fail "check_exports.py accepted broken exports"
+  fi
+  grep -q "out.plan: schema: mission/items/0/params" err.txt || fail "six params not reported"
+  grep -q "out.waypoints:6: 11 fields" err.txt || fail "a missing tab not reported"
+  grep -q "out.waypoints: waypoint 0 at" err.txt || fail "a waypoint 3e-7 degrees off not reported"
+  # Same input, same bytes.
+  run 0 export plan.json -o again.plan --origin "$origin"
+  cmp -s again.plan exports/out.plan || fail "a second export of the same plan differs"
+  # --format overrides the extension; amsl altitudes are frame 0.
+  run 0 export plan.json --format qgc-plan -o amsl.json --origin "$origin" --altitude amsl \
+    --firmware px4 --end rtl
+  python3 - amsl.json <<'EOF' || fail "amsl / px4 / rtl export is wrong"
+import json, sys
+m = json.load(open(sys.argv[1]))["mission"]
+assert m["firmwareType"] == 12, m["firmwareType"]
+frames = {i["frame"] for i in m["items"] if i["command"] in (16, 22)}
+assert frames == {0}, frames
+assert m["items"][-1]["command"] == 20
+assert all(i["command"] not in (217, 218) for i in m["items"])
+EOF
+}
+
+ExportCli.GeoJsonPassesGeojsonhint() {
+  command -v npm >/dev/null && command -v node >/dev/null || {
+    echo "SKIP: npm/node not installed (Debian packages nodejs npm); geojsonhint not run"
+    exit 77
+  }
+  local tools="$source_dir/tools/geojsonhint"
+  if [ ! -d "$tools/node_modules/@mapbox/geojsonhint" ]; then
+    (cd "$tools" && npm ci --no-audit --no-fund --silent) >npm.txt 2>&1 ||
+      fail "npm ci in tools/geojsonhint failed: $(tail -3 npm.txt)"
+  fi
+  planned
+  run 0 export plan.json -o out.geojson --origin "$origin"
+  node "$source_dir/tests/mission/geojsonhint.js" "$tools/node_modules" out.geojson \
+    >out.txt 2>err.txt || fail "geojsonhint reports problems"
+  cat out.txt
+  # The reader can fail: a ring with the wrong winding and a position with one number.
+  python3 - out.geojson bad.geojson <<'EOF'
+import json, sys
+doc = json.load(open(sys.argv[1]))
+poly = next(f for f in doc["features"] if f["geometry"]["type"] == "Polygon")
+poly["geometry"]["coordinates"][0].reverse()
+doc["features"][0]["geometry"]["coordinates"][0] = [4.0]
+json.dump(doc, open(sys.argv[2], "w"))
+EOF
+  if node "$source_dir/tests/mission/geojsonhint.js" "$tools/node_modules" bad.geojson \
+    >out.txt 2>err.txt; then
+    fail "geojsonhint accepted a broken file"
+  fi
+}
+
+# A valid plan file with its smoothed path replaced by $1 (a JSON list of nodes).
+plan_with_nodes() {
+  python3 - plan.json "$1" "$2" <<'EOF'
+import json, sys
+plan = json.load(open(sys.argv[1]))
+nodes = plan["smoothed"]["nodes"]
+keep = {"empty": [], "one": nodes[:1]}[sys.argv[2]]
+plan["smoothed"]["nodes"] = keep
+json.dump(plan, open(sys.argv[3], "w"), indent=1)
+EOF
+}
+
+ExportCli.HostilePlansWriteNothing() {
+  planned
+  echo "keep me" >existing.plan
+  # NaN in a position: refused by the plan reader, naming the file.
+  sed '0,/"position": \[/s/"position": \[[^,]*/"position": [NaN/' plan.json >nan.json
+  run 1 export nan.json -o existing.plan --origin "$origin"
+  stderr_is_one_line_with "nan.json"
+  plan_with_nodes empty empty.json
+  run 1 export empty.json -o out.plan --origin "$origin"
+  stderr_is_one_line_with "empty.json" "the path is empty"
+  plan_with_nodes one one.json
+  run 1 export one.json -o existing.plan --origin "$origin"
+  stderr_is_one_line_with "one.json" "one node"
+  # No CRS and no --origin.
+  run 1 export plan.json -o out.plan
+  stderr_is_one_line_with "plan.json" "no georeference" "--origin"
+  run 1 export plan.json -o out.plan --origin 52.0,4.36
+  stderr_is_one_line_with "--origin" "LAT,LON,ALT"
+  run 1 export plan.json -o out.plan --origin 95,4.36,0
+  stderr_is_one_line_with "--origin" "[-90, 90]"
+  run 1 export plan.json -o out.unknown --origin "$origin"
+  stderr_is_one_line_with "cannot tell the format" "--format"
+  run 1 export plan.json -o out.plan --origin "$origin" --ekf-source-sets gps=7
+  stderr_is_one_line_with "--ekf-source-sets"
+  run 1 export missing.json -o out.plan --origin "$origin"
+  stderr_is_one_line_with "missing.json"
+  [ ! -e out.plan ] || fail "a refused export wrote out.plan"
+  [ "$(cat existing.plan)" = "keep me" ] || fail "a refused export changed existing.plan"
+  # Cannot write: exit 4, nothing left behind.
+  run 4 export plan.json -o no/such/folder/out.plan --origin "$origin"
+  stderr_is_one_line_with "no/such/folder/out.plan"
+  mkdir -p ro && chmod a-w ro
+  if [ "$(id -u)" -ne 0 ]; then
+    run 4 export plan.json -o ro/out.plan --origin "$origin"
+    stderr_is_one_line_with "ro/out.plan"
+  fi
+  chmod u+w ro
+  [ -z "$(ls -A ro)" ] || fail "a failed export left files in ro/"
+  [ -z "$(ls -A . | grep -v -e '\.json$' -e '\.txt$' -e '^existing.plan$' -e '^ro$')" ] ||
+    fail "stray files: $(ls -A)"
+}
+
+"$case_name"
