@@ -11,7 +11,7 @@ packages=(
   libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libcairo2-dev
-  libproj-dev proj-data libgeographiclib-dev python3 python3-jsonschema nodejs npm  # mission exports
+  libproj-dev proj-data proj-bin libgeographiclib-dev python3 python3-jsonschema nodejs npm  # mission exports
 )
 for extra in "$@"; do
   case "$extra" in

@@ -8,7 +8,8 @@ corridor_add_test(mission_test
 set(EXPORT_CLI_CASES
   ExportCli.AllFormatsReadBackStrictly
   ExportCli.GeoJsonPassesGeojsonhint
-  ExportCli.HostilePlansWriteNothing)
+  ExportCli.HostilePlansWriteNothing
+  ExportCli.RdNewPlanWithNapHeights)
 foreach(case IN LISTS EXPORT_CLI_CASES)
   add_test(NAME ${case}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/export_cli_test.sh ${case} $<TARGET_FILE:corridor>

@@ -130,6 +130,71 @@ EOF
   fi
 }
 
+# The canyon plan moved to Rotterdam in RD New + NAP (EPSG:7415, local_frame crs), its lat_lon
+# computed by PROJ's command-line cs2cs from RD New (EPSG:28992) to WGS84.
+ExportCli.RdNewPlanWithNapHeights() {
+  command -v cs2cs >/dev/null || fail "cs2cs (Debian proj-bin) is not installed"
+  planned
+  python3 - plan.json rd.json <<'EOF' || fail "could not georeference the plan"
+import json, subprocess, sys
+plan = json.load(open(sys.argv[1]))
+origin = [90409.0, 435440.0, -1.5]
+nodes = plan["raw"]["nodes"] + plan["smoothed"]["nodes"]
+points = [origin[:2]] + [[origin[0] + n["position"][0], origin[1] + n["position"][1]] for n in nodes]
+text = "".join(f"{x:.4f} {y:.4f}\n" for x, y in points)
+out = subprocess.run(["cs2cs", "-f", "%.12f", "EPSG:28992", "EPSG:4326"], input=text,
+                     capture_output=True, text=True, check=True).stdout.split("\n")
+lat_lon = [[float(v) for v in line.split()[:2]] for line in out if line.strip()]
+plan["georeference"] = {"crs": "EPSG:7415", "origin_crs": origin,
+                        "origin_lat_lon_h": lat_lon[0] + [origin[2]], "height_datum": "NAP",
+                        "local_frame": "crs"}
+for n, ll in zip(nodes, lat_lon[1:]):
+    n["lat_lon"] = ll
+json.dump(plan, open(sys.argv[2], "w"), indent=1)
+EOF
+  mkdir -p exports
+  for ext in plan waypoints geojson kml csv; do
+    run 0 export rd.json -o "exports/out.$ext"
+  done
+  python3 "$source_dir/tests/mission/check_exports.py" rd.json exports --georeferenced \
+    >out.txt 2>err.txt || fail "check_exports.py refused the RD New exports"
+  cat out.txt
+  # --origin is refused for a georeferenced plan.
+  run 1 export rd.json -o x.plan --origin "$origin"
+  stderr_is_one_line_with "rd.json" "georeferenced" "EPSG:7415"
+  # AMSL altitudes of an NAP plan are the NAP heights themselves (origin z + z), and the GeoJSON
+  # says how its ellipsoidal heights were made.
+  run 0 export rd.json -o amsl.plan --altitude amsl
+  python3 - rd.json amsl.plan exports/out.geojson <<'EOF' || fail "NAP heights are wrong"
+import json, sys
+plan, mission, geo = (json.load(open(p)) for p in sys.argv[1:])
+z0 = plan["georeference"]["origin_crs"][2]
+wps = [i for i in mission["mission"]["items"] if i["command"] == 16]
+for item, node in zip(wps, plan["smoothed"]["nodes"][1:]):
+    assert item["frame"] == 0, item
+    assert abs(item["params"][6] - (z0 + node["position"][2])) <= 0.01, (item, node)
+assert mission["corridor"]["home_msl_datum"] == "NAP"
+line = next(f for f in geo["features"] if f["geometry"]["type"] == "LineString")
+assert line["properties"]["plan_height_datum"] == "NAP"
+assert "EGM96" in line["properties"]["ellipsoidal_height_from"]
+# Ellipsoidal = NAP + N(EGM96), N about 43 m near Rotterdam.
+start = next(f for f in geo["features"] if f["properties"]["kind"] == "start")
+h = start["geometry"]["coordinates"][2] - (z0 + plan["smoothed"]["nodes"][0]["position"][2])
+assert 41 < h < 46, h
+EOF
+  # A node whose lat_lon is elsewhere (swapped to lon, lat) is refused by name.
+  python3 - rd.json swapped.json <<'EOF'
+import json, sys
+plan = json.load(open(sys.argv[1]))
+n = plan["smoothed"]["nodes"][3]
+n["lat_lon"] = n["lat_lon"][::-1]
+json.dump(plan, open(sys.argv[2], "w"))
+EOF
+  run 1 export swapped.json -o swapped.plan
+  stderr_is_one_line_with "swapped.json" "smoothed.nodes[3].lat_lon"
+  [ ! -e swapped.plan ] || fail "a refused export wrote swapped.plan"
+}
+
 # A valid plan file with its smoothed path replaced by $1 (a JSON list of nodes).
 plan_with_nodes() {
   python3 - plan.json "$1" "$2" <<'EOF'
