@@ -21,6 +21,7 @@ struct ExportFlags {
   std::string firmware = "ardupilot";
   std::string end = "land";
   std::string source_sets;
+  std::string wall_markers = "script";
   double home_z_m = 0.0;
 };
 
@@ -59,6 +60,7 @@ int run_export(const ExportFlags& flags) {
   options.firmware = flags.firmware == "px4" ? Firmware::kPx4 : Firmware::kArduPilot;
   options.end = flags.end == "rtl" ? MissionEnd::kReturnToLaunch : MissionEnd::kLand;
   options.home_z_m = flags.home_z_m;
+  options.script_markers = flags.wall_markers == "script";
   if (!flags.source_sets.empty()) {
     auto table = parse_source_set_table(flags.source_sets);
     if (!table) return bad_input(table.error().message);
@@ -139,6 +141,11 @@ void add_export_command(CLI::App& app) {
   cmd->add_option("--ekf-source-sets", flags->source_sets,
                   "ArduPilot EKF3 source set per navigation mode, e.g. "
                   "gps=1,optical_flow=2,landmark=3,ins=keep (the default)");
+  cmd->add_option("--wall-markers", flags->wall_markers,
+                  "ArduPilot: mark wall-following stretches with DO_SEND_SCRIPT_MESSAGE items for "
+                  "an on-board Lua script (script), or not (none: boards without scripting)")
+      ->check(CLI::IsMember({"script", "none"}))
+      ->capture_default_str();
   cmd->add_option("--home-z", flags->home_z_m,
                   "Height of the take-off ground in the plan's local frame, metres (home is under "
                   "the start at this height)")

@@ -233,7 +233,7 @@ Result<Mission> build_mission(const Plan& plan, const GeoFrame& frame,
         s.wall_normal = node.wall->normal;
         s.wall_distance_m = node.wall->distance;
       }
-      if (ardupilot) {
+      if (ardupilot && options.script_markers) {
         // Lua: mission_receive() gives (time, id, p1, p2, p3): the stretch's number, 1 = enter,
         // the wall distance and the wall normal's heading (degrees from north, clockwise).
         const double heading = std::fmod(
@@ -255,7 +255,7 @@ Result<Mission> build_mission(const Plan& plan, const GeoFrame& frame,
     if (wall) {
       close(mission.segments[*wall], seq, i);
       if (i + 1 == nodes.size() || nodes[i + 1].guidance != GuidanceMode::kWallFollowing) {
-        if (ardupilot) {
+        if (ardupilot && options.script_markers) {
           add(mav::kCmdDoSendScriptMessage, mav::kFrameMission,
               {double(wall_count), 0, 0, 0, 0, 0, 0});
         }

@@ -61,7 +61,8 @@ Plan test_plan() {
     n.guidance = legs[i].guid;
     n.P = diagonal_covariance(0.25 * double(i + 1));
     n.E = diagonal_covariance(1.0 + double(i));
-    if (legs[i].guid == GuidanceMode::kWallFollowing) n.wall = Wall{Vec3(-1, 0, 0), 9.0, Vec3(71, 0, 15)};
+    if (legs[i].guid == GuidanceMode::kWallFollowing)
+      n.wall = Wall{Vec3(-1, 0, 0), 9.0, Vec3(71, 0, 15)};
     plan.smoothed.nodes.push_back(n);
     if (i > 0) plan.smoothed.length_m += (legs[i].p - legs[i - 1].p).norm();
   }
@@ -226,6 +227,26 @@ TEST(Mission, Px4CarriesNoArduPilotItemsAndRtlEnds) {
                    [](const MissionSegment& s) { return s.kind == "wall_following"; });
   ASSERT_NE(wall, mission->segments.end());
   EXPECT_EQ(mission->items[std::size_t(wall->first_seq - 1)].command, mav::kCmdNavWaypoint);
+}
+
+TEST(Mission, ScriptMarkersCanBeLeftOutAndInsKeepsTheSet) {
+  MissionOptions options;
+  options.script_markers = false;
+  options.source_sets.source_set[std::size_t(NavigationMode::kOpticalFlow)] = std::nullopt;
+  const GeoFrame frame = delft_origin();
+  auto mission = build_mission(test_plan(), frame, options);
+  ASSERT_TRUE(mission) << mission.error().message;
+  int aux = 0;
+  for (const auto& item : mission->items) {
+    EXPECT_NE(item.command, mav::kCmdDoSendScriptMessage);
+    aux += item.command == mav::kCmdDoAuxFunction;
+  }
+  EXPECT_EQ(aux, 2);  // gps (set 1) and landmark (set 3); optical flow keeps set 1
+  const auto flow = std::find_if(mission->segments.begin(), mission->segments.end(),
+                                 [](const MissionSegment& s) { return s.mode == "optical_flow"; });
+  ASSERT_NE(flow, mission->segments.end());
+  EXPECT_EQ(flow->source_set, 1);
+  EXPECT_EQ(flow->name, "navigation_2_optical_flow");
 }
 
 TEST(Mission, SourceSetTableParsing) {

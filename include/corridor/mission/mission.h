@@ -71,6 +71,9 @@ struct MissionOptions {
   SourceSetTable source_sets;
   // Height of the take-off ground in the plan's local frame (home is under the start at this z).
   double home_z_m = 0.0;
+  // ArduPilot: mark wall-following stretches with DO_SEND_SCRIPT_MESSAGE items (a board built
+  // without Lua scripting refuses them at upload).
+  bool script_markers = true;
   // Floor of the acceptance radius: autopilots treat 0 as "their default".
   double min_acceptance_radius_m = 0.5;
 };
