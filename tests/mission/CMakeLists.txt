@@ -6,6 +6,7 @@ corridor_add_test(mission_test
 # and GeoJSON by @mapbox/geojsonhint (npm, into tools/geojsonhint/node_modules; skipped only
 # when npm is absent), hostile plans refused with nothing written.
 set(EXPORT_CLI_CASES
+  ExportCli.Plan
   ExportCli.AllFormatsReadBackStrictly
   ExportCli.GeoJsonPassesGeojsonhint
   ExportCli.HostilePlansWriteNothing
@@ -15,4 +16,9 @@ foreach(case IN LISTS EXPORT_CLI_CASES)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/export_cli_test.sh ${case} $<TARGET_FILE:corridor>
             ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/${case})
   set_tests_properties(${case} PROPERTIES TIMEOUT 180 SKIP_RETURN_CODE 77)
+  if(case STREQUAL "ExportCli.Plan")
+    set_tests_properties(${case} PROPERTIES FIXTURES_SETUP export_plan)
+  else()
+    set_tests_properties(${case} PROPERTIES FIXTURES_REQUIRED export_plan)
+  endif()
 endforeach()

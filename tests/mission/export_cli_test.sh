@@ -16,35 +16,22 @@ work=$4
 rm -rf "$work" && mkdir -p "$work" && cd "$work" || exit 1
 origin=52.0,4.36,45.0
 
-fail() {
-  echo "FAIL: $*" >&2
-  for f in out.txt err.txt; do
-    [ -f "$f" ] && { echo "--- $f" >&2; head -c 3000 "$f" >&2; }
-  done
-  exit 1
-}
+# fail, run, stderr_is_one_line_with: the command-line test helpers.
+. "$source_dir/tests/support/cli_helpers.sh"
 
-run() {
-  local expected=$1
-  shift
-  "$corridor" "$@" >out.txt 2>err.txt
-  local code=$?
-  [ "$code" -eq "$expected" ] || fail "corridor $* exited $code, expected $expected"
-}
-
-stderr_is_one_line_with() {
-  local lines
-  lines=$(wc -l <err.txt)
-  [ "$lines" -eq 1 ] || fail "stderr has $lines lines, expected 1"
-  for text in "$@"; do
-    grep -qF -- "$text" err.txt || fail "stderr lacks '$text'"
-  done
-}
-
-# A plan of the canyon scenario with all modes (GPS, then optical flow / wall following in the
-# GPS-denied canyon).
-planned() {
+# A plan of the canyon scenario with all modes (TEST4: GPS, then INS under wall following in the
+# GPS-denied canyon, GPS and optical flow after it).
+# Planned once by the ctest fixture ExportCli.Plan into ../ExportCli.Plan/plan.json.
+shared_plan="$work/../ExportCli.Plan/plan.json"
+ExportCli.Plan() {
   run 0 plan "$source_dir/scenarios/canyon.yaml" --modes TEST4 -o plan.json
+}
+planned() {
+  if [ -f "$shared_plan" ]; then
+    cp "$shared_plan" plan.json
+  else
+    ExportCli.Plan
+  fi
 }
 
 export_all() {
