@@ -45,7 +45,7 @@ AvailabilityMaps AvailabilityMaps::compute(const OccupancyMap& map, std::span<co
   out.wall_sin_max_ = std::sin(params.wall_angle_deg * std::numbers::pi / 180.0);
   out.navigation_mask_.assign(g.node_count(), 0);
   out.sky_view_.assign(g.node_count(), 0.0);
-  out.faces_.assign(g.node_count(), {});
+  out.face_slot_.assign(g.node_count(), kNoFaces);
 
   const SkyViewField sky(map);
   const OpticalFlowField optical_flow(map, params.camera_fov_deg,
@@ -56,6 +56,9 @@ AvailabilityMaps AvailabilityMaps::compute(const OccupancyMap& map, std::span<co
   // Visible landmarks per layer, concatenated in node order afterwards.
   std::vector<std::vector<std::uint32_t>> layer_counts(std::size_t(g.size.k));
   std::vector<std::vector<std::uint32_t>> layer_indices(std::size_t(g.size.k));
+  // Face candidates per layer, in node order, concatenated afterwards (face_slot_ holds the
+  // index within the layer until then).
+  std::vector<std::vector<std::array<FaceCandidate, 4>>> layer_faces(std::size_t(g.size.k));
 
   // The sky view runs by rows of columns (one obstacle look-up then serves every layer of a
   // column); everything else by layers.
@@ -86,8 +89,15 @@ AvailabilityMaps AvailabilityMaps::compute(const OccupancyMap& map, std::span<co
         out.navigation_mask_[id] = mask;
         if (!faces.empty()) {
           const std::array<FaceChoice, 4> nearest = faces.nearest(n, params.wall_range);
+          std::array<FaceCandidate, 4> candidates;
+          bool any = false;
           for (std::size_t q = 0; q < 4; ++q) {
-            out.faces_[id][q] = {nearest[q].distance, nearest[q].range_sq, nearest[q].building};
+            candidates[q] = {nearest[q].distance, nearest[q].range_sq, nearest[q].building};
+            any = any || nearest[q].distance >= 0.0;
+          }
+          if (any) {
+            out.face_slot_[id] = std::uint32_t(layer_faces[std::size_t(k)].size());
+            layer_faces[std::size_t(k)].push_back(candidates);
           }
         }
       }
@@ -106,6 +116,16 @@ AvailabilityMaps AvailabilityMaps::compute(const OccupancyMap& map, std::span<co
     out.landmark_indices_.insert(out.landmark_indices_.end(), indices.begin(), indices.end());
   }
   out.landmark_offsets_[g.node_count()] = total;
+  for (int k = 0; k < g.size.k; ++k) {
+    const std::uint32_t first = std::uint32_t(out.faces_.size());
+    for (std::size_t c = 0; c < layer_nodes; ++c) {
+      std::uint32_t& slot = out.face_slot_[layer_nodes * std::size_t(k) + c];
+      if (slot != kNoFaces) slot += first;
+    }
+    std::vector<std::array<FaceCandidate, 4>>& faces = layer_faces[std::size_t(k)];
+    out.faces_.insert(out.faces_.end(), faces.begin(), faces.end());
+    faces = {};
+  }
   return out;
 }
 
@@ -119,11 +139,13 @@ std::optional<Wall> AvailabilityMaps::wall_for_edge(NodeId node, const Vec3& u) 
   using availability_detail::FaceChoice;
   const std::array<Vec3, 4>& normals = availability_detail::wall_normals();
   const double sin_max = wall_sin_max_ * (1.0 + 1e-12);  // inclusive despite rounding of sin
+  const std::uint32_t slot = face_slot_[node];
+  if (slot == kNoFaces) return std::nullopt;
   int best = -1;
   FaceChoice best_face;
   // Normals in the tie-break order +x, -x, +y, -y: a later one must be strictly better.
   for (int q = 0; q < 4; ++q) {
-    const FaceCandidate& f = faces_[node][std::size_t(q)];
+    const FaceCandidate& f = faces_[slot][std::size_t(q)];
     if (f.distance < 0.0 || std::abs(u.dot(normals[std::size_t(q)])) > sin_max) continue;
     const FaceChoice face{f.distance, f.range_sq, f.building};
     if (best < 0 || availability_detail::face_preferred(face, best_face)) {
@@ -139,7 +161,8 @@ std::optional<Wall> AvailabilityMaps::wall_for_edge(NodeId node, const Vec3& u) 
 }
 
 bool AvailabilityMaps::wall_in_range(NodeId node) const {
-  const std::array<FaceCandidate, 4>& faces = faces_[node];
+  if (face_slot_[node] == kNoFaces) return false;
+  const std::array<FaceCandidate, 4>& faces = faces_[face_slot_[node]];
   return std::any_of(faces.begin(), faces.end(),
                      [](const FaceCandidate& f) { return f.distance >= 0.0; });
 }

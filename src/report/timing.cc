@@ -137,7 +137,9 @@ void report(const TimingOptions& options, const std::string& line) {
 }
 
 // The session's set-up, component by component, as PlanningSession builds it (one thread).
-SetupTiming time_setup(const Scenario& scenario, const TimingOptions& options) {
+// `settled` receives the number of nodes the cost-to-go's full Dijkstra reached.
+SetupTiming time_setup(const Scenario& scenario, const TimingOptions& options,
+                       std::size_t& settled) {
   std::vector<double> map_ms, availability_ms, field_ms, ctg_ms, total_ms;
   for (int r = 0; r < options.repeat && !cancelled(options.planner); ++r) {
     auto t0 = Clock::now();
@@ -156,6 +158,12 @@ SetupTiming time_setup(const Scenario& scenario, const TimingOptions& options) {
     if (const auto goal = map.geometry().nearest(scenario.goal)) {
       const CostToGo table = CostToGo::compute(context, map.geometry().id(*goal));
       ctg_ms.push_back(ms_since(t0));
+      if (r == 0) {
+        settled = 0;
+        for (std::size_t n = 0; n < map.geometry().node_count(); ++n) {
+          settled += std::isfinite(table.at(NodeId(n))) ? 1 : 0;
+        }
+      }
     } else {
       ctg_ms.push_back(0.0);
     }
@@ -277,8 +285,8 @@ Sample plan_once(const PlanningSession& session, const PlannerOptions& options) 
 }
 
 TimingRow time_run(const PlanningSession& session, const PlannerOptions& run,
-                   const AStarTiming& astar, const TimingOptions& options,
-                   const std::string& counter) {
+                   const AStarTiming& astar, const DijkstraTiming& dijkstra,
+                   const TimingOptions& options, const std::string& counter) {
   TimingRow row;
   row.scenario = session.scenario().name;
   row.modes = run.modes.name;
@@ -326,6 +334,10 @@ TimingRow time_run(const PlanningSession& session, const PlannerOptions& run,
   if (astar.time_ms.median > 0.0) {
     row.ratio_total = row.total_ms.median / astar.time_ms.median;
     row.ratio_search = row.search_ms.median / astar.time_ms.median;
+  }
+  if (dijkstra.time_ms.median > 0.0) {
+    row.ratio_dijkstra_total = row.total_ms.median / dijkstra.time_ms.median;
+    row.ratio_dijkstra_search = row.search_ms.median / dijkstra.time_ms.median;
   }
   return row;
 }
@@ -408,7 +420,8 @@ Result<TimingResult> run_timing(std::span<const Scenario> scenarios, const Timin
     ScenarioTiming timed;
     timed.scenario = scenario.name;
     timed.file = scenario.source;
-    timed.setup = time_setup(scenario, options);
+    timed.setup = time_setup(scenario, options, timed.dijkstra.nodes_settled);
+    timed.dijkstra.time_ms = timed.setup.cost_to_go_ms;
     if (cancelled(options.planner)) break;
     const PlanningSession session(scenario);
     timed.setup.session_ms = session.setup_ms();
@@ -424,7 +437,8 @@ Result<TimingResult> run_timing(std::span<const Scenario> scenarios, const Timin
         run.execution_model = model;
         const std::string counter =
             "[" + std::to_string(++done) + "/" + std::to_string(total) + "]";
-        result.rows.push_back(time_run(session, run, timed.astar, options, counter));
+        result.rows.push_back(
+            time_run(session, run, timed.astar, timed.dijkstra, options, counter));
       }
     }
   }
@@ -498,6 +512,10 @@ std::string timing_json(const TimingResult& result) {
     astar["time_ms"] = summary_json(s.astar.time_ms, 6);
     astar["expansions_per_s"] = rate_json(s.astar.expansions_per_s);
     j["astar"] = astar;
+    Json dijkstra;
+    dijkstra["nodes_settled"] = s.dijkstra.nodes_settled;
+    dijkstra["time_ms"] = summary_json(s.dijkstra.time_ms);
+    j["dijkstra"] = dijkstra;
     scenarios.push_back(j);
   }
   root["scenarios"] = scenarios;
@@ -531,6 +549,10 @@ std::string timing_json(const TimingResult& result) {
     ratio["total"] = round_to(row.ratio_total, 2);
     ratio["search"] = round_to(row.ratio_search, 2);
     j["ratio_to_astar"] = ratio;
+    Json to_dijkstra;
+    to_dijkstra["total"] = round_to(row.ratio_dijkstra_total, 3);
+    to_dijkstra["search"] = round_to(row.ratio_dijkstra_search, 3);
+    j["ratio_to_dijkstra"] = to_dijkstra;
     rows.push_back(j);
   }
   root["rows"] = rows;
@@ -555,36 +577,44 @@ std::string timing_table(const TimingResult& result) {
 
   text +=
       "| scenario | nodes | set-up (ms) | availability | distance field | cost-to-go | A* status | "
-      "A* cost (m) | A* expanded | A* time (ms) | A* expansions/s |\n"
-      "|---|---:|---:|---:|---:|---:|---|---:|---:|---:|---:|\n";
+      "A* cost (m) | A* expanded | A* time (ms) | A* expansions/s | Dijkstra nodes | Dijkstra (ms) "
+      "|\n"
+      "|---|---:|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|\n";
   for (const ScenarioTiming& s : result.scenarios) {
     text += "| " + s.scenario + " | " + std::to_string(s.nodes) + " | " +
             fixed(s.setup.total_ms.median, 1) + " | " + fixed(s.setup.availability_ms.median, 1) +
             " | " + fixed(s.setup.distance_field_ms.median, 1) + " | " +
             fixed(s.setup.cost_to_go_ms.median, 1) + " | " + s.astar.status + " | " +
             fixed(s.astar.cost_m, 1) + " | " + std::to_string(s.astar.expanded) + " | " +
-            fixed(s.astar.time_ms.median, 4) + " | " + si(s.astar.expansions_per_s.median) + " |\n";
+            fixed(s.astar.time_ms.median, 4) + " | " + si(s.astar.expansions_per_s.median) + " | " +
+            std::to_string(s.dijkstra.nodes_settled) + " | " + fixed(s.dijkstra.time_ms.median, 1) +
+            " |\n";
   }
   text +=
       "\n| scenario | modes | model | status | expanded | generated | edges | search (ms) | "
       "re-eval + smoothing (ms) | total (ms) | min total (ms) | expansions/s | edges/s | "
-      "peak (MiB) | bytes/generated | x A* |\n"
-      "|---|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+      "peak (MiB) | bytes/generated | x A* | x Dijkstra |\n"
+      "|---|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const TimingRow& row : result.rows) {
-    text += "| " + row.scenario + " | " + row.modes + " | " +
-            std::string(to_string(row.execution_model)) + " | " +
-            std::string(to_string(row.status)) + (row.repeatable ? "" : " (varied)") + " | " +
-            std::to_string(row.expanded) + " | " + std::to_string(row.generated) + " | " +
-            std::to_string(row.edges_evaluated) + " | " + fixed(row.search_ms.median, 1) + " | " +
-            fixed(row.postprocess_ms.median, 1) + " | " + fixed(row.total_ms.median, 1) + " | " +
-            fixed(row.total_ms.min, 1) + " | " + si(row.expansions_per_s.median) + " | " +
-            si(row.edges_per_s.median) + " | " + fixed(double(row.peak_bytes) / (1 << 20), 1) +
-            " | " + fixed(row.peak_bytes_per_generated, 0) + " | " +
-            (row.ratio_total > 0.0 ? fixed(row.ratio_total, 0) : std::string("-")) + " |\n";
+    text +=
+        "| " + row.scenario + " | " + row.modes + " | " +
+        std::string(to_string(row.execution_model)) + " | " + std::string(to_string(row.status)) +
+        (row.repeatable ? "" : " (varied)") + " | " + std::to_string(row.expanded) + " | " +
+        std::to_string(row.generated) + " | " + std::to_string(row.edges_evaluated) + " | " +
+        fixed(row.search_ms.median, 1) + " | " + fixed(row.postprocess_ms.median, 1) + " | " +
+        fixed(row.total_ms.median, 1) + " | " + fixed(row.total_ms.min, 1) + " | " +
+        si(row.expansions_per_s.median) + " | " + si(row.edges_per_s.median) + " | " +
+        fixed(double(row.peak_bytes) / (1 << 20), 1) + " | " +
+        fixed(row.peak_bytes_per_generated, 0) + " | " +
+        (row.ratio_total > 0.0 ? fixed(row.ratio_total, 0) : std::string("-")) + " | " +
+        (row.ratio_dijkstra_total > 0.0 ? fixed(row.ratio_dijkstra_total, 2) : std::string("-")) +
+        " |\n";
   }
   text +=
       "\nTimes are medians of the repetitions; x A* is the median total planning time over "
-      "the plain A*'s median on the same lattice, start and goal.\n";
+      "the plain A*'s median on the same lattice, start and goal; x Dijkstra is it over the median "
+      "of a full 26-connected Dijkstra over the same lattice (the cost-to-go table, every node "
+      "S fits) in the same run.\n";
   return text;
 }
 

@@ -17,6 +17,7 @@
 #include "search/format.h"
 #include "search/moves.h"
 #include "search/open_list.h"
+#include "search/paged_storage.h"
 
 namespace corridor {
 
@@ -47,7 +48,7 @@ class StaticClearance {
       return posable(to) && context_.safety.sweep_clear(g.position(from), S_, g.position(to), S_);
     });
   }
-  std::size_t bytes() const { return bits_.size() * sizeof(std::uint64_t); }
+  std::size_t bytes() const { return bits_.bytes(); }
 
  private:
   static constexpr int kPosableBit = 26;
@@ -55,14 +56,15 @@ class StaticClearance {
   bool answer(NodeId node, int slot, Compute compute) {
     const std::uint64_t known = std::uint64_t(1) << (2 * slot);
     const std::uint64_t yes = known << 1;
-    std::uint64_t& word = bits_[node];
+    std::uint64_t& word = bits_.at(node);
     if ((word & known) == 0) word |= known | (compute() ? yes : 0);
     return (word & yes) != 0;
   }
 
   const PlanningContext& context_;
   Mat3 S_;
-  std::vector<std::uint64_t> bits_;
+  // Pages of 4 096 nodes (32 KiB): only the part of the map the search reaches.
+  internal::PagedTable<std::uint64_t, 12> bits_;
 };
 
 using internal::LowerPriority;
@@ -82,46 +84,65 @@ NavigationMode navigation_of(StateId state) {
 }
 GuidanceMode guidance_of(StateId state) { return GuidanceMode(state % kGuidanceModeCount); }
 
-// state id -> label index; a flat table when it fits, a hash map on very large maps.
+// state id -> label index, in pages of 4 096 nodes x 8 mode pairs (128 KiB) written on first
+// use: its memory follows the states the search reaches, not the lattice.
 class StateTable {
  public:
   static constexpr std::int32_t kNone = -1;
-  explicit StateTable(std::size_t states) {
-    if (states <= kFlatLimit) flat_.assign(states, kNone);
-  }
-  std::int32_t find(StateId s) const {
-    if (!flat_.empty()) return flat_[s];
-    const auto it = hashed_.find(s);
-    return it == hashed_.end() ? kNone : it->second;
-  }
-  void set(StateId s, std::int32_t label) {
-    if (!flat_.empty()) {
-      flat_[s] = label;
-    } else {
-      hashed_[s] = label;
-    }
-  }
-  std::size_t bytes() const {
-    return flat_.size() * sizeof(std::int32_t) + hashed_.size() * (sizeof(StateId) + 32);
-  }
+  explicit StateTable(std::size_t states) : table_(states, kNone) {}
+  std::int32_t find(StateId s) const { return table_.get(s); }
+  void set(StateId s, std::int32_t label) { table_.set(s, label); }
+  std::size_t bytes() const { return table_.bytes(); }
 
  private:
-  static constexpr std::size_t kFlatLimit = std::size_t(1) << 27;  // 512 MiB of int32
-  std::vector<std::int32_t> flat_;
-  std::unordered_map<StateId, std::int32_t> hashed_;
+  internal::PagedTable<std::int32_t, 15> table_;
 };
 
-template <int N>
+// A label is split in two: the part every open-list pop and improvement test reads (32 bytes,
+// kept for the whole search: the path is traced through it), and its belief (P, E, C and the
+// augmented shape: about 1 KiB) in a pool. A belief is needed until the label is expanded and
+// every lazy move queued from it has been relaxed; then its slot returns to the pool, so the
+// pool holds the frontier, not every state ever reached.
 struct SearchLabel {
-  Belief<N> belief;
-  Mat3 shape;  // augmented ellipsoid of belief.E
   double g = 0.0;
   double h = 0.0;
   std::int32_t parent = -1;
   NodeId node = 0;
+  std::uint32_t belief = 0;  // slot in the belief pool while it is held
   NavigationMode navigation = NavigationMode::kIns;
   GuidanceMode guidance = GuidanceMode::kWaypoint;
   bool closed = false;
+  std::uint8_t pending = 0;  // lazy moves queued from this label and not yet relaxed
+};
+
+template <int N>
+struct LabelBelief {
+  Belief<N> belief;
+  Mat3 shape = Mat3::Zero();  // augmented ellipsoid of belief.E
+};
+
+// Beliefs in pages that never move, with the slots of released ones reused first (last
+// released, first reused: deterministic).
+template <int N>
+class BeliefPool {
+ public:
+  std::uint32_t acquire() {
+    if (!free_.empty()) {
+      const std::uint32_t slot = free_.back();
+      free_.pop_back();
+      return slot;
+    }
+    records_.emplace_back();
+    return std::uint32_t(records_.size() - 1);
+  }
+  void release(std::uint32_t slot) { free_.push_back(slot); }
+  LabelBelief<N>& operator[](std::uint32_t slot) { return records_[slot]; }
+  const LabelBelief<N>& operator[](std::uint32_t slot) const { return records_[slot]; }
+  std::size_t bytes() const { return records_.bytes() + free_.capacity() * sizeof(std::uint32_t); }
+
+ private:
+  internal::PagedVector<LabelBelief<N>, 10> records_;
+  std::vector<std::uint32_t> free_;
 };
 
 template <int N>
@@ -146,12 +167,13 @@ class Search {
     const auto t0 = std::chrono::steady_clock::now();
     const Vec3 goal_position = g_.position(goal);
 
-    SearchLabel<N> root;
-    root.belief = evaluator_.initial_belief();
-    root.shape = evaluator_.shape(root.belief);
+    SearchLabel& root = labels_.emplace_back();
+    root.belief = beliefs_.acquire();
+    LabelBelief<N>& root_belief = beliefs_[root.belief];
+    root_belief.belief = evaluator_.initial_belief();
+    root_belief.shape = evaluator_.shape(root_belief.belief);
     root.node = start;
     root.h = heuristic(start, g_.position(start), goal_position);
-    labels_.push_back(root);
     const StateId root_state = state_id(start, root.navigation, root.guidance);
     states_.set(root_state, 0);
     open_.push({root.h, root.h, 0.0, root_state, 0, -1});
@@ -166,7 +188,7 @@ class Search {
         relax(top);
         continue;
       }
-      SearchLabel<N>& label = labels_[std::size_t(top.label)];
+      SearchLabel& label = labels_[std::size_t(top.label)];
       if (label.closed || label.g != top.g) continue;  // stale entry
       label.closed = true;
       if (label.h < labels_[std::size_t(closest)].h) closest = top.label;
@@ -177,6 +199,7 @@ class Search {
       if ((budget = check_budget(expansions, t0))) break;
       ++expansions;
       expand(top.label, goal_position);
+      if (label.pending == 0) beliefs_.release(label.belief);
       peak_bytes_ = std::max(peak_bytes_, bytes_in_use());
     }
 
@@ -192,7 +215,7 @@ class Search {
       result.path = trace(reached_goal);
       return;
     }
-    const SearchLabel<N>& near = labels_[std::size_t(closest)];
+    const SearchLabel& near = labels_[std::size_t(closest)];
     const double distance = (g_.position(near.node) - goal_position).norm();
     const std::string approach = "the closest state reached is node " +
                                  format_index(g_.index(near.node)) + ", " +
@@ -251,8 +274,8 @@ class Search {
   }
 
   std::uint64_t bytes_in_use() const {
-    return labels_.capacity() * sizeof(SearchLabel<N>) + open_.size() * sizeof(OpenEntry) +
-           states_.bytes() + statics_.bytes() + evaluator_.cache_bytes();
+    return labels_.bytes() + beliefs_.bytes() + open_.size() * sizeof(OpenEntry) + states_.bytes() +
+           statics_.bytes() + evaluator_.cache_bytes();
   }
 
   // Lazy edge evaluation: expanding a label only queues its moves, each keyed by the floor of its
@@ -262,7 +285,8 @@ class Search {
   // relaxed, before the state closes: the labels are those of eager evaluation, for fewer
   // propagations and a smaller open list.
   void expand(std::int32_t from_label, const Vec3& goal_position) {
-    const SearchLabel<N>& from = labels_[std::size_t(from_label)];
+    SearchLabel& from = labels_[std::size_t(from_label)];
+    const Mat3& from_shape = beliefs_[from.belief].shape;
     const NodeIndex a = g_.index(from.node);
     const Vec3 pa = g_.position(a);
     for (int m = 0; m < 26; ++m) {
@@ -276,9 +300,10 @@ class Search {
       if (!std::isfinite(h)) continue;  // the goal cannot be reached from there even with S alone
       // No belief makes the edge cheaper than the one ending in S alone (the cost is monotone in
       // both shapes and every augmented ellipsoid contains S).
-      const double g_floor = from.g + context_.cost.edge_cost(pa, from.shape, pb, S_);
+      const double g_floor = from.g + context_.cost.edge_cost(pa, from_shape, pb, S_);
       StateList first;
       if (improvable_states(nb, g_floor, first, 1) == 0) continue;
+      ++from.pending;
       open_.push({g_floor + h, h, g_floor, state_id(nb, NavigationMode(0), GuidanceMode(0)),
                   from_label, std::int8_t(m)});
     }
@@ -287,7 +312,7 @@ class Search {
   bool cannot_improve(StateId state, double g) const {
     const std::int32_t existing = states_.find(state);
     if (existing == StateTable::kNone) return false;
-    const SearchLabel<N>& old = labels_[std::size_t(existing)];
+    const SearchLabel& old = labels_[std::size_t(existing)];
     return old.closed || old.g <= g;
   }
 
@@ -315,14 +340,23 @@ class Search {
   // Propagates the edges of the lazy move `entry` into every state of its successor that can
   // still improve; each traversable edge that improves its state stores a label and queues it.
   void relax(const OpenEntry& entry) {
+    SearchLabel& parent = labels_[std::size_t(entry.label)];
+    // The parent's belief is held until its last lazy move is done, here.
+    struct Done {
+      SearchLabel& parent;
+      BeliefPool<N>& beliefs;
+      ~Done() {
+        if (--parent.pending == 0) beliefs.release(parent.belief);
+      }
+    } done{parent, beliefs_};
     const NodeId nb = node_of(entry.state);
     StateList states;
     const int count = improvable_states(nb, entry.g, states);
     if (count == 0) return;
-    // Copies: labels_ may reallocate below.
-    const SearchLabel<N>& parent = labels_[std::size_t(entry.label)];
-    const Belief<N> from_belief = parent.belief;
-    const Mat3 from_shape = parent.shape;
+    // Pages never move, and the parent's slot is not free while this runs.
+    const LabelBelief<N>& from = beliefs_[parent.belief];
+    const Belief<N>& from_belief = from.belief;
+    const Mat3& from_shape = from.shape;
     const double from_g = parent.g;
     const NodeId from_node = parent.node;
     const Vec3 pa = g_.position(from_node);
@@ -358,12 +392,14 @@ class Search {
       std::int32_t index = states_.find(state);
       if (index == StateTable::kNone) {
         index = std::int32_t(labels_.size());
-        labels_.emplace_back();
+        labels_.emplace_back().belief = beliefs_.acquire();
         states_.set(state, index);
       }
-      SearchLabel<N>& label = labels_[std::size_t(index)];
-      label.belief = belief;
-      label.shape = shape;
+      // An improvable label is open, so it still holds its belief slot.
+      SearchLabel& label = labels_[std::size_t(index)];
+      LabelBelief<N>& slot = beliefs_[label.belief];
+      slot.belief = belief;
+      slot.shape = shape;
       label.g = g;
       label.h = entry.h;
       label.parent = entry.label;
@@ -379,7 +415,7 @@ class Search {
   std::vector<PathStep> trace(std::int32_t label) const {
     std::vector<PathStep> steps;
     for (std::int32_t l = label; l >= 0; l = labels_[std::size_t(l)].parent) {
-      const SearchLabel<N>& x = labels_[std::size_t(l)];
+      const SearchLabel& x = labels_[std::size_t(l)];
       steps.push_back({g_.index(x.node), x.navigation, x.guidance});
     }
     std::reverse(steps.begin(), steps.end());
@@ -427,7 +463,8 @@ class Search {
   StaticClearance statics_;
   Mat3 S_;
   StateTable states_;
-  std::vector<SearchLabel<N>> labels_;
+  internal::PagedVector<SearchLabel, 14> labels_;
+  BeliefPool<N> beliefs_;
   OpenList open_;
   std::uint64_t generated_ = 0;
   std::uint64_t edges_evaluated_ = 0;

@@ -200,7 +200,7 @@ TEST(Timing, JsonHasTheDocumentedShape) {
   ASSERT_EQ(json["scenarios"].size(), 1u);
   const Json& scenario = json["scenarios"][0];
   EXPECT_EQ(keys_of(scenario), (std::vector<std::string>{"scenario", "file", "nodes", "occupied",
-                                                         "setup_ms", "astar"}));
+                                                         "setup_ms", "astar", "dijkstra"}));
   EXPECT_EQ(keys_of(scenario["setup_ms"]),
             (std::vector<std::string>{"map", "availability", "distance_field", "cost_to_go",
                                       "total", "session"}));
@@ -210,14 +210,27 @@ TEST(Timing, JsonHasTheDocumentedShape) {
                                 "generated", "build_ms", "batch", "time_ms", "expansions_per_s"}));
   EXPECT_EQ(astar["cost_m"].get<double>(), result.scenarios[0].astar.cost_m);
   EXPECT_GT(astar["expanded"].get<std::uint64_t>(), 0u);
+  // The full Dijkstra settles every node S fits that is connected to the goal: counted here
+  // from the session's own table.
+  const Json& dijkstra = scenario["dijkstra"];
+  EXPECT_EQ(keys_of(dijkstra), (std::vector<std::string>{"nodes_settled", "time_ms"}));
+  const PlanningSession session(detour_scenario());
+  const LatticeGeometry& g = session.map().geometry();
+  const CostToGo table =
+      CostToGo::compute(session.context(), g.id(*g.nearest(session.scenario().goal)));
+  std::size_t settled = 0;
+  for (std::size_t n = 0; n < g.node_count(); ++n) settled += std::isfinite(table.at(NodeId(n)));
+  EXPECT_EQ(dijkstra["nodes_settled"].get<std::size_t>(), settled);
+  EXPECT_GT(settled, g.node_count() / 4);
 
   ASSERT_EQ(json["rows"].size(), 2u);
   for (const Json& row : json["rows"]) {
-    EXPECT_EQ(keys_of(row), (std::vector<std::string>{
-                                "scenario", "modes", "execution_model", "status", "cost_m3",
-                                "expanded", "generated", "edges_evaluated", "peak_bytes",
-                                "peak_mib", "peak_bytes_per_generated", "repeatable", "samples",
-                                "time_ms", "expansions_per_s", "edges_per_s", "ratio_to_astar"}));
+    EXPECT_EQ(keys_of(row),
+              (std::vector<std::string>{"scenario", "modes", "execution_model", "status", "cost_m3",
+                                        "expanded", "generated", "edges_evaluated", "peak_bytes",
+                                        "peak_mib", "peak_bytes_per_generated", "repeatable",
+                                        "samples", "time_ms", "expansions_per_s", "edges_per_s",
+                                        "ratio_to_astar", "ratio_to_dijkstra"}));
     EXPECT_EQ(keys_of(row["time_ms"]),
               (std::vector<std::string>{"search", "search_loop", "postprocess", "total"}));
     EXPECT_EQ(keys_of(row["time_ms"]["total"]), (std::vector<std::string>{"median", "min"}));
@@ -231,6 +244,13 @@ TEST(Timing, JsonHasTheDocumentedShape) {
     const double ratio = row["ratio_to_astar"]["total"].get<double>();
     EXPECT_NEAR(ratio, planner / baseline,
                 0.006 + 6e-5 / baseline + 6e-7 * planner / (baseline * baseline));
+    // The Dijkstra yardstick: the written ratio is the planner's median over the written
+    // cost-to-go median (both to 1e-4 ms, the ratio to 1e-3).
+    const double dijkstra_ms = scenario["dijkstra"]["time_ms"]["median"].get<double>();
+    ASSERT_GT(dijkstra_ms, 0.0);
+    EXPECT_EQ(dijkstra_ms, scenario["setup_ms"]["cost_to_go"]["median"].get<double>());
+    EXPECT_NEAR(row["ratio_to_dijkstra"]["total"].get<double>(), planner / dijkstra_ms,
+                0.0006 + 6e-5 * (1.0 + planner / dijkstra_ms) / dijkstra_ms);
   }
   EXPECT_EQ(json["rows"][0]["modes"], "TEST1");
   EXPECT_EQ(json["rows"][1]["modes"], "TEST4");

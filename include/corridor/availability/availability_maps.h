@@ -102,6 +102,11 @@ class AvailabilityMaps {
   std::vector<double> sky_view_;
   std::vector<std::uint32_t> landmark_offsets_;  // CSR: node -> [offsets[n], offsets[n+1])
   std::vector<std::uint32_t> landmark_indices_;
+  // Sparse (issue 16): most nodes of a city have no face in range, so a node holds only the
+  // index of its four candidates in faces_ (kNoFaces when it has none): 4 bytes a node plus
+  // 96 per node near a wall, instead of 96 a node.
+  static constexpr std::uint32_t kNoFaces = 0xffffffffu;
+  std::vector<std::uint32_t> face_slot_;
   std::vector<std::array<FaceCandidate, 4>> faces_;
 };
 

@@ -8,8 +8,12 @@
 // re-evaluation of its path and the smoothing. In the same run the plain A*
 // (`baseline::GridAStar`, occupied nodes blocked, costs in metres) searches between the lattice
 // nodes of the scenario's start and goal; it takes well under a millisecond, so each of its
-// samples times a batch of searches and divides. The ratio of the two medians is the issue's
-// "within 10 times the plain A*" figure.
+// samples times a batch of searches and divides. The ratio of the two medians is issue 6's
+// "within 10 times the plain A*" figure. The yardstick of issue 16 is a full 26-connected
+// Dijkstra over the same lattice in the same run: the planner's cost-to-go table
+// (`CostToGo::compute`, a backward Dijkstra from the goal over every node the safety ellipsoid
+// S fits, tube-volume edge costs), timed with the set-up; `ratio_to_dijkstra` is the planner's
+// median over its median.
 //
 // Everything but the times (and rates, and the machine section) is deterministic: the counts
 // come from deterministic searches, and `repeatable` records that every repetition agreed.
@@ -74,7 +78,7 @@ struct SetupTiming {
   TimeSummary map_ms;             // build_occupancy_map
   TimeSummary availability_ms;    // AvailabilityMaps::compute, one thread
   TimeSummary distance_field_ms;  // DistanceFieldSafetyTest
-  TimeSummary cost_to_go_ms;      // CostToGo::compute for the goal
+  TimeSummary cost_to_go_ms;      // CostToGo::compute for the goal: the full Dijkstra
   TimeSummary total_ms;           // the four in sequence
   double session_ms = 0.0;        // PlanningSession::setup_ms of the session the runs used
 };
@@ -93,6 +97,13 @@ struct AStarTiming {
   RateSummary expansions_per_s;
 };
 
+// The full 26-connected Dijkstra over the lattice (CostToGo::compute from the goal): the
+// yardstick of issue 16.
+struct DijkstraTiming {
+  std::size_t nodes_settled = 0;  // nodes with a finite cost-to-go (reachable with S alone)
+  TimeSummary time_ms;            // per full search (= setup.cost_to_go_ms)
+};
+
 struct ScenarioTiming {
   std::string scenario;  // name
   std::string file;      // scenario file (Scenario::source)
@@ -100,6 +111,7 @@ struct ScenarioTiming {
   std::size_t occupied = 0;
   SetupTiming setup;
   AStarTiming astar;
+  DijkstraTiming dijkstra;
 };
 
 struct TimingRow {
@@ -128,6 +140,9 @@ struct TimingRow {
   double peak_bytes_per_generated = 0.0;
   double ratio_total = 0.0;   // total_ms.median / astar.time_ms.median; 0 without an A* time
   double ratio_search = 0.0;  // search_ms.median / astar.time_ms.median
+  // The same over the full Dijkstra's median (dijkstra.time_ms); 0 without a Dijkstra time.
+  double ratio_dijkstra_total = 0.0;
+  double ratio_dijkstra_search = 0.0;
 };
 
 struct TimingResult {
