@@ -4,13 +4,16 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <utility>
 
 #include "commands.h"
+#include "corridor/io/files.h"
 #include "corridor/report/benchmark.h"
 #include "corridor/report/benchmark_report.h"
 #include "corridor/report/timing.h"
+#include "flags.h"
 
 namespace corridor::app {
 namespace {
@@ -33,12 +36,21 @@ struct BenchFlags {
 };
 
 Status write_text(const std::filesystem::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) return make_error(ErrorCode::kIo, path.string() + ": cannot open for writing");
-  out << text;
-  out.close();
-  if (!out) return make_error(ErrorCode::kIo, path.string() + ": write failed");
-  return Ok{};
+  return write_file_atomically(path.string(), text);
+}
+
+// The exit code of a failed bench: what the error says went wrong.
+int exit_code_of(const Error& error) {
+  switch (error.code) {
+    case ErrorCode::kIo:
+      return kExitIo;
+    case ErrorCode::kBudgetExceeded:
+      return kExitBudget;
+    case ErrorCode::kInternal:
+      return kExitInternal;
+    default:
+      return kExitBadInput;
+  }
 }
 
 // The mode sets and execution models of the flags; false (after a message) on a bad one.
@@ -95,7 +107,7 @@ int run_timing_bench(const BenchFlags& flags) {
   auto result = run_timing(options);
   if (!result) {
     std::fprintf(stderr, "%s\n", result.error().message.c_str());
-    return result.error().code == ErrorCode::kIo ? kExitIo : kExitBadInput;
+    return exit_code_of(result.error());
   }
   const std::string table = timing_table(*result);
   std::printf("%s", table.c_str());
@@ -139,7 +151,7 @@ int run_bench(const BenchFlags& flags) {
   auto result = run_benchmark(options, figures);
   if (!result) {
     std::fprintf(stderr, "%s\n", result.error().message.c_str());
-    return result.error().code == ErrorCode::kIo ? kExitIo : kExitBadInput;
+    return exit_code_of(result.error());
   }
   const std::string table = benchmark_table(*result);
   std::printf("%s", table.c_str());
@@ -192,23 +204,26 @@ void add_bench_command(CLI::App& app) {
                 "Write planning times into the plan files (the tables always show them)");
   cmd->add_option("--jobs", flags->jobs,
                   "Runs planned at once (plans are identical for any value; timings share cores)")
-      ->check(CLI::Range(1, 64))
+      ->check(integer_in(1, 64))
       ->capture_default_str();
   auto* simulate =
       cmd->add_option("--simulate", flags->simulate_runs,
                       "Fly every found plan and the uncertainty-blind baseline in this many Monte "
                       "Carlo runs; the collision rates go into the report (0: none)")
+          ->check(integer_in(0, kMaxRuns))
           ->capture_default_str();
   cmd->add_option("--max-expansions", flags->max_expansions, "Per run, 0: no limit")
+      ->check(integer_in(0, std::numeric_limits<std::uint64_t>::max()))
       ->capture_default_str();
   cmd->add_option("--time-limit", flags->time_limit_s, "Seconds per run, 0: no limit")
-      ->check(CLI::NonNegativeNumber)
+      ->check(number_in(0.0, kMaxSeconds))
       ->capture_default_str();
   cmd->add_option("--memory-limit", flags->memory_limit_mib,
                   "Per run: stop when the search holds more than this many MiB (0: no limit)")
-      ->check(CLI::Range(std::uint64_t{0}, std::uint64_t{1} << 40))
+      ->check(integer_in(0, kMaxMemoryMib))
       ->capture_default_str();
   cmd->add_option("--max-nodes", flags->max_nodes, "Refuse maps with more nodes than this")
+      ->check(integer_in(1, kMaxNodesLimit))
       ->capture_default_str();
   auto* timing = cmd->add_flag(
       "--timing", flags->timing,
@@ -216,7 +231,7 @@ void add_bench_command(CLI::App& app) {
       "the plain A* on the same lattice; write timing.json (corridor-timing/1) and timing.md");
   timing->excludes(report)->excludes(simulate);
   cmd->add_option("--repeat", flags->repeat, "With --timing: plans per run (medians and minima)")
-      ->check(CLI::Range(1, 1000))
+      ->check(integer_in(1, 1000))
       ->needs(timing)
       ->capture_default_str();
   cmd->callback([flags] { command_exit_code() = run_bench(*flags); });

@@ -1,8 +1,11 @@
 // `corridor check SCENARIO`: validates a scenario and shows what the planner will see.
 #include <cstdio>
+#include <new>
+#include <optional>
 
 #include "commands.h"
 #include "corridor/pipeline/planning_session.h"
+#include "flags.h"
 #include "report_text.h"
 
 namespace corridor::app {
@@ -20,7 +23,23 @@ int run_check(const std::string& path, int threads, std::size_t max_nodes) {
     std::fprintf(stderr, "%s\n", scenario.error().message.c_str());
     return kExitBadInput;
   }
-  const PlanningSession session(std::move(*scenario), {threads});
+  // check has no memory limit of its own (docs/cli.md: it never exits 3): a map that does not
+  // fit is this file's problem, named as such.
+  const std::size_t nodes = scenario->lattice.node_count();
+  std::optional<PlanningSession> built;
+  try {
+    built.emplace(std::move(*scenario), SessionOptions{threads});
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr,
+                 "%s: out of memory building the maps of its %zu nodes (about %s at ~%zu bytes "
+                 "per node); use a coarser resolution or a smaller map, or lower --max-nodes to "
+                 "refuse such maps before they are built\n",
+                 path.c_str(), nodes,
+                 format_bytes(double(nodes) * kApproxSessionBytesPerNode).c_str(),
+                 kApproxSessionBytesPerNode);
+    return kExitBadInput;
+  }
+  const PlanningSession& session = *built;
   const Scenario& s = session.scenario();
   const OccupancyMap& map = session.map();
   const LatticeGeometry& g = map.geometry();
@@ -66,11 +85,12 @@ void add_check_command(CLI::App& app) {
   cmd->add_option("--threads", *threads,
                   "Threads for the availability maps (identical maps for any count; default: the "
                   "cores, at most 8)")
-      ->check(CLI::Range(1, 256))
+      ->check(integer_in(1, 256))
       ->capture_default_str();
   cmd->add_option("--max-nodes", *max_nodes,
                   "Refuse maps with more nodes than this (default: what half this machine's "
                   "memory holds)")
+      ->check(integer_in(1, kMaxNodesLimit))
       ->capture_default_str();
   cmd->callback([=] { command_exit_code() = run_check(*path, *threads, *max_nodes); });
 }

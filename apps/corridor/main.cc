@@ -8,6 +8,7 @@
 
 #include "commands.h"
 #include "corridor/io/scenario.h"
+#include "flags.h"
 
 namespace corridor::app {
 
@@ -61,11 +62,16 @@ int main(int argc, char** argv) try {
   add_simulate_command(app);
   add_movingai_command(app);
   std::signal(SIGINT, on_sigint);
+  // Beyond `ulimit -f` a write fails with EFBIG instead of killing the process: the atomic
+  // writes (corridor/io/files.h) then leave the previous file in place and exit 4.
+  std::signal(SIGXFSZ, SIG_IGN);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? kExitOk : kExitBadInput;
+    // --help and --version print their text; every flag error is one line (docs/cli.md).
+    if (e.get_exit_code() == 0) return app.exit(e) == 0 ? kExitOk : kExitBadInput;
+    std::fprintf(stderr, "corridor: %s (see corridor --help)\n", one_line(e.what()).c_str());
+    return kExitBadInput;
   } catch (const std::bad_alloc&) {
     std::fprintf(stderr, "corridor: out of memory (try --max-nodes or --memory-limit)\n");
     return kExitBudget;

@@ -13,6 +13,7 @@
 #include "commands.h"
 #include "corridor/baseline/grid_astar.h"
 #include "corridor/baseline/movingai.h"
+#include "flags.h"
 
 namespace corridor::app {
 namespace {
@@ -147,23 +148,24 @@ void add_movingai_command(CLI::App& app) {
   cmd->add_option("scenario", flags->scenario, "MovingAI scenario (.3dscen) for that map")
       ->required();
   cmd->add_option("--first", flags->first, "Run only the first N problems")
-      ->check(CLI::Range(std::size_t{1}, std::size_t{1} << 40));
+      ->check(integer_in(1, std::uint64_t{1} << 40));
   cmd->add_option("--tolerance", flags->tolerance,
                   "Largest accepted difference from the scenario's optimal cost (voxel units)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(number_in(0.0, 1e9))
       ->capture_default_str();
   cmd->add_flag("--summary-only", flags->summary_only, "Print only the summary line");
   cmd->add_option("--max-voxels", flags->max_voxels,
                   "Refuse maps with more voxels than this (default: what half this machine's "
                   "memory holds at ~17 bytes per voxel)")
-      ->check(CLI::PositiveNumber)
+      ->check(integer_in(1, std::uint64_t{1} << 62))
       ->capture_default_str();
   cmd->add_option("--time-limit", flags->time_limit_s,
                   "Stop starting problems after this many seconds; exit 3 (0: no limit)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(number_in(0.0, kMaxSeconds))
       ->capture_default_str();
   cmd->add_option("--max-expansions", flags->max_expansions,
                   "Give up a problem after this many expansions; exit 3 (0: no limit)")
+      ->check(integer_in(0, std::numeric_limits<std::uint64_t>::max()))
       ->capture_default_str();
   cmd->callback([flags] { command_exit_code() = run_movingai(*flags); });
 }

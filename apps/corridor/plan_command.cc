@@ -1,9 +1,13 @@
 // `corridor plan SCENARIO`: plans one mode set and writes the plan file.
 #include <cstdio>
+#include <limits>
+#include <new>
 
 #include "commands.h"
+#include "corridor/io/files.h"
 #include "corridor/io/plan_io.h"
 #include "corridor/pipeline/planning_session.h"
+#include "flags.h"
 #include "report_text.h"
 
 namespace corridor::app {
@@ -27,6 +31,10 @@ int run_plan(const PlanFlags& flags) {
   auto modes = parse_mode_set(flags.modes);
   if (!modes) {
     std::fprintf(stderr, "corridor plan: --modes: %s\n", modes.error().message.c_str());
+    return kExitBadInput;
+  }
+  if (Status s = refuse_overwriting_inputs(flags.output, {flags.scenario}, "-o"); !s) {
+    std::fprintf(stderr, "%s\n", s.error().message.c_str());
     return kExitBadInput;
   }
   auto scenario = load_scenario(flags.scenario, {flags.max_nodes});
@@ -73,7 +81,7 @@ int run_plan(const PlanFlags& flags) {
       if (!flags.output.empty()) {
         if (Status written = write_plan(refused, flags.output); !written) {
           std::fprintf(stderr, "%s\n", written.error().message.c_str());
-          return kExitIo;
+          return written.error().code == ErrorCode::kInternal ? kExitInternal : kExitIo;
         }
       }
       return kExitBudget;
@@ -86,7 +94,21 @@ int run_plan(const PlanFlags& flags) {
   if (Status endpoints = check_endpoints(session.scenario(), session.map()); !endpoints) {
     std::fprintf(stderr, "%s\n", endpoints.error().message.c_str());
   }
-  Plan plan = session.plan(options);
+  Plan plan;
+  try {
+    plan = session.plan(options);
+  } catch (const std::bad_alloc&) {
+    // The machine (or ulimit -v) ran out before --memory-limit did: still a budget, and still a
+    // plan file that says so, without the path (the search's state is gone).
+    plan = Plan{};
+    plan.scenario = session.scenario().name;
+    plan.modes = options.modes.name;
+    plan.execution_model = std::string(to_string(options.execution_model));
+    plan.status = PlanStatus::kBudgetExceeded;
+    plan.message =
+        "out of memory during the search, before any --memory-limit was reached (set "
+        "--memory-limit below the memory available to get the path to the closest state)";
+  }
   // The search states the limit it was given, the part left after the maps: name both.
   if (const std::string search_limit =
           "memory limit of " + std::to_string(options.memory_limit_bytes >> 20) + " MiB reached";
@@ -101,7 +123,7 @@ int run_plan(const PlanFlags& flags) {
     if (Status written = write_plan(plan, flags.output, {.record_time = flags.record_time});
         !written) {
       std::fprintf(stderr, "%s\n", written.error().message.c_str());
-      return kExitIo;
+      return written.error().code == ErrorCode::kInternal ? kExitInternal : kExitIo;
     }
     std::printf("wrote      %s\n", flags.output.c_str());
   }
@@ -138,15 +160,16 @@ void add_plan_command(CLI::App& app) {
   cmd->add_option("-o,--output", flags->output, "Write the plan (corridor-plan/1 JSON) here");
   cmd->add_option("--max-expansions", flags->max_expansions,
                   "Stop after this many expansions with budget_exceeded (0: no limit)")
+      ->check(integer_in(0, std::numeric_limits<std::uint64_t>::max()))
       ->capture_default_str();
   cmd->add_option("--time-limit", flags->time_limit_s,
                   "Stop after this many seconds of search with budget_exceeded (0: no limit)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(number_in(0.0, kMaxSeconds))
       ->capture_default_str();
   cmd->add_option("--memory-limit", flags->memory_limit_mib,
                   "Stop when the maps (estimated at ~126 bytes per node) and the search hold "
                   "more than this many MiB, with budget_exceeded (0: no limit)")
-      ->check(CLI::Range(std::uint64_t{0}, std::uint64_t{1} << 40))
+      ->check(integer_in(0, kMaxMemoryMib))
       ->capture_default_str();
   cmd->add_flag("--no-smooth", flags->no_smooth, "Skip the Theta*-like smoothing");
   cmd->add_flag("--record-time", flags->record_time,
@@ -155,11 +178,12 @@ void add_plan_command(CLI::App& app) {
   cmd->add_option("--threads", flags->threads,
                   "Threads for the availability maps (identical maps for any count; default: the "
                   "cores, at most 8)")
-      ->check(CLI::Range(1, 256))
+      ->check(integer_in(1, 256))
       ->capture_default_str();
   cmd->add_option("--max-nodes", flags->max_nodes,
                   "Refuse maps with more nodes than this (default: what half this machine's "
                   "memory holds)")
+      ->check(integer_in(1, kMaxNodesLimit))
       ->capture_default_str();
   cmd->callback([flags] { command_exit_code() = run_plan(*flags); });
 }

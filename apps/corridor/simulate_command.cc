@@ -3,14 +3,17 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <limits>
 #include <thread>
 
 #include "commands.h"
+#include "corridor/io/files.h"
 #include "corridor/io/plan_io.h"
 #include "corridor/io/scenario.h"
 #include "corridor/pipeline/planning_session.h"
 #include "corridor/simulation/simulation_figure.h"
 #include "corridor/simulation/simulation_report.h"
+#include "flags.h"
 
 namespace corridor::app {
 namespace {
@@ -71,6 +74,15 @@ void print_flight(const FlightReport& f, const ConsistencyExpectations& x, std::
 }
 
 int run_simulate(const SimulateFlags& flags) {
+  if (!flags.output.empty()) {
+    const ReportFiles outputs = report_files(flags.output);
+    for (const std::string& output : {outputs.json, outputs.markdown, outputs.figure}) {
+      if (Status s = refuse_overwriting_inputs(output, {flags.plan, flags.scenario}, "-o"); !s) {
+        std::fprintf(stderr, "%s\n", s.error().message.c_str());
+        return kExitBadInput;
+      }
+    }
+  }
   auto plan = read_plan(flags.plan);
   if (!plan) {
     std::fprintf(stderr, "%s\n", plan.error().message.c_str());
@@ -183,18 +195,20 @@ void add_simulate_command(CLI::App& app) {
                   "The scenario file the plan was made for (its name must match the plan's)")
       ->required();
   cmd->add_option("--runs", flags->runs, "Monte Carlo runs")
-      ->check(CLI::Range(std::size_t(2), std::size_t(10'000'000)))
+      ->check(integer_in(2, kMaxRuns))
       ->capture_default_str();
   cmd->add_option("--seed", flags->seed, "Seed; run r draws from splitmix64(splitmix64(seed) + r)")
+      ->check(integer_in(0, std::numeric_limits<std::uint64_t>::max()))
       ->capture_default_str();
   cmd->add_option("-o,--output", flags->output,
                   "Write REPORT.json (corridor-sim/1), REPORT.md and REPORT.png (a trailing "
                   ".json is dropped)");
   cmd->add_option("--threads", flags->threads, "Threads (results are identical for any count)")
-      ->check(CLI::Range(1, 256))
+      ->check(integer_in(1, 256))
       ->capture_default_str();
   cmd->add_option("--trajectories", flags->trajectories,
                   "True paths of the first this many runs drawn in the figure")
+      ->check(integer_in(0, 10000))
       ->capture_default_str();
   cmd->add_option("--filter", flags->filter,
                   "The vehicle's filter: nominal (linearized on the plan's reference, the filter "
@@ -209,16 +223,17 @@ void add_simulate_command(CLI::App& app) {
   cmd->add_option("--max-nodes", flags->max_nodes,
                   "Refuse maps with more nodes than this (default: what half this machine's "
                   "memory holds)")
+      ->check(integer_in(1, kMaxNodesLimit))
       ->capture_default_str();
   cmd->add_option("--time-limit", flags->time_limit_s,
                   "Start no run after this many seconds; the report covers the runs completed, "
                   "exit 3 (0: no limit)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(number_in(0.0, kMaxSeconds))
       ->capture_default_str();
   cmd->add_option("--memory-limit", flags->memory_limit_mib,
                   "MiB for the maps (estimated) and the run records; fewer runs fly when they "
                   "do not fit, exit 3 (default: half this machine's memory; 0: no limit)")
-      ->check(CLI::Range(std::uint64_t{0}, std::uint64_t{1} << 40))
+      ->check(integer_in(0, kMaxMemoryMib))
       ->capture_default_str();
   cmd->callback([flags] { command_exit_code() = run_simulate(*flags); });
 }

@@ -10,6 +10,7 @@
 #include <limits>
 
 #include "corridor/core/text.h"
+#include "corridor/io/files.h"
 
 namespace corridor::baseline {
 namespace {
@@ -106,19 +107,10 @@ std::string index_text(const NodeIndex& n) {
   return "(" + std::to_string(n.i) + ", " + std::to_string(n.j) + ", " + std::to_string(n.k) + ")";
 }
 
-Result<std::string> read_text(const std::string& path) {
-  std::error_code error;
-  if (std::filesystem::is_directory(path, error)) {
-    return make_error(ErrorCode::kIo, path + ": is a directory, expected a file");
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    return make_error(ErrorCode::kIo, path + ": cannot open (" + std::strerror(errno) + ")");
-  }
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) return make_error(ErrorCode::kIo, path + ": read failed");
-  return text;
-}
+// The largest published MovingAI 3D maps (Warframe) are ~30 MB and their scenarios ~1 MB; a
+// regular file above these caps is refused unread, a FIFO or device (/dev/zero) at once.
+constexpr std::size_t kMaxMapBytes = std::size_t(512) << 20;
+constexpr std::size_t kMaxScenarioBytes = std::size_t(256) << 20;
 
 }  // namespace
 
@@ -179,7 +171,7 @@ Result<VoxelGrid> parse_movingai_map(std::string_view text, const std::string& s
 }
 
 Result<VoxelGrid> read_movingai_map(const std::string& path, std::uint64_t max_voxels) {
-  auto text = read_text(path);
+  auto text = read_regular_file(path, kMaxMapBytes, "a MovingAI map");
   if (!text) return text.error();
   return parse_movingai_map(*text, path, max_voxels);
 }
@@ -259,7 +251,7 @@ Result<MovingAiScenario> parse_movingai_scenario(std::string_view text, const st
 }
 
 Result<MovingAiScenario> read_movingai_scenario(const std::string& path, const VoxelGrid& grid) {
-  auto text = read_text(path);
+  auto text = read_regular_file(path, kMaxScenarioBytes, "a MovingAI scenario");
   if (!text) return text.error();
   return parse_movingai_scenario(*text, path, grid);
 }

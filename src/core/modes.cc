@@ -1,6 +1,7 @@
 #include "corridor/core/modes.h"
 
 #include <array>
+#include <utility>
 
 namespace corridor {
 namespace {
@@ -76,6 +77,7 @@ Result<ModeSet> parse_mode_set(std::string_view text) {
   ModeSet set = ModeSet::all();
   set.name = std::string(text);
   bool any = false;
+  bool seen_nav = false, seen_guid = false;
   std::string_view rest = text;
   while (!rest.empty()) {
     const std::size_t semicolon = rest.find(';');
@@ -83,9 +85,20 @@ Result<ModeSet> parse_mode_set(std::string_view text) {
     rest = semicolon == std::string_view::npos ? std::string_view() : rest.substr(semicolon + 1);
     if (part.empty()) continue;
     const std::size_t eq = part.find('=');
-    if (eq == std::string_view::npos) break;
+    if (eq == std::string_view::npos) {
+      if (!any) break;  // not a nav=/guid= spelling at all: the message below says what is
+      return make_error(ErrorCode::kInvalidInput,
+                        "mode-set part '" + std::string(part) + "' is not nav=... or guid=...");
+    }
     const std::string_view key = trim(part.substr(0, eq));
     const std::string_view value = part.substr(eq + 1);
+    // A second nav= or guid= would silently replace the first.
+    if ((key == "nav" && std::exchange(seen_nav, true)) ||
+        (key == "guid" && std::exchange(seen_guid, true))) {
+      return make_error(ErrorCode::kInvalidInput, "'" + std::string(key) +
+                                                      "=' is given twice in '" + std::string(text) +
+                                                      "' (give each of nav= and guid= once)");
+    }
     if (key == "nav") {
       auto mask = parse_list(value, parse_navigation_mode, "navigation");
       if (!mask) return mask.error();

@@ -1,12 +1,18 @@
+# Reading and writing files safely (regular files only, size caps, atomic writes, safe names):
+# every reader and writer of the project goes through it (corridor/io/files.h).
+corridor_add_library(files
+  SOURCES files.cc
+  DEPENDS corridor::core)
+
 # Files people and other programs read and write (FORMATS.md): scenarios (YAML) and plans (JSON).
 corridor_add_library(io
   SOURCES
     scenario_reader.cc
     yaml_fields.cc
-  DEPENDS corridor::core corridor::map yaml-cpp)
+  DEPENDS corridor::core corridor::map corridor::files yaml-cpp)
 
 # Plan files: a separate library because a plan is the search's result type (search/plan.h is
 # header-only), while the search itself reads scenarios through corridor::io.
 corridor_add_library(plan_io
   SOURCES plan_io.cc
-  DEPENDS corridor::core nlohmann_json::nlohmann_json)
+  DEPENDS corridor::core corridor::files nlohmann_json::nlohmann_json)

@@ -10,10 +10,13 @@
 #include <fstream>
 #include <initializer_list>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 #include <string_view>
+#include <vector>
 
 #include "corridor/core/text.h"
+#include "corridor/io/files.h"
 
 namespace corridor {
 namespace {
@@ -21,9 +24,10 @@ namespace {
 using Json = nlohmann::ordered_json;
 
 // Refuse files larger than this unread, and deeper nesting than kMaxNesting. A plan node is about
-// 2 KB of JSON, so 256 MiB holds 100,000 nodes; nlohmann-json needs at most ~16 bytes of memory
-// per byte of JSON (a list of empty lists), which bounds a hostile file to ~4 GB.
-constexpr std::streamoff kMaxPlanBytes = std::streamoff(256) << 20;
+// 2 KB of JSON, so 64 MiB holds 30,000 nodes (paths of a few hundred are usual); nlohmann-json
+// needs at most ~16 bytes of memory per byte of JSON (a list of empty lists), which bounds a
+// hostile file to ~1 GB (a 250 MB plan took over 4 GB: issue 12).
+constexpr std::streamoff kMaxPlanBytes = std::streamoff(64) << 20;
 constexpr int kMaxNesting = 32;
 
 // ":line:column" of the 1-based byte `byte` of `text` (nlohmann-json counts bytes from 1).
@@ -144,6 +148,80 @@ std::size_t nesting_beyond(std::string_view text, int limit) {
   return std::string_view::npos;
 }
 
+// nlohmann-json keeps one value of a repeated key silently; a plan file with "status" twice is
+// ambiguous, so the reader refuses it like the scenario reader refuses repeated YAML keys. This
+// SAX pass builds nothing: it tracks the key path and each open object's keys.
+class RepeatedKeyFinder final : public nlohmann::json_sax<Json> {
+ public:
+  // The path of the first repeated key ("raw.nodes[3].t_s"), empty when none.
+  const std::string& repeated() const { return repeated_; }
+
+  bool null() override { return value(); }
+  bool boolean(bool) override { return value(); }
+  bool number_integer(number_integer_t) override { return value(); }
+  bool number_unsigned(number_unsigned_t) override { return value(); }
+  bool number_float(number_float_t, const string_t&) override { return value(); }
+  bool string(string_t&) override { return value(); }
+  bool binary(binary_t&) override { return value(); }
+  bool start_object(std::size_t) override {
+    value();
+    frames_.push_back({true, {}, {}, 0});
+    return true;
+  }
+  bool key(string_t& name) override {
+    Frame& top = frames_.back();
+    if (!top.keys.insert(name).second) {
+      top.key = name;
+      repeated_ = path();
+      return false;
+    }
+    top.key = name;
+    return true;
+  }
+  bool end_object() override {
+    frames_.pop_back();
+    return true;
+  }
+  bool start_array(std::size_t) override {
+    value();
+    frames_.push_back({false, {}, {}, 0});
+    return true;
+  }
+  bool end_array() override {
+    frames_.pop_back();
+    return true;
+  }
+  bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception&) override {
+    return false;
+  }
+
+ private:
+  struct Frame {
+    bool object;
+    std::set<std::string> keys;
+    std::string key;
+    std::size_t count;  // arrays: values seen so far
+  };
+  bool value() {
+    if (!frames_.empty() && !frames_.back().object) ++frames_.back().count;
+    return true;
+  }
+  std::string path() const {
+    std::string out;
+    for (const Frame& f : frames_) {
+      if (f.object) {
+        if (!out.empty()) out += '.';
+        out += escaped_excerpt(f.key, 60);
+      } else {
+        out += "[" + std::to_string(f.count - 1) + "]";
+      }
+    }
+    return out;
+  }
+  std::vector<Frame> frames_;
+  std::string repeated_;
+};
+
 // Strict reading: each accessor checks the type and reports the key path.
 class Reader {
  public:
@@ -202,7 +280,13 @@ class Reader {
       fail(key, "a string");
       return {};
     }
-    return v->get<std::string>();
+    std::string out = v->get<std::string>();
+    // The writer never writes control characters; echoed to a terminal, an ESC could rewrite it.
+    if (std::any_of(out.begin(), out.end(),
+                    [](char c) { return (unsigned char)(c) < 0x20 || c == 0x7f; })) {
+      fail(key, "text without control characters, got \"" + escaped_excerpt(out, 40) + "\"");
+    }
+    return out;
   }
 
   Vec3 vec3(const Json* v, const std::string& key) {
@@ -411,12 +495,14 @@ std::string plan_to_json(const Plan& plan, const PlanWriteOptions& options) {
 
 Status write_plan(const Plan& plan, const std::string& path, const PlanWriteOptions& options) {
   const std::string text = plan_to_json(plan, options);
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) return make_error(ErrorCode::kIo, path + ": cannot open for writing");
-  out << text;
-  out.close();
-  if (!out) return make_error(ErrorCode::kIo, path + ": write failed");
-  return Ok{};
+  // Every plan corridor writes is one its own reader accepts (issue 12: a NaN once reached a
+  // file as null). Checked on the bytes, so that a bug is a refusal to write, never a bad file.
+  if (Result<Plan> reread = parse_plan(text, path); !reread) {
+    return make_error(ErrorCode::kInternal,
+                      "refusing to write a plan the plan reader refuses (a bug: please report): " +
+                          reread.error().message);
+  }
+  return write_file_atomically(path, text);
 }
 
 Result<Plan> parse_plan(const std::string& json_text, const std::string& source) {
@@ -453,6 +539,16 @@ Result<Plan> parse_plan(const std::string& json_text, const std::string& source)
         ErrorCode::kInvalidInput,
         source + ": not valid JSON: " +
             escaped_excerpt(why == std::string::npos ? what : what.substr(why + 2), 200));
+  }
+  RepeatedKeyFinder repeated;
+  try {
+    Json::sax_parse(json_text, &repeated);
+  } catch (const Json::exception&) {
+    // The DOM parse above accepted the text; the SAX pass cannot find more than it did.
+  }
+  if (!repeated.repeated().empty()) {
+    return make_error(ErrorCode::kInvalidInput, source + ": key '" + repeated.repeated() +
+                                                    "': repeated (each key may appear once)");
   }
   Reader r(source);
   if (!j.is_object()) {
@@ -504,22 +600,10 @@ Result<Plan> parse_plan(const std::string& json_text, const std::string& source)
 }
 
 Result<Plan> read_plan(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) {
-    return make_error(ErrorCode::kIo, path + ": cannot read: it is a directory");
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return make_error(ErrorCode::kIo, path + ": cannot open for reading");
-  // Read in chunks, at most one past the limit: a pipe or device has no size and may not end.
-  std::string text;
-  std::array<char, 1 << 16> buffer{};
-  while (in && text.size() <= std::size_t(kMaxPlanBytes)) {
-    in.read(buffer.data(), std::streamsize(buffer.size()));
-    text.append(buffer.data(), std::size_t(in.gcount()));
-  }
-  if (in.bad()) return make_error(ErrorCode::kIo, path + ": read failed");
-  if (text.empty()) return make_error(ErrorCode::kInvalidInput, path + ": the file is empty");
-  return parse_plan(text, path);
+  auto text = read_regular_file(path, std::size_t(kMaxPlanBytes), "a plan");
+  if (!text) return text.error();
+  if (text->empty()) return make_error(ErrorCode::kInvalidInput, path + ": the file is empty");
+  return parse_plan(*text, path);
 }
 
 }  // namespace corridor

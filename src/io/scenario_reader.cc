@@ -18,6 +18,7 @@
 #include <string_view>
 #include <tuple>
 
+#include "corridor/core/text.h"
 #include "corridor/io/scenario.h"
 #include "io/yaml_fields.h"
 
@@ -30,9 +31,32 @@ using yaml::kAnyFinite;
 using yaml::kNonNegative;
 using yaml::kPositive;
 
+// The accepted range of every number of a scenario (docs/formats.md, "Parameter ranges"): wide
+// enough for any vehicle and city (speeds from a crawl to an airliner's, noise from a survey
+// GNSS to no sensor at all), narrow enough that every product the planner forms stays finite in
+// a double (covariances grow like accel_std^2 T^3, the costs like their square roots times the
+// length) and that no edge needs more than kMaxSubstepsPerEdge sub-steps. The edge checks of the
+// search still treat any non-finite number as unsafe; these ranges make it not happen.
 constexpr Bound kAngleUpTo180{0.0, 180.0, false, false, "in [0, 180]"};
 constexpr Bound kFieldOfView{0.0, 180.0, true, true, "in (0, 180)"};
 constexpr Bound kWallAngle{0.0, 90.0, false, false, "in [0, 90]"};
+constexpr Bound kCoordinate{-1e8, 1e8, false, false, "in [-1e8, 1e8] (m)"};
+constexpr Bound kResolution{0.01, 1000.0, false, false, "in [0.01, 1000] (m)"};
+constexpr Bound kSpeed{0.01, 1000.0, false, false, "in [0.01, 1000] (m/s)"};
+constexpr Bound kSafetyDistance{0.001, 1e4, false, false, "in [0.001, 10000] (m)"};
+constexpr Bound kInitialPositionStd{0.0, 1e4, false, false, "in [0, 10000] (m)"};
+constexpr Bound kInitialVelocityStd{0.0, 1000.0, false, false, "in [0, 1000] (m/s)"};
+constexpr Bound kElevationVariance{0.0, 1e8, false, false, "in [0, 1e8] (m^2)"};
+constexpr Bound kWallRange{0.0, 1000.0, true, false, "in (0, 1000] (m)"};
+constexpr Bound kMeasurementStd{1e-6, 1e4, false, false, "in [1e-6, 10000]"};
+constexpr Bound kAccelStd{1e-6, 1000.0, false, false, "in [1e-6, 1000] (m/s^2)"};
+constexpr Bound kProcessStd{0.0, 1000.0, false, false, "in [0, 1000]"};
+constexpr Bound kGain{1e-6, 1e4, false, false, "in [1e-6, 10000]"};
+constexpr Bound kSubstep{0.001, 10.0, false, false, "in [0.001, 10] (s)"};
+constexpr int kMaxGpsPeriod = 1'000'000;
+// The filter steps each edge in ceil(T / substep_s) sub-steps; a crawl across a coarse lattice
+// at a fine step would make every edge (and the set-up's precomputed runs) arbitrarily long.
+constexpr double kMaxSubstepsPerEdge = 10'000;
 
 // The shortest text that reads back as the same double ("12", "0.1").
 std::string format_number(double v) {
@@ -116,7 +140,6 @@ class ScenarioParser {
     for (const char* key : {"name", "map", "start", "goal"}) reader_.require(top, key);
 
     read_name(top, s);
-    reader_.string(top, "description", s.description);
     read_map(top, s);
     read_terrain(top, s);
     read_obstacles(top, s);
@@ -131,6 +154,9 @@ class ScenarioParser {
     const Fields filter = read_filter(top, s.navigation);
     if (reader_.failed()) return reader_.error();
     check_closed_loop_stable(guidance, filter, s);
+    check_edge_substeps(top, filter, s);
+    if (reader_.failed()) return reader_.error();
+    check_setup_work(top, s);
     if (reader_.failed()) return reader_.error();
 
     for (const auto& [key, p, mark] :
@@ -150,13 +176,31 @@ class ScenarioParser {
     if (!reader_.failed() && s.name.empty()) {
       reader_.fail(*top.find("name"), "name", "expected a non-empty name");
     }
+    reader_.string(top, "description", s.description);
+    // Both are printed and the name names output files: a quoted "\e[2J" or "\0" in them would
+    // rewrite a terminal or cut a path. (Names used in paths also pass through safe_file_name.)
+    // The description may hold line breaks and tabs; the name is one line.
+    for (const auto& [key, text, breaks] :
+         {std::tuple{"name", &s.name, false}, {"description", &s.description, true}}) {
+      if (reader_.failed() || !top.has(key)) continue;
+      const bool allow_breaks = breaks;
+      if (std::any_of(text->begin(), text->end(), [&](char c) {
+            return ((unsigned char)(c) < 0x20 || c == 0x7f) &&
+                   !(allow_breaks && (c == '\n' || c == '\t'));
+          })) {
+        reader_.fail(*top.find(key), key,
+                     std::string("expected text without control characters (escape, NUL") +
+                         (allow_breaks ? ")" : ", line breaks)") + ", got \"" +
+                         escaped_excerpt(*text, 40) + "\"");
+      }
+    }
   }
 
   void read_map(const Fields& top, Scenario& s) {
     const Fields map = reader_.map(top, "map", {"origin", "resolution", "size"});
     for (const char* key : {"origin", "resolution", "size"}) reader_.require(map, key);
-    reader_.vec3(map, "origin", kAnyFinite, s.lattice.origin);
-    reader_.vec3(map, "resolution", kPositive, s.lattice.resolution);
+    reader_.vec3(map, "origin", kCoordinate, s.lattice.origin);
+    reader_.vec3(map, "resolution", kResolution, s.lattice.resolution);
     const YAML::Node* size = reader_.value_of(map, "size");
     if (size == nullptr) return;
     const std::string path = map.path_of("size");
@@ -224,7 +268,7 @@ class ScenarioParser {
       return;
     }
     const Fields fields = reader_.map(top, "terrain", {"elevation"});
-    reader_.number(fields, "elevation", kAnyFinite, s.terrain_elevation);
+    reader_.number(fields, "elevation", kCoordinate, s.terrain_elevation);
   }
 
   void read_obstacles(const Fields& top, Scenario& s) {
@@ -232,6 +276,9 @@ class ScenarioParser {
     if (list == nullptr ||
         !reader_.expect_list(*list, "obstacles", "obstacles ({box: ..., label: ...})",
                              top.find_key("obstacles"))) {
+      return;
+    }
+    if (!within_count(*list, "obstacles", list->size(), limits_.max_obstacles, "obstacles")) {
       return;
     }
     std::size_t index = 0;
@@ -251,8 +298,8 @@ class ScenarioParser {
       reader_.require(box, "min");
       reader_.require(box, "max");
       BoxObstacle b;
-      reader_.vec3(box, "min", kAnyFinite, b.min);
-      reader_.vec3(box, "max", kAnyFinite, b.max);
+      reader_.vec3(box, "min", kCoordinate, b.min);
+      reader_.vec3(box, "max", kCoordinate, b.max);
       if (reader_.failed()) return;
       for (int a = 0; a < 3; ++a) {
         if (b.min[a] > b.max[a]) {
@@ -280,23 +327,80 @@ class ScenarioParser {
     }
   }
 
+  bool within_count(const YAML::Node& list, const char* key, std::size_t count, std::size_t limit,
+                    const char* what) {
+    if (count <= limit) return true;
+    reader_.fail(list, key,
+                 std::to_string(count) + " " + what + " are more than the limit of " +
+                     std::to_string(limit) + " (a scenario's set-up must stay bounded)");
+    return false;
+  }
+
+  // The set-up's work the scenario asks for, refused before any of it is done: labelling the
+  // boxes (their nodes inside the lattice) and the landmark visibility map (nodes x landmarks).
+  void check_setup_work(const Fields& top, const Scenario& s) {
+    const LatticeGeometry& g = s.lattice;
+    const std::array<int, 3> sizes = {g.size.i, g.size.j, g.size.k};
+    double visits = 0.0;
+    for (const BoxObstacle& b : s.boxes) {
+      double nodes = 1.0;
+      for (int a = 0; a < 3; ++a) {
+        const double first = std::max(0.0, std::ceil((b.min[a] - g.origin[a]) / g.resolution[a]));
+        const double last = std::min(double(sizes[std::size_t(a)] - 1),
+                                     std::floor((b.max[a] - g.origin[a]) / g.resolution[a]));
+        nodes *= std::max(0.0, last - first + 1.0);
+      }
+      visits += nodes;
+    }
+    // Boxes and landmarks may come from other keys than these (a city map): point at the key
+    // when it is there.
+    const auto fail_at_key = [&](const char* key, const std::string& what) {
+      if (const YAML::Node* node = top.find(key)) {
+        reader_.fail(*node, key, what);
+      } else {
+        reader_.fail_at(YAML::Mark::null_mark(), what);
+      }
+    };
+    if (visits > limits_.max_box_node_visits) {
+      fail_at_key("obstacles",
+                  "the boxes cover " + readable_number(visits) +
+                      " lattice nodes in all (counting overlaps), more than the limit of " +
+                      readable_number(limits_.max_box_node_visits) +
+                      " (labelling the map would take minutes): fewer or smaller boxes");
+      return;
+    }
+    const double pairs = double(g.node_count()) * double(s.landmarks.size());
+    if (pairs > limits_.max_landmark_pairs) {
+      fail_at_key("landmarks",
+                  std::to_string(s.landmarks.size()) + " landmarks x " +
+                      std::to_string(g.node_count()) + " nodes = " + readable_number(pairs) +
+                      " visibility tests, more than the limit of " +
+                      readable_number(limits_.max_landmark_pairs) +
+                      " (the landmark map's set-up would take minutes): fewer landmarks or a "
+                      "coarser map");
+    }
+  }
+
   void read_landmarks(const Fields& top, Scenario& s) {
     const YAML::Node* list = reader_.value_of(top, "landmarks");
     if (list == nullptr ||
         !reader_.expect_list(*list, "landmarks", "points [x, y, z]", top.find_key("landmarks"))) {
       return;
     }
+    if (!within_count(*list, "landmarks", list->size(), limits_.max_landmarks, "landmarks")) {
+      return;
+    }
     std::size_t index = 0;
     for (const YAML::Node& item : *list) {
       const auto p =
-          reader_.vec3_node(item, "landmarks[" + std::to_string(index++) + "]", kAnyFinite);
+          reader_.vec3_node(item, "landmarks[" + std::to_string(index++) + "]", kCoordinate);
       if (!p) return;
       s.landmarks.push_back(*p);
     }
   }
 
   void read_endpoint(const Fields& top, const char* key, Vec3& out, SourceMark& mark) {
-    reader_.vec3(top, key, kAnyFinite, out);
+    reader_.vec3(top, key, kCoordinate, out);
     if (const YAML::Node* node = top.find(key)) {
       const YAML::Mark m = node->IsNull() ? top.find_key(key)->Mark() : node->Mark();
       if (!m.is_null()) mark = {m.line + 1, m.column + 1};
@@ -305,11 +409,11 @@ class ScenarioParser {
 
   void read_vehicle(const Fields& top, VehicleParams& v) {
     const Fields vehicle = reader_.map(top, "vehicle", {"speed", "safety_distance", "initial_std"});
-    reader_.number(vehicle, "speed", kPositive, v.speed);
-    reader_.vec3(vehicle, "safety_distance", kPositive, v.safety_distance);
+    reader_.number(vehicle, "speed", kSpeed, v.speed);
+    reader_.vec3(vehicle, "safety_distance", kSafetyDistance, v.safety_distance);
     const Fields initial = reader_.map(vehicle, "initial_std", {"position", "velocity"});
-    reader_.vec3(initial, "position", kNonNegative, v.initial_position_std);
-    reader_.vec3(initial, "velocity", kNonNegative, v.initial_velocity_std);
+    reader_.vec3(initial, "position", kInitialPositionStd, v.initial_position_std);
+    reader_.vec3(initial, "velocity", kInitialVelocityStd, v.initial_velocity_std);
   }
 
   // A non-empty list of mode names, without repeats, as a bit mask over the mode enum.
@@ -384,9 +488,9 @@ class ScenarioParser {
                      "wall_range", "wall_angle_deg"});
     reader_.number(availability, "gps_sky_view_deg", kAngleUpTo180, a.gps_sky_view_deg);
     reader_.numbers(availability, "camera_fov_deg", kFieldOfView, a.camera_fov_deg);
-    reader_.number(availability, "optical_flow_max_elevation_variance", kNonNegative,
+    reader_.number(availability, "optical_flow_max_elevation_variance", kElevationVariance,
                    a.optical_flow_max_elevation_variance);
-    reader_.number(availability, "wall_range", kPositive, a.wall_range);
+    reader_.number(availability, "wall_range", kWallRange, a.wall_range);
     reader_.number(availability, "wall_angle_deg", kWallAngle, a.wall_angle_deg);
   }
 
@@ -396,20 +500,20 @@ class ScenarioParser {
         top, "noise",
         {"accel_std", "gps_std", "optical_flow_std", "landmark_std", "range_std", "bias_walk_std"});
     NavigationParams& n = s.navigation;
-    reader_.number(noise, "accel_std", kPositive, n.accel_std);
-    reader_.numbers(noise, "gps_std", kPositive, n.gps_std);
-    reader_.numbers(noise, "optical_flow_std", kPositive, n.optical_flow_std);
-    reader_.number(noise, "landmark_std", kPositive, n.landmark_std);
-    reader_.number(noise, "range_std", kPositive, s.guidance.range_std);
-    reader_.number(noise, "bias_walk_std", kNonNegative, n.bias_walk_std);
+    reader_.number(noise, "accel_std", kAccelStd, n.accel_std);
+    reader_.numbers(noise, "gps_std", kMeasurementStd, n.gps_std);
+    reader_.numbers(noise, "optical_flow_std", kMeasurementStd, n.optical_flow_std);
+    reader_.number(noise, "landmark_std", kMeasurementStd, n.landmark_std);
+    reader_.number(noise, "range_std", kMeasurementStd, s.guidance.range_std);
+    reader_.number(noise, "bias_walk_std", kProcessStd, n.bias_walk_std);
   }
 
   // Returns the section, for the checks that span sections.
   Fields read_guidance(const Fields& top, GuidanceParams& g) {
     Fields guidance = reader_.map(top, "guidance", {"kp", "kd", "execution_model", "process_std"});
-    reader_.number(guidance, "kp", kPositive, g.kp);
-    reader_.number(guidance, "kd", kPositive, g.kd);
-    reader_.number(guidance, "process_std", kNonNegative, g.process_std);
+    reader_.number(guidance, "kp", kGain, g.kp);
+    reader_.number(guidance, "kd", kGain, g.kd);
+    reader_.number(guidance, "process_std", kProcessStd, g.process_std);
     const YAML::Node* model = reader_.value_of(guidance, "execution_model");
     if (model == nullptr) return guidance;
     // Spelled out here rather than with parse_execution_model so that reading a scenario does
@@ -463,15 +567,39 @@ class ScenarioParser {
     }
   }
 
+  // The longest lattice edge (the diagonal) in sub-steps, bounded so that a slow vehicle on a
+  // coarse lattice with a fine step cannot make one edge (or the set-up) take minutes.
+  void check_edge_substeps(const Fields& top, const Fields& filter, const Scenario& s) {
+    const double edge_m = s.lattice.resolution.norm();
+    const double duration_s = edge_m / s.vehicle.speed;
+    const double substeps = std::ceil(duration_s / s.navigation.substep_s);
+    if (substeps <= kMaxSubstepsPerEdge) return;
+    const std::string what =
+        "a diagonal lattice edge of " + readable_number(edge_m) + " m at " +
+        readable_number(s.vehicle.speed) + " m/s takes " + readable_number(duration_s) + " s, " +
+        readable_number(substeps) + " filter sub-steps of " +
+        readable_number(s.navigation.substep_s) + " s (at most " +
+        readable_number(kMaxSubstepsPerEdge) +
+        "); expected a higher vehicle.speed, a longer filter.substep_s or a finer map.resolution";
+    const Fields vehicle = reader_.map(top, "vehicle", {"speed", "safety_distance", "initial_std"});
+    if (vehicle.has("speed")) {
+      reader_.fail(*vehicle.find("speed"), vehicle.path_of("speed"), what);
+    } else if (filter.has("substep_s")) {
+      reader_.fail(*filter.find("substep_s"), filter.path_of("substep_s"), what);
+    } else {
+      const Fields map = reader_.map(top, "map", {"origin", "resolution", "size"});
+      reader_.fail(*map.find("resolution"), map.path_of("resolution"), what);
+    }
+  }
+
   // Returns the section, for the checks that span sections.
   Fields read_filter(const Fields& top, NavigationParams& n) {
     Fields filter = reader_.map(
         top, "filter", {"bias_state", "initial_bias_std", "substep_s", "gps_period_substeps"});
     reader_.boolean(filter, "bias_state", n.bias_state);
-    reader_.number(filter, "initial_bias_std", kNonNegative, n.initial_bias_std);
-    reader_.number(filter, "substep_s", kPositive, n.substep_s);
-    reader_.integer(filter, "gps_period_substeps", 1, std::numeric_limits<int>::max(),
-                    n.gps_period_substeps);
+    reader_.number(filter, "initial_bias_std", kProcessStd, n.initial_bias_std);
+    reader_.number(filter, "substep_s", kSubstep, n.substep_s);
+    reader_.integer(filter, "gps_period_substeps", 1, kMaxGpsPeriod, n.gps_period_substeps);
     return filter;
   }
 
@@ -495,35 +623,52 @@ Error syntax_error(const std::string& source, const YAML::Exception& e) {
 // again. Found by fuzzing (docs/reliability.md). Walking the documents once with a handler that
 // builds nothing finds such a stall, a document starting where the previous one started, before
 // LoadAll runs; every document that makes progress consumes at least one token.
+// The same walk counts the values (scalars, nulls, aliases, lists and maps): yaml-cpp's node
+// tree costs ~500 bytes a value, so a long flow list is refused before LoadAll builds it.
 class DocumentStarts final : public YAML::EventHandler {
  public:
   void OnDocumentStart(const YAML::Mark& mark) override { last_start = mark; }
   void OnDocumentEnd() override {}
-  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
-  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override { ++values; }
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override { ++values; }
   void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t,
-                const std::string&) override {}
+                const std::string&) override {
+    ++values;
+  }
   void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
-                       YAML::EmitterStyle::value) override {}
+                       YAML::EmitterStyle::value) override {
+    ++values;
+  }
   void OnSequenceEnd() override {}
   void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
-                  YAML::EmitterStyle::value) override {}
+                  YAML::EmitterStyle::value) override {
+    ++values;
+  }
   void OnMapEnd() override {}
 
   YAML::Mark last_start = YAML::Mark::null_mark();
+  std::size_t values = 0;
 };
 
-// Where the parser stalls, or nullopt. Throws YAML::Exception on a syntax error, as LoadAll would.
-std::optional<YAML::Mark> find_stalled_document(const std::string& text) {
+struct DocumentWalk {
+  std::optional<YAML::Mark> stall;  // where the parser stalls, if it does
+  std::size_t values = 0;
+};
+
+// Where the parser stalls, and how many values the documents hold. Throws YAML::Exception on a
+// syntax error, as LoadAll would.
+DocumentWalk walk_documents(const std::string& text) {
   std::istringstream stream(text);
   YAML::Parser parser(stream);
   DocumentStarts handler;
   std::optional<int> previous_pos;
   while (parser.HandleNextDocument(handler)) {
-    if (previous_pos && handler.last_start.pos == *previous_pos) return handler.last_start;
+    if (previous_pos && handler.last_start.pos == *previous_pos) {
+      return {handler.last_start, handler.values};
+    }
     previous_pos = handler.last_start.pos;
   }
-  return std::nullopt;
+  return {std::nullopt, handler.values};
 }
 
 Result<Scenario> parse_checked(const std::string& text, const std::string& source,
@@ -542,7 +687,14 @@ Result<Scenario> parse_checked(const std::string& text, const std::string& sourc
   }
   std::vector<YAML::Node> documents;
   try {
-    if (const std::optional<YAML::Mark> stall = find_stalled_document(text)) {
+    const DocumentWalk walk = walk_documents(text);
+    if (walk.values > limits.max_yaml_values) {
+      return make_error(ErrorCode::kInvalidInput,
+                        source + ": the file holds " + std::to_string(walk.values) +
+                            " YAML values (scalars, lists and maps), more than the " +
+                            std::to_string(limits.max_yaml_values) + " a scenario may have");
+    }
+    if (const std::optional<YAML::Mark> stall = walk.stall) {
       const std::size_t pos = std::size_t(stall->pos);
       const std::string token = pos < text.size() ? std::string(1, text[pos]) : std::string();
       return make_error(ErrorCode::kInvalidInput,
@@ -592,18 +744,6 @@ bool clip_to_lattice(const LatticeGeometry& g, double& lo, double& hi, int a, in
 
 }  // namespace
 
-std::string format_bytes(double bytes) {
-  constexpr std::array<const char*, 5> kUnits = {"bytes", "KiB", "MiB", "GiB", "TiB"};
-  std::size_t unit = 0;
-  while (bytes >= 1024.0 && unit + 1 < kUnits.size()) {
-    bytes /= 1024.0;
-    ++unit;
-  }
-  char text[48];
-  std::snprintf(text, sizeof text, unit == 0 ? "%.0f %s" : "%.1f %s", bytes, kUnits[unit]);
-  return text;
-}
-
 std::size_t physical_memory_bytes() {
   const long pages = sysconf(_SC_PHYS_PAGES);
   const long page_size = sysconf(_SC_PAGE_SIZE);
@@ -633,30 +773,9 @@ Result<Scenario> parse_scenario(const std::string& yaml_text, const std::string&
 }
 
 Result<Scenario> load_scenario(const std::string& path, const ScenarioLimits& limits) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) {
-    return make_error(ErrorCode::kIo, path + ": cannot read: it is a directory");
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    return make_error(ErrorCode::kIo, path + ": cannot open: " + std::strerror(errno));
-  }
-  const auto size = std::filesystem::file_size(path, ec);
-  if (!ec && size > limits.max_file_bytes) {
-    return make_error(ErrorCode::kInvalidInput,
-                      path + ": the file is " + format_bytes(double(size)) + ", more than the " +
-                          format_bytes(double(limits.max_file_bytes)) + " a scenario may have");
-  }
-  // Read at most one byte past the limit: a device or pipe may never end.
-  std::string text;
-  constexpr std::size_t kChunk = 1 << 16;
-  std::array<char, kChunk> buffer{};
-  while (in && text.size() <= limits.max_file_bytes) {
-    in.read(buffer.data(), std::streamsize(buffer.size()));
-    text.append(buffer.data(), std::size_t(in.gcount()));
-  }
-  if (in.bad()) return make_error(ErrorCode::kIo, path + ": read error: " + std::strerror(errno));
-  return parse_scenario(text, path, limits);
+  auto text = read_regular_file(path, limits.max_file_bytes, "a scenario");
+  if (!text) return text.error();
+  return parse_scenario(*text, path, limits);
 }
 
 OccupancyMap build_occupancy_map(const Scenario& scenario) {

@@ -3,11 +3,15 @@
 #include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <filesystem>
+#include <map>
 #include <mutex>
+#include <new>
 #include <optional>
 #include <thread>
 
+#include "corridor/io/files.h"
 #include "corridor/io/plan_io.h"
 #include "corridor/io/scenario.h"
 #include "corridor/pipeline/planning_session.h"
@@ -53,8 +57,11 @@ PathExposure path_exposure(const PlanningSession& session, const PlanPath& path)
 
 namespace {
 
+// The scenario's name and the mode set come from files and flags: made safe as one path
+// component, so that `name: ../../x` cannot write outside plans/ (issue 12).
 std::string plan_file_name(const BenchmarkRow& row) {
-  return row.scenario + "-" + row.modes + "-" + std::string(to_string(row.execution_model)) +
+  return safe_file_name(row.scenario + "-" + row.modes + "-" +
+                        std::string(to_string(row.execution_model))) +
          ".json";
 }
 
@@ -89,9 +96,20 @@ Result<BenchmarkResult> run_benchmark(const BenchmarkOptions& options,
   std::size_t done = 0;
   std::mutex progress_mutex;
 
+  // Plan and figure files are named after the scenario: two scenarios with the same (made-safe)
+  // name would overwrite each other's files.
+  std::map<std::string, std::string> file_of_name;
   for (const std::string& file : options.scenarios) {
     auto scenario = load_scenario(file, {options.max_nodes});
     if (!scenario) return scenario.error();
+    const auto [seen, fresh] = file_of_name.emplace(safe_file_name(scenario->name), file);
+    if (!fresh) {
+      return make_error(ErrorCode::kInvalidInput,
+                        file + ": key 'name': '" + scenario->name + "' names the files as " +
+                            seen->second +
+                            "'s scenario does; their plans would overwrite each other (give "
+                            "each scenario its own name)");
+    }
     const PlanningSession session(std::move(*scenario));
     std::vector<BenchmarkRow> rows;
     std::vector<PlannerOptions> runs;
@@ -114,8 +132,8 @@ Result<BenchmarkResult> run_benchmark(const BenchmarkOptions& options,
     // Each run writes only its own row, so the rows never depend on the thread count.
     std::vector<std::optional<Error>> errors(rows.size());
     std::atomic<std::size_t> next{0};
-    const auto worker = [&] {
-      for (std::size_t r = next++; r < rows.size(); r = next++) {
+    const auto run_row = [&](std::size_t r) {
+      {
         BenchmarkRow& row = rows[r];
         row.plan = session.plan(runs[r]);
         row.shares = mode_shares(row.plan.smoothed);
@@ -125,6 +143,10 @@ Result<BenchmarkResult> run_benchmark(const BenchmarkOptions& options,
           simulate.simulation.runs = options.simulate_runs;
           simulate.simulation.seed = options.simulate_seed;
           simulate.simulation.cancel = options.planner.cancel;
+          // The run's limits bound its Monte Carlo too (a partial one keeps runs 0..k-1).
+          simulate.simulation.time_limit_s = options.planner.time_limit_s;
+          simulate.simulation.memory_limit_bytes = options.planner.memory_limit_bytes;
+          simulate.simulation.keep_partial = true;
           auto flown = simulate_plan(session, row.plan, simulate);
           if (flown) row.simulation = std::move(*flown);
         }
@@ -139,6 +161,31 @@ Result<BenchmarkResult> run_benchmark(const BenchmarkOptions& options,
         if (options.progress) {
           const std::lock_guard lock(progress_mutex);
           options.progress(progress_line(++done, total, row));
+        }
+      }
+    };
+    const auto worker = [&] {
+      for (std::size_t r = next++; r < rows.size(); r = next++) {
+        BenchmarkRow& row = rows[r];
+        if (options.planner.cancel != nullptr && options.planner.cancel->load()) {
+          // Interrupted before this run started: it produced nothing, so its plan file (from an
+          // earlier bench, maybe) is left as it is.
+          row.plan.status = PlanStatus::kBudgetExceeded;
+          row.plan.message = "not run: interrupted before it started";
+          continue;
+        }
+        // An exception must not leave the thread (std::terminate): out of memory is this run's
+        // budget, anything else a bug, and either ends the bench with its message.
+        try {
+          run_row(r);
+        } catch (const std::bad_alloc&) {
+          errors[r] = make_error(ErrorCode::kBudgetExceeded,
+                                 "out of memory planning " + row.scenario + " " + row.modes +
+                                     " (try --memory-limit or fewer --jobs)");
+        } catch (const std::exception& e) {
+          errors[r] = make_error(ErrorCode::kInternal, std::string("unexpected error planning ") +
+                                                           row.scenario + " " + row.modes + ": " +
+                                                           e.what());
         }
       }
     };

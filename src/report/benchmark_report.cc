@@ -7,6 +7,7 @@
 #include <set>
 #include <vector>
 
+#include "corridor/io/files.h"
 #include "corridor/pipeline/planning_session.h"
 #include "corridor/report/figures.h"
 
@@ -152,11 +153,11 @@ std::vector<Finding> check_findings(const BenchmarkResult& result) {
 }
 
 std::string plan_figure_name(const std::string& scenario, ExecutionModelKind model) {
-  return scenario + "-" + model_name(model) + ".png";
+  return safe_file_name(scenario + "-" + model_name(model)) + ".png";
 }
 
 std::string availability_figure_name(const std::string& scenario) {
-  return scenario + "-availability.png";
+  return safe_file_name(scenario + "-availability") + ".png";
 }
 
 Status write_scenario_figures(const PlanningSession& session, std::span<const BenchmarkRow> rows,

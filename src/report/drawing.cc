@@ -6,6 +6,8 @@
 #include <cstring>
 #include <numbers>
 
+#include "corridor/io/files.h"
+
 namespace corridor::report_detail {
 namespace {
 
@@ -54,12 +56,21 @@ Status write_png(const Canvas& canvas, const std::string& png_path) {
                                                 cairo_status_to_string(cairo_status(canvas.cr())));
   }
   cairo_surface_flush(canvas.surface.get());
-  const cairo_status_t status = cairo_surface_write_to_png(canvas.surface.get(), png_path.c_str());
+  // Encoded in memory, then written atomically (corridor/io/files.h): a failed write leaves the
+  // previous figure, never a truncated one.
+  std::string png;
+  const cairo_status_t status = cairo_surface_write_to_png_stream(
+      canvas.surface.get(),
+      [](void* closure, const unsigned char* data, unsigned int length) {
+        static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
+        return CAIRO_STATUS_SUCCESS;
+      },
+      &png);
   if (status != CAIRO_STATUS_SUCCESS) {
-    return make_error(ErrorCode::kIo, "cannot write the figure '" + png_path +
+    return make_error(ErrorCode::kIo, "cannot encode the figure '" + png_path +
                                           "': " + cairo_status_to_string(status));
   }
-  return Ok{};
+  return write_file_atomically(png_path, png);
 }
 
 void set_colour(cairo_t* cr, const Rgb& colour, double alpha) {

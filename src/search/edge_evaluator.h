@@ -6,6 +6,8 @@
 // thread.
 #pragma once
 
+#include <Eigen/Eigenvalues>
+#include <cmath>
 #include <optional>
 #include <vector>
 
@@ -15,6 +17,30 @@
 #include "corridor/search/planning_context.h"
 
 namespace corridor::internal {
+
+// Whether every number of a belief is finite. An overflow in propagation (absurd noise, a
+// diverging loop) gives inf or NaN, and a NaN compares false with everything, so a test written
+// as "reject when x > limit" would pass it: an edge whose belief or cost is not finite is unsafe,
+// whatever the safety test says (issue 12).
+template <int N>
+bool finite_belief(const Belief<N>& belief) {
+  return belief.P.allFinite() && belief.E.allFinite() && belief.C.allFinite();
+}
+
+// Whether a covariance is positive semi-definite within the plan reader's tolerance (an
+// eigenvalue below -1e-9 of the largest magnitude is not). Extreme but accepted parameters (a
+// crawl for minutes with a bias random walk) can grow P past 1e13, where rounding in the
+// measurement updates breaks definiteness: such a belief is a numerical breakdown, not a
+// prediction, so a path through it is not flown (the search's hot loop checks finiteness only;
+// this check is the re-evaluation's, once per node of a path or shortcut).
+inline bool semi_definite(const Mat6& m) {
+  const double scale = m.cwiseAbs().maxCoeff();
+  if (!(scale > 0.0)) return scale == 0.0;
+  const Eigen::SelfAdjointEigenSolver<Mat6> eigen(0.5 * (m + m.transpose()),
+                                                  Eigen::EigenvaluesOnly);
+  if (eigen.info() != Eigen::Success) return false;
+  return eigen.eigenvalues().minCoeff() >= -1e-9 * eigen.eigenvalues().cwiseAbs().maxCoeff();
+}
 
 // The outcome of flying one segment of a path from a known belief.
 template <int N>
@@ -114,12 +140,24 @@ class EdgeEvaluator {
     }
     out.shape = this->shape(out.belief);
     const Vec3 pa = g.position(a), pb = g.position(b);
+    if (!finite_belief(out.belief) || !out.shape.allFinite()) {
+      out.problem = "the predicted covariance is not finite (overflow in propagation)";
+      return out;
+    }
+    if (!semi_definite(out.belief.P.template topLeftCorner<6, 6>()) ||
+        !semi_definite(out.belief.E)) {
+      out.problem =
+          "the predicted covariance is not positive semi-definite (numerical breakdown of the "
+          "filter at these parameters)";
+      return out;
+    }
     if (!context_.safety.posable(pb, out.shape) ||
         !context_.safety.sweep_clear(pa, shape, pb, out.shape)) {
       out.problem = "not traversable: the uncertainty corridor touches an obstacle";
       return out;
     }
     out.cost = context_.cost.edge_cost(pa, shape, pb, out.shape);
+    if (!std::isfinite(out.cost)) out.problem = "the corridor volume is not finite (overflow)";
     return out;
   }
 

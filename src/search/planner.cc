@@ -350,6 +350,8 @@ class Search {
       // The cost first: most edges that get this far do not improve their state (the floor is
       // about 20 % below their cost), and the safety tests cost several times more.
       const double g = from_g + context_.cost.edge_cost(pa, from_shape, pb, shape);
+      // Not finite: an overflow, never an edge to fly (finite_belief says why).
+      if (!std::isfinite(g) || !internal::finite_belief(belief)) continue;
       if (cannot_improve(state, g)) continue;
       if (!context_.safety.posable(pb, shape)) continue;
       if (!context_.safety.sweep_clear(pa, from_shape, pb, shape)) continue;

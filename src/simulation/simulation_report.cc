@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <utility>
 
+#include "corridor/io/files.h"
 #include "corridor/simulation/shortest_safe_path.h"
 
 namespace corridor {
@@ -518,12 +519,7 @@ ReportFiles report_files(const std::string& output) {
 }
 
 Status write_text_file(const std::string& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  if (!out) return make_error(ErrorCode::kIo, path + ": cannot open for writing");
-  out << text;
-  out.close();
-  if (!out) return make_error(ErrorCode::kIo, path + ": write failed");
-  return Ok{};
+  return write_file_atomically(path, text);
 }
 
 }  // namespace corridor

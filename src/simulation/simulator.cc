@@ -392,8 +392,6 @@ Result<MonteCarloResult> simulate_flight(const PlanningContext& context, const F
   result.runs = runs;
   result.seed = options.seed;
   result.node_count = flight.nodes.size();
-  result.errors.resize(runs * result.node_count);
-  result.outcomes.resize(runs);
   result.trajectories.resize(std::min(options.sample_trajectories, runs));
 
   const ClosedLoop loop(context, flight, options);
@@ -404,6 +402,10 @@ Result<MonteCarloResult> simulate_flight(const PlanningContext& context, const F
     int none = int(SimulationStop::kNone);
     stop.compare_exchange_strong(none, int(why));
   };
+  // The records grow with the runs flown, in batches that double, not with the runs asked:
+  // `--runs 3000000 --time-limit 1` allocated (and zeroed) 2.6 GB before the first run (issue
+  // 12). Each batch is sized by one thread before the workers start on it.
+  std::size_t batch_end = 0;
   // A run is taken from the counter only after the checks, and once taken it is flown: the runs
   // flown are always 0 .. next_run - 1.
   const auto worker = [&] {
@@ -419,21 +421,29 @@ Result<MonteCarloResult> simulate_flight(const PlanningContext& context, const F
         stop_with(SimulationStop::kTimeLimit);
         return;
       }
-      const std::size_t run = next_run.fetch_add(1);
-      if (run >= runs) return;
+      std::size_t run = next_run.load();
+      do {
+        if (run >= batch_end) return;
+      } while (!next_run.compare_exchange_weak(run, run + 1));
       std::vector<Vec3>* trajectory =
           run < result.trajectories.size() ? &result.trajectories[run] : nullptr;
       loop.fly(run, &result.errors[run * result.node_count], result.outcomes[run], trajectory);
     }
   };
   const int threads = std::max(1, options.threads);
-  if (threads == 1) {
-    worker();
-  } else {
-    std::vector<std::thread> pool;
-    pool.reserve(std::size_t(threads));
-    for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
-    for (std::thread& thread : pool) thread.join();
+  constexpr std::size_t kFirstBatch = 256;
+  while (batch_end < runs && stop.load() == int(SimulationStop::kNone)) {
+    batch_end = std::min(runs, batch_end == 0 ? kFirstBatch : 2 * batch_end);
+    result.errors.resize(batch_end * result.node_count);
+    result.outcomes.resize(batch_end);
+    if (threads == 1) {
+      worker();
+    } else {
+      std::vector<std::thread> pool;
+      pool.reserve(std::size_t(threads));
+      for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
+      for (std::thread& thread : pool) thread.join();
+    }
   }
   if (const auto why = SimulationStop(stop.load()); why != SimulationStop::kNone) {
     if (!options.keep_partial) {

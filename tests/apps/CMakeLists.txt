@@ -14,7 +14,13 @@ set(CLI_CASES
   CliPlan.SameBytesForAnyThreadCount
   CliSimulate.LimitsWritePartialReports
   CliSimulate.CtrlCStopsCleanlyWithAPartialReport
-  CliSimulate.SameBytesForAnyThreadCount)
+  CliSimulate.SameBytesForAnyThreadCount
+  CliIssue12.UnsafeParametersAreRefusedNotPlanned
+  CliIssue12.OutputsStayInTheirFolder
+  CliIssue12.OutputsAreAtomicAndNeverOverwriteInputs
+  CliIssue12.NonRegularInputsAreRefusedAtOnce
+  CliIssue12.EveryFlagIsRangeChecked
+  CliIssue12.SetupLargeInputsAreCappedBeforeTheSetUp)
 foreach(case IN LISTS CLI_CASES)
   add_test(NAME ${case}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh ${case} $<TARGET_FILE:corridor>

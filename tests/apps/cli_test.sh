@@ -302,6 +302,204 @@ CliSimulate.SameBytesForAnyThreadCount() {
   cmp cut-1.json cut-3.json || fail "capped reports differ between --threads 1 and 3"
 }
 
+# --- Issue 12: hostile input to every command, one table per class -------------------------
+
+# check_table: reads "CODE<TAB>TEXT-IN-STDERR<TAB>ARGS..." lines (ARGS split on spaces) from stdin
+# and runs each under a 30 s timeout: the exit code, one stderr line holding TEXT.
+check_table() {
+  local code text args got
+  while IFS=$'\t' read -r code text args; do
+    [ -z "$code" ] && continue
+    # shellcheck disable=SC2086
+    timeout 30 "$corridor" $args >out.txt 2>err.txt </dev/null
+    got=$?
+    [ "$got" -eq "$code" ] || fail "corridor $args exited $got, expected $code"
+    stderr_is_one_line_with "$text"
+  done
+}
+
+CliIssue12.UnsafeParametersAreRefusedNotPlanned() {
+  local spec name line text command started
+  for spec in "accel|noise: {accel_std: 1e155}|key 'noise.accel_std'" \
+    "accel160|noise: {accel_std: 1e160}|key 'noise.accel_std'" \
+    "speed|vehicle: {speed: 1e300}|key 'vehicle.speed'" \
+    "crawl|vehicle: {speed: 1e-300}|key 'vehicle.speed'" \
+    "slow|vehicle: {speed: 1e-4}|key 'vehicle.speed'" \
+    "substep|filter: {substep_s: 1e-9}|key 'filter.substep_s'" \
+    "steps|vehicle: {speed: 0.01}\nfilter: {substep_s: 0.01}|sub-steps"; do
+    IFS='|' read -r name line text <<<"$spec"
+    { minimal_scenario; printf '%b\n' "$line"; } >"$name.yaml"
+    for command in check plan; do
+      started=$SECONDS
+      if [ "$command" = plan ]; then
+        run 1 plan "$name.yaml" --time-limit 15 -o "$name.json"
+      else
+        run 1 check "$name.yaml"
+      fi
+      stderr_is_one_line_with "$name.yaml:8:" "$text"
+      [ $((SECONDS - started)) -le 2 ] || fail "$command $name.yaml took $((SECONDS - started)) s"
+      [ ! -e "$name.json" ] || fail "$name.json written for a refused scenario"
+    done
+  done
+}
+
+CliIssue12.OutputsStayInTheirFolder() {
+  mkdir -p deep/a/b && cd deep/a/b || fail "mkdir"
+  minimal_scenario | sed 's|^name: t|name: ../../../escaped|' >up.yaml
+  minimal_scenario | sed "s|^name: t|name: $PWD/abs|" >abs.yaml
+  run 0 bench up.yaml abs.yaml --modes TEST1 --execution-model joint -o out --report
+  local f
+  for f in ../../../escaped* ../escaped* "$PWD"/abs-* /tmp/abs-TEST1*; do
+    [ -e "$f" ] && fail "$f written outside out/"
+  done
+  [ -f "out/plans/_._.._.._escaped-TEST1-joint.json" ] ||
+    fail "the made-safe plan name is missing: $(ls out/plans)"
+  ls out/figures | grep -q '^_._.._.._escaped-joint.png$' || fail "the made-safe figure is missing"
+  # Nothing anywhere in the test's folder but the inputs, the captured output and out/.
+  local outside
+  outside=$(cd "$work" && find . -type f ! -path './deep/a/b/out/*' | sort | tr '\n' ' ')
+  [ "$outside" = "./deep/a/b/abs.yaml ./deep/a/b/err.txt ./deep/a/b/out.txt ./deep/a/b/up.yaml " ] ||
+    fail "files outside out/: $outside"
+  # Names with control characters are refused, shown escaped.
+  minimal_scenario | sed 's|^name: t|name: "\\e[2Jt"|' >ansi.yaml
+  minimal_scenario | sed 's|^name: t|name: "a\\0b"|' >nul.yaml
+  run 1 bench ansi.yaml -o out2
+  stderr_is_one_line_with "ansi.yaml:1:" "control characters" '\x1b[2Jt'
+  grep -q $'\x1b' err.txt && fail "an escape reached stderr"
+  run 1 check nul.yaml
+  stderr_is_one_line_with "nul.yaml:1:" '\x00'
+  [ ! -e out2/plans ] || [ -z "$(ls out2/plans)" ] || fail "plans written for a refused scenario"
+  # Two names that make the same file name would overwrite each other's plans: refused.
+  minimal_scenario | sed 's|^name: t|name: a/b|' >slash.yaml
+  minimal_scenario | sed 's|^name: t|name: a_b|' >underscore.yaml
+  run 1 bench slash.yaml underscore.yaml --modes TEST1 -o out3
+  # (after the progress lines of the first scenario's runs)
+  tail -n 1 err.txt | grep -q "^underscore.yaml: key 'name'.*slash.yaml.*overwrite each other" ||
+    fail "no collision message"
+}
+
+CliIssue12.OutputsAreAtomicAndNeverOverwriteInputs() {
+  minimal_scenario >x.yaml
+  cp x.yaml x.orig
+  run 1 plan x.yaml -o x.yaml
+  stderr_is_one_line_with "x.yaml: refusing to write the output (-o) over the input file x.yaml"
+  cmp x.yaml x.orig || fail "plan overwrote its input"
+  run 1 plan x.yaml -o ./sub/../x.yaml
+  run 0 plan "$gap" --modes TEST1 -o p.json
+  cp p.json p.orig
+  run 1 simulate p.json --scenario "$gap" --runs 10 -o p.json
+  stderr_is_one_line_with "refusing to write the output (-o) over the input file p.json"
+  run 1 simulate p.json --scenario "$gap" --runs 10 -o p
+  stderr_is_one_line_with "p.json: refusing"
+  cmp p.json p.orig || fail "simulate overwrote its input"
+  # A symbolic link at the output path is not followed (docs/cli.md).
+  echo precious >target.txt
+  ln -s target.txt link.json
+  run 4 plan "$gap" --modes TEST1 -o link.json
+  stderr_is_one_line_with "link.json: is a symbolic link"
+  [ "$(cat target.txt)" = precious ] || fail "the link's target was overwritten"
+  # A write that fails (ulimit -f: 1 KiB) leaves the previous plan whole and valid.
+  (ulimit -f 1; "$corridor" plan "$gap" --modes TEST1 -o p.json >out.txt 2>err.txt)
+  local code=$?
+  [ "$code" -eq 4 ] || fail "plan under ulimit -f exited $code, expected 4"
+  stderr_is_one_line_with "p.json: write failed" "unchanged"
+  cmp p.json p.orig || fail "a failed write changed the previous plan"
+  ls -A | grep -q '\.tmp-' && fail "a temporary file was left: $(ls -A)"
+  run 0 simulate p.json --scenario "$gap" --runs 10
+}
+
+CliIssue12.NonRegularInputsAreRefusedAtOnce() {
+  mkfifo fifo.yaml fifo.json fifo.3dmap
+  printf 'voxel 4 3 2\n' >ok.3dmap
+  printf 'version 1\nok.3dmap\n' >ok.3dscen
+  check_table <<TABLE
+1	fifo.yaml: is a FIFO (named pipe), not a regular file	check fifo.yaml
+1	fifo.yaml: is a FIFO	plan fifo.yaml
+1	fifo.json: is a FIFO	simulate fifo.json --scenario $gap
+1	fifo.3dmap: is a FIFO	movingai fifo.3dmap ok.3dscen
+1	/dev/zero: is a character device	movingai /dev/zero ok.3dscen
+1	/dev/zero: is a character device	check /dev/zero
+TABLE
+  # A piped endless scenario: /dev/stdin is a pipe, refused without reading.
+  yes 'x' | timeout 10 "$corridor" check /dev/stdin >out.txt 2>err.txt
+  local code=${PIPESTATUS[1]}
+  [ "$code" -eq 1 ] || fail "check of an endless pipe exited $code"
+  stderr_is_one_line_with "/dev/stdin: is a FIFO"
+}
+
+CliIssue12.EveryFlagIsRangeChecked() {
+  minimal_scenario >t.yaml
+  printf 'voxel 4 3 2\n' >ok.3dmap
+  printf 'version 1\nok.3dmap\n' >ok.3dscen
+  check_table <<TABLE
+1	--time-limit: expected a number in [0, 1000000000], got 'nan'	plan t.yaml --time-limit nan
+1	--time-limit: expected a number in	plan t.yaml --time-limit inf
+1	--time-limit: expected a number in	plan t.yaml --time-limit -1
+1	--time-limit: expected a number in	simulate x.json --scenario t.yaml --time-limit nan
+1	--time-limit: expected a number in	bench t.yaml --time-limit 1e400
+1	--time-limit: expected a number in	movingai ok.3dmap ok.3dscen --time-limit nan
+1	--max-nodes: expected an integer in [1, 4294967295], got '-1'	plan t.yaml --max-nodes -1
+1	--max-nodes: expected an integer in [1, 4294967295], got '18446744073709551616'	check t.yaml --max-nodes 18446744073709551616
+1	--max-nodes: expected an integer in	check t.yaml --max-nodes 0
+1	--max-expansions: expected an integer in	plan t.yaml --max-expansions -1
+1	--max-expansions: expected an integer in	plan t.yaml --max-expansions 1e3
+1	--memory-limit: expected an integer in	plan t.yaml --memory-limit -5
+1	--seed: expected an integer in [0, 18446744073709551615], got '-1'	simulate x.json --scenario t.yaml --seed -1
+1	--runs: expected an integer in [2, 10000000]	simulate x.json --scenario t.yaml --runs 3000000000
+1	--simulate: expected an integer in [0, 10000000], got '-5'	bench t.yaml --simulate -5
+1	--simulate: expected an integer in [0, 10000000], got '1000000000'	bench t.yaml --simulate 1000000000
+1	--jobs: expected an integer in [1, 64]	bench t.yaml --jobs 0
+1	--threads: expected an integer in [1, 256]	plan t.yaml --threads 1.5
+1	--tolerance: expected a number in [0, 1000000000], got 'nan'	movingai ok.3dmap ok.3dscen --tolerance nan
+1	--max-voxels: expected an integer in [1, 4611686018427387904], got '0'	movingai ok.3dmap ok.3dscen --max-voxels 0
+1	is given twice	plan t.yaml --modes nav=ins;guid=waypoint;guid=wall_following
+1	is given twice	plan t.yaml --modes nav=ins;nav=gps
+1	is not nav=... or guid=...	plan t.yaml --modes nav=ins;oops
+1	--no-such-flag	plan t.yaml --no-such-flag
+1	scenario is required	plan
+TABLE
+  run 0 plan --help
+  run 0 --version
+}
+
+CliIssue12.SetupLargeInputsAreCappedBeforeTheSetUp() {
+  # 20 000 landmarks on the 142 814-node gap map: 2.9e9 visibility tests, refused at once.
+  python3 - "$gap" >landmarks.yaml <<'PY' || fail "python3"
+import sys
+print(open(sys.argv[1]).read())
+print("landmarks:")
+for i in range(20000):
+    print(f"  - [{i % 200}, {(i // 200) % 100}, 0]")
+PY
+  local started=$SECONDS
+  run 1 plan landmarks.yaml --time-limit 1 --memory-limit 50
+  stderr_is_one_line_with "landmarks.yaml:" "20000 landmarks x 142814 nodes" "visibility tests"
+  run 1 check landmarks.yaml
+  # Hundreds of thousands of aliases of one landmark or of one full-map box.
+  { minimal_scenario
+    printf 'landmarks: [&l [1, 1, 1]'
+    for _ in $(seq 200000); do printf ', *l'; done
+    echo ']'; } >alias_landmarks.yaml
+  run 1 check alias_landmarks.yaml
+  stderr_is_one_line_with "alias_landmarks.yaml:" "200001 landmarks are more than the limit of 100000"
+  { minimal_scenario
+    printf 'obstacles: [&b {box: {min: [0, 0, 5], max: [9, 9, 9]}}'
+    for _ in $(seq 99999); do printf ', *b'; done
+    echo ']'; } >alias_boxes.yaml
+  minimal_scenario | sed 's/size: \[10, 10, 10\]/size: [300, 300, 300]/' >big.yaml
+  sed -n '/^obstacles/p' alias_boxes.yaml | sed 's/max: \[9, 9, 9\]/max: [299, 299, 299]/' >>big.yaml
+  run 1 check big.yaml
+  stderr_is_one_line_with "big.yaml:8:" "the boxes cover" "more than the limit"
+  # One 2.1-million-item flow list in a 4 MB file (yaml-cpp would hold ~1 GB for it).
+  { minimal_scenario
+    printf 'description: ['
+    head -c 2100000 /dev/zero | tr '\0' '1' | sed 's/1/1,/g'
+    echo '1]'; } >flow.yaml
+  run 1 check flow.yaml
+  stderr_is_one_line_with "flow.yaml: the file holds" "YAML values" "more than the 2000000"
+  [ $((SECONDS - started)) -le 60 ] || fail "the refusals took $((SECONDS - started)) s"
+}
+
 declare -F "$case_name" >/dev/null || { echo "unknown case $case_name" >&2; exit 2; }
 "$case_name"
 echo "PASS: $case_name"

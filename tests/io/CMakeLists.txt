@@ -18,3 +18,14 @@ corridor_add_test(io_fuzz_regression_test
 corridor_add_test(io_hostile_input_test
   SOURCES hostile_input_test.cc
   DEPENDS corridor::io corridor::plan_io corridor::baseline)
+
+# Issue 12: regular files only, size caps, atomic writes, no writing through links or over inputs.
+corridor_add_test(io_files_test
+  SOURCES files_test.cc
+  DEPENDS corridor::files)
+
+# Issue 12: random finite and extreme parameter values: a clear refusal, or finite plans that
+# re-read and re-evaluate.
+corridor_add_test(io_parameter_ranges_property_test
+  SOURCES parameter_ranges_property_test.cc
+  DEPENDS corridor::pipeline corridor::plan_io)

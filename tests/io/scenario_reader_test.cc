@@ -237,7 +237,8 @@ TEST(ScenarioReader, MessageFormatIsFileLineColumnKeyWhat) {
   const Result<Scenario> r = parse(kMinimal + "vehicle:\n  speed: -1\n");
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.error().code, ErrorCode::kInvalidInput);
-  EXPECT_EQ(r.error().message, "<string>:9:10: key 'vehicle.speed': expected a number > 0, got -1");
+  EXPECT_EQ(r.error().message,
+            "<string>:9:10: key 'vehicle.speed': expected a number in [0.01, 1000] (m/s), got -1");
 }
 
 TEST(ScenarioReader, RefusesUnknownKeysAtEveryLevel) {
@@ -282,14 +283,16 @@ TEST(ScenarioReader, RefusesMissingRequiredKeys) {
 }
 
 TEST(ScenarioReader, RefusesWrongTypes) {
-  expect_refused(kMinimal + "vehicle: {speed: fast}\n",
-                 {":8:18:", "key 'vehicle.speed'", "expected a number > 0, got fast"});
+  expect_refused(
+      kMinimal + "vehicle: {speed: fast}\n",
+      {":8:18:", "key 'vehicle.speed'", "expected a number in [0.01, 1000] (m/s), got fast"});
   expect_refused(kMinimal + "vehicle: {speed: \"3.5\"}\n",
                  {"key 'vehicle.speed'", "quoted string"});
   expect_refused(kMinimal + "vehicle: {speed: [3.5]}\n",
                  {"key 'vehicle.speed'", "a list of 1 item"});
   expect_refused(kMinimal + "vehicle: {safety_distance: {x: 8}}\n",
-                 {"key 'vehicle.safety_distance'", "expected a list of 3 numbers > 0, got a map"});
+                 {"key 'vehicle.safety_distance'",
+                  "expected a list of 3 numbers in [0.001, 10000] (m), got a map"});
   expect_refused(kMinimal + "vehicle: [3.5]\n", {"key 'vehicle'", "expected a map", "a list"});
   expect_refused(kMinimal + "obstacles: {box: {min: [0, 0, 0], max: [1, 1, 1]}}\n",
                  {":8:12:", "key 'obstacles'", "expected a list", "got a map"});
@@ -297,7 +300,8 @@ TEST(ScenarioReader, RefusesWrongTypes) {
   expect_refused(kMinimal + "landmarks: [[1, 2, 3], [1, 2]]\n",
                  {"key 'landmarks[1]'", "got a list of 2 items"});
   expect_refused(replace_line(kMinimal, 6, "start: [1, 2]"),
-                 {":6:8:", "key 'start'", "expected a list of 3 numbers, got a list of 2 items"});
+                 {":6:8:", "key 'start'",
+                  "expected a list of 3 numbers in [-1e8, 1e8] (m), got a list of 2 items"});
   expect_refused(replace_line(kMinimal, 7, "goal: [1, 2, 3, 4]"), {"key 'goal'", "4 items"});
   expect_refused(replace_line(kMinimal, 7, "goal: [1, b, 3]"), {"key 'goal[1]'", "got b"});
   expect_refused(replace_line(kMinimal, 1, "name: [a]"), {"key 'name'", "expected a text value"});
@@ -306,7 +310,7 @@ TEST(ScenarioReader, RefusesWrongTypes) {
   expect_refused(kMinimal + "filter: {bias_state: yes}\n",
                  {"key 'filter.bias_state'", "expected true or false, got yes"});
   expect_refused(kMinimal + "filter: {gps_period_substeps: 2.5}\n",
-                 {"key 'filter.gps_period_substeps'", "an integer >= 1", "2.5"});
+                 {"key 'filter.gps_period_substeps'", "an integer in [1, 1000000]", "2.5"});
   expect_refused(kMinimal + "terrain: flat\n", {"key 'terrain'", "elevation", "none"});
   expect_refused(kMinimal + "terrain: {elevation: low}\n", {"key 'terrain.elevation'", "got low"});
   expect_refused(kMinimal + "modes: {navigation: ins}\n",
@@ -324,8 +328,9 @@ TEST(ScenarioReader, NullValuesPointAtTheirKey) {
 }
 
 TEST(ScenarioReader, RefusesNonFiniteNumbers) {
-  expect_refused(kMinimal + "vehicle: {speed: .nan}\n",
-                 {"key 'vehicle.speed'", "expected a finite number > 0, got .nan"});
+  expect_refused(
+      kMinimal + "vehicle: {speed: .nan}\n",
+      {"key 'vehicle.speed'", "expected a finite number in [0.01, 1000] (m/s), got .nan"});
   expect_refused(replace_line(kMinimal, 6, "start: [.inf, 1, 1]"),
                  {":6:9:", "key 'start[0]'", "finite", ".inf"});
   expect_refused(replace_line(kMinimal, 3, "  origin: [-.Inf, 0, 0]"),
@@ -339,8 +344,9 @@ TEST(ScenarioReader, RefusesNonFiniteNumbers) {
 
 TEST(ScenarioReader, RefusesValuesOutOfRange) {
   const std::string m = kMinimal;
-  expect_refused(replace_line(m, 4, "  resolution: [0, 1, 1]"),
-                 {":4:16:", "key 'map.resolution[0]'", "expected a number > 0, got 0"});
+  expect_refused(
+      replace_line(m, 4, "  resolution: [0, 1, 1]"),
+      {":4:16:", "key 'map.resolution[0]'", "expected a number in [0.01, 1000] (m), got 0"});
   expect_refused(replace_line(m, 4, "  resolution: [1, 1, -2]"), {"key 'map.resolution[2]'"});
   expect_refused(replace_line(m, 5, "  size: [0, 10, 10]"),
                  {":5:10:", "key 'map.size[0]'", "expected an integer >= 1, got 0"});
@@ -351,26 +357,31 @@ TEST(ScenarioReader, RefusesValuesOutOfRange) {
   expect_refused(replace_line(m, 5, "  size: [10, 10, 99999999999999999999999]"),
                  {"key 'map.size[2]'", "too large"});
   expect_refused(replace_line(m, 5, "  size: 10"), {"key 'map.size'", "list of 3 integers"});
-  expect_refused(m + "vehicle: {speed: 0}\n", {"key 'vehicle.speed'", "> 0"});
+  expect_refused(m + "vehicle: {speed: 0}\n", {"key 'vehicle.speed'", "expected a number in ["});
   expect_refused(m + "vehicle: {safety_distance: [8, 0, 6]}\n",
-                 {"key 'vehicle.safety_distance[1]'", "> 0, got 0"});
+                 {"key 'vehicle.safety_distance[1]'", ", got 0"});
   expect_refused(m + "vehicle: {initial_std: {position: [1, -1, 1]}}\n",
-                 {"key 'vehicle.initial_std.position[1]'", ">= 0, got -1"});
+                 {"key 'vehicle.initial_std.position[1]'", ", got -1"});
   expect_refused(m + "vehicle: {initial_std: {velocity: [1, 1, -0.1]}}\n",
-                 {"key 'vehicle.initial_std.velocity[2]'", ">= 0"});
-  expect_refused(m + "noise: {accel_std: 0}\n", {"key 'noise.accel_std'", "> 0"});
+                 {"key 'vehicle.initial_std.velocity[2]'", "expected a number in [0, "});
+  expect_refused(m + "noise: {accel_std: 0}\n",
+                 {"key 'noise.accel_std'", "expected a number in ["});
   expect_refused(m + "noise: {gps_std: [0.2, 0.2, 0.5, 0.1, 0, 0.2]}\n",
-                 {"key 'noise.gps_std[4]'", "> 0, got 0"});
+                 {"key 'noise.gps_std[4]'", ", got 0"});
   expect_refused(m + "noise: {gps_std: [0.2, 0.2, 0.5, 0.1, 0.1]}\n",
                  {"key 'noise.gps_std'", "list of 6 numbers", "5 items"});
   expect_refused(m + "noise: {optical_flow_std: [0.02, -0.02, 0.04]}\n",
                  {"key 'noise.optical_flow_std[1]'"});
-  expect_refused(m + "noise: {landmark_std: 0}\n", {"key 'noise.landmark_std'", "> 0"});
-  expect_refused(m + "noise: {range_std: 0}\n", {"key 'noise.range_std'", "> 0"});
-  expect_refused(m + "noise: {bias_walk_std: -1}\n", {"key 'noise.bias_walk_std'", ">= 0"});
-  expect_refused(m + "guidance: {kp: 0}\n", {"key 'guidance.kp'", "> 0"});
-  expect_refused(m + "guidance: {kd: -1}\n", {"key 'guidance.kd'", "> 0"});
-  expect_refused(m + "guidance: {process_std: -1}\n", {"key 'guidance.process_std'", ">= 0"});
+  expect_refused(m + "noise: {landmark_std: 0}\n",
+                 {"key 'noise.landmark_std'", "expected a number in ["});
+  expect_refused(m + "noise: {range_std: 0}\n",
+                 {"key 'noise.range_std'", "expected a number in ["});
+  expect_refused(m + "noise: {bias_walk_std: -1}\n",
+                 {"key 'noise.bias_walk_std'", "expected a number in [0, "});
+  expect_refused(m + "guidance: {kp: 0}\n", {"key 'guidance.kp'", "expected a number in ["});
+  expect_refused(m + "guidance: {kd: -1}\n", {"key 'guidance.kd'", "expected a number in ["});
+  expect_refused(m + "guidance: {process_std: -1}\n",
+                 {"key 'guidance.process_std'", "expected a number in [0, "});
   expect_refused(m + "guidance: {execution_model: exact}\n",
                  {"key 'guidance.execution_model'", "expected joint or paper, got exact"});
   expect_refused(m + "availability: {camera_fov_deg: [0, 60]}\n",
@@ -379,15 +390,18 @@ TEST(ScenarioReader, RefusesValuesOutOfRange) {
                  {"key 'availability.camera_fov_deg[1]'", "in (0, 180)"});
   expect_refused(m + "availability: {camera_fov_deg: [60]}\n",
                  {"key 'availability.camera_fov_deg'", "list of 2 numbers"});
-  expect_refused(m + "availability: {wall_range: 0}\n", {"key 'availability.wall_range'", "> 0"});
+  expect_refused(m + "availability: {wall_range: 0}\n",
+                 {"key 'availability.wall_range'", "expected a number in (0, "});
   expect_refused(m + "availability: {wall_angle_deg: 91}\n",
                  {"key 'availability.wall_angle_deg'", "in [0, 90], got 91"});
   expect_refused(m + "availability: {wall_angle_deg: -1}\n", {"key 'availability.wall_angle_deg'"});
-  expect_refused(m + "availability: {optical_flow_max_elevation_variance: -0.1}\n",
-                 {"key 'availability.optical_flow_max_elevation_variance'", ">= 0"});
+  expect_refused(
+      m + "availability: {optical_flow_max_elevation_variance: -0.1}\n",
+      {"key 'availability.optical_flow_max_elevation_variance'", "expected a number in [0, "});
   expect_refused(m + "availability: {gps_sky_view_deg: 200}\n",
                  {"key 'availability.gps_sky_view_deg'", "in [0, 180]"});
-  expect_refused(m + "filter: {substep_s: 0}\n", {"key 'filter.substep_s'", "> 0"});
+  expect_refused(m + "filter: {substep_s: 0}\n",
+                 {"key 'filter.substep_s'", "expected a number in ["});
   expect_refused(m + "filter: {gps_period_substeps: 0}\n", {"key 'filter.gps_period_substeps'"});
   expect_refused(m + "filter: {initial_bias_std: -1}\n", {"key 'filter.initial_bias_std'"});
   // Boundaries that are allowed.
@@ -432,8 +446,11 @@ TEST(ScenarioReader, RefusesEndpointsOutsideTheMap) {
                  {":6:8:", "key 'start'", "outside the map", "z = 20 is 11 m above", "[0, 9]"});
   expect_refused(replace_line(kMinimal, 7, "goal: [-5, 1, 1]"),
                  {":7:7:", "key 'goal'", "x = -5 is 5 m below"});
+  expect_refused(replace_line(kMinimal, 7, "goal: [1e8, 1, -1e8]"),
+                 {"key 'goal'", "x = 1e+08", "z = -1e+08"});
+  // Beyond the coordinate range (docs/formats.md) it is refused as a number.
   expect_refused(replace_line(kMinimal, 7, "goal: [1e300, 1, -1e300]"),
-                 {"key 'goal'", "x = 1e+300", "z = -1e+300"});
+                 {"key 'goal[0]'", "in [-1e8, 1e8] (m), got 1e300"});
   // Rounding to the nearest node decides: 9.4 snaps to node 9, 9.6 has no node.
   EXPECT_TRUE(parse(replace_line(kMinimal, 6, "start: [9.4, -0.4, 1]")).ok());
   expect_refused(replace_line(kMinimal, 6, "start: [9.6, 1, 1]"),
@@ -461,8 +478,10 @@ TEST(ScenarioReader, RefusesTooManyNodesWithTheirMemory) {
 }
 
 TEST(ScenarioReader, RefusesFarCornerOverflow) {
+  // The parameter ranges keep the far corner finite (|origin| <= 1e8, resolution <= 1000 m,
+  // size < 2^31: below 3e12 m); a resolution that would overflow it is refused as a number.
   expect_refused(replace_line(kMinimal, 4, "  resolution: [1e308, 1, 1]"),
-                 {"key 'map.size'", "far corner"});
+                 {"key 'map.resolution[0]'", "in [0.01, 1000] (m), got 1e308"});
 }
 
 TEST(ScenarioReader, RefusesEmptyAndNonMapFiles) {
@@ -683,18 +702,18 @@ TEST(BuildOccupancyMap, TerrainThenBoxesInFileOrder) {
 
 TEST(BuildOccupancyMap, FarAwayBoxesAndTerrainAreHarmless) {
   Result<Scenario> s = parse(kMinimal +
-                             "terrain: {elevation: -1e15}\n"
+                             "terrain: {elevation: -1e8}\n"
                              "obstacles:\n"
-                             "  - {box: {min: [1e15, 0, 0], max: [2e15, 9, 9]}}\n"
-                             "  - {box: {min: [-1e15, -1e15, 3], max: [1e15, 1e15, 3]}}\n");
+                             "  - {box: {min: [1e7, 0, 0], max: [1e8, 9, 9]}}\n"
+                             "  - {box: {min: [-1e8, -1e8, 3], max: [1e8, 1e8, 3]}}\n");
   ASSERT_TRUE(s.ok()) << s.error().message;
   const OccupancyMap map = build_occupancy_map(*s);
   // Only the second box touches the lattice: the whole z = 3 layer.
   EXPECT_EQ(map.occupied_count(), 100u);
   EXPECT_EQ(map.label(NodeIndex{0, 0, 3}), Label::kBuilding);
   EXPECT_EQ(map.label(NodeIndex{0, 0, 0}), Label::kFree);
-  EXPECT_EQ(map.terrain_elevation(0, 0), -1e15);
-  EXPECT_DOUBLE_EQ(map.height_above_terrain(Vec3(1, 1, 1)), 1.0 + 1e15);
+  EXPECT_EQ(map.terrain_elevation(0, 0), -1e8);
+  EXPECT_DOUBLE_EQ(map.height_above_terrain(Vec3(1, 1, 1)), 1.0 + 1e8);
   s->terrain_elevation = std::nullopt;
   EXPECT_TRUE(std::isinf(build_occupancy_map(*s).terrain_elevation(0, 0)));
 }

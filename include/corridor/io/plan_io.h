@@ -4,7 +4,7 @@
 // The reader is strict like the scenario reader: unknown keys, wrong types, matrices that are
 // not 6 x 6, P or E that is not a covariance (symmetric positive semi-definite within 1e-9 of its
 // largest entry / eigenvalue), node indices outside [0, 2^31), non-finite numbers and unknown
-// modes are refused with one message naming the file and the key; files above 256 MiB or nested
+// modes are refused with one message naming the file and the key; files above 64 MiB or nested
 // deeper than 32 levels are refused before they are parsed.
 #pragma once
 

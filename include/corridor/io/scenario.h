@@ -39,6 +39,7 @@
 #include "corridor/core/result.h"
 #include "corridor/core/types.h"
 #include "corridor/guidance/execution_model.h"
+#include "corridor/io/files.h"
 #include "corridor/map/lattice.h"
 #include "corridor/navigation/navigation_model.h"
 
@@ -88,6 +89,19 @@ struct ScenarioLimits {
   // Refuse YAML nested deeper than this before yaml-cpp sees it (its node builder recurses per
   // level); a scenario needs about 5.
   int max_nesting_depth = 64;
+  // Inputs that make the set-up large are refused before it starts (issue 12), each with a
+  // message naming the key: a file small on disk can still hold millions of values (one long
+  // flow list) or of list items (YAML aliases repeat a list or a box without repeating bytes).
+  // yaml-cpp holds ~500 bytes per value: 2,000,000 values bound its memory to ~1 GB.
+  std::size_t max_yaml_values = 2'000'000;
+  std::size_t max_obstacles = 100'000;
+  std::size_t max_landmarks = 100'000;
+  // Node visits of the boxes when the map is labelled (each box's nodes inside the lattice):
+  // a million aliases of a full-map box would label the map a million times.
+  double max_box_node_visits = 2e9;
+  // Node x landmark pairs the landmark-visibility map tests (a view check each, a ray through
+  // the lattice for those in view; ~25 ns a pair measured), and the lists it keeps.
+  double max_landmark_pairs = 4e8;
 };
 
 // Approximate memory per lattice node of `corridor plan`, read from what is allocated per node
@@ -115,8 +129,6 @@ std::size_t physical_memory_bytes();
 // The --max-nodes default: the lattice that fills half this machine's memory at
 // kApproxBytesPerNode (200,000,000 when the memory is unknown).
 std::size_t default_max_nodes();
-// "12.3 GiB": bytes for messages, in binary units.
-std::string format_bytes(double bytes);
 
 // Reads and validates a scenario file.
 Result<Scenario> load_scenario(const std::string& path, const ScenarioLimits& limits = {});
