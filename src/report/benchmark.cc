@@ -100,6 +100,8 @@ Result<BenchmarkResult> run_benchmark(const BenchmarkOptions& options,
   // name would overwrite each other's files.
   std::map<std::string, std::string> file_of_name;
   for (const std::string& file : options.scenarios) {
+    // Interrupted: no further scenario is set up (its runs would not start anyway).
+    if (options.planner.cancel != nullptr && options.planner.cancel->load()) break;
     auto scenario = load_scenario(file, {options.max_nodes});
     if (!scenario) return scenario.error();
     const auto [seen, fresh] = file_of_name.emplace(safe_file_name(scenario->name), file);

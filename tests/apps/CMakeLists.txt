@@ -20,7 +20,8 @@ set(CLI_CASES
   CliIssue12.OutputsAreAtomicAndNeverOverwriteInputs
   CliIssue12.NonRegularInputsAreRefusedAtOnce
   CliIssue12.EveryFlagIsRangeChecked
-  CliIssue12.SetupLargeInputsAreCappedBeforeTheSetUp)
+  CliIssue12.SetupLargeInputsAreCappedBeforeTheSetUp
+  CliIssue12.BenchInterruptedLeavesWhatItDidNotProduce)
 foreach(case IN LISTS CLI_CASES)
   add_test(NAME ${case}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh ${case} $<TARGET_FILE:corridor>

@@ -500,6 +500,35 @@ PY
   [ $((SECONDS - started)) -le 60 ] || fail "the refusals took $((SECONDS - started)) s"
 }
 
+CliIssue12.BenchInterruptedLeavesWhatItDidNotProduce() {
+  local downtown=$source_dir/scenarios/downtown.yaml
+  # Earlier plans of every run (cut at 2000 expansions: quick, and different from a full run).
+  # TEST4 first: planning it takes longer than the 3 s before Ctrl-C (CliPlan.CtrlC...).
+  local flags=(--modes TEST4,TEST1 --execution-model joint --jobs 1 -o out)
+  run 3 bench "$downtown" "${flags[@]}" --max-expansions 2000
+  mkdir before && cp out/plans/*.json before/ || fail "no earlier plans"
+  [ "$(ls before | wc -l)" -eq 2 ] || fail "expected 2 earlier plans: $(ls before)"
+  "$corridor" bench "$downtown" "${flags[@]}" >out.txt 2>err.txt &
+  local pid=$!
+  sleep 3
+  kill -INT "$pid"
+  wait "$pid"
+  local code=$?
+  [ "$code" -eq 130 ] || fail "bench after Ctrl-C exited $code, expected 130"
+  # The run under way wrote its partial plan; the runs that never started left theirs alone.
+  local same=0 f
+  for f in before/*.json; do
+    cmp -s "$f" "out/plans/${f#before/}" && same=$((same + 1))
+    python3 -c 'import json, sys; json.load(open(sys.argv[1]))' "out/plans/${f#before/}" ||
+      fail "out/plans/${f#before/} is not valid JSON"
+  done
+  [ "$same" -eq 1 ] || fail "$same of 2 earlier plans left as they were, expected 1"
+  cmp -s before/downtown-TEST1-joint.json out/plans/downtown-TEST1-joint.json ||
+    fail "the TEST1 run never started but its plan changed"
+  grep -l '"message": "interrupted after' out/plans/*.json >/dev/null ||
+    fail "the interrupted run's partial plan is missing"
+}
+
 declare -F "$case_name" >/dev/null || { echo "unknown case $case_name" >&2; exit 2; }
 "$case_name"
 echo "PASS: $case_name"
