@@ -176,7 +176,15 @@ int run_bench(const BenchFlags& flags) {
     std::fprintf(stderr,
                  "corridor bench: at least one run stopped at a budget (budget_exceeded)\n");
   }
-  return budget ? kExitBudget : kExitOk;
+  // --simulate under the run's --time-limit or --memory-limit: a cut Monte Carlo is a budget too.
+  const auto cut = std::find_if(result->rows.begin(), result->rows.end(), [](const auto& row) {
+    return row.simulation && row.simulation->stop != SimulationStop::kNone;
+  });
+  if (cut != result->rows.end()) {
+    std::fprintf(stderr, "corridor bench: the simulation of %s %s stopped: %s\n",
+                 cut->scenario.c_str(), cut->modes.c_str(), cut->simulation->stop_message.c_str());
+  }
+  return budget || cut != result->rows.end() ? kExitBudget : kExitOk;
 }
 
 }  // namespace

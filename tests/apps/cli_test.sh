@@ -498,6 +498,18 @@ PY
   run 1 check flow.yaml
   stderr_is_one_line_with "flow.yaml: the file holds" "YAML values" "more than the 2000000"
   [ $((SECONDS - started)) -le 60 ] || fail "the refusals took $((SECONDS - started)) s"
+  # The run's --time-limit bounds bench's Monte Carlo too, and simulate's records grow with the
+  # runs flown (3e6 asked: 2.6 GB allocated before the first run, 10 s, before issue 12).
+  started=$SECONDS
+  run 3 bench "$gap" --modes TEST1 --execution-model joint --simulate 300000 --time-limit 2 -o b
+  stderr_has "the simulation of gap TEST1 stopped: time limit of 2.000 s reached"
+  "$corridor" plan "$gap" --modes TEST1 -o gap.json >/dev/null 2>&1 || fail "planning gap failed"
+  (ulimit -v 1000000; "$corridor" simulate gap.json --scenario "$gap" --runs 3000000 \
+    --time-limit 1 -o sim >out.txt 2>err.txt)
+  local code=$?
+  [ "$code" -eq 3 ] || fail "simulate --runs 3000000 under 1 GB exited $code, expected 3"
+  stderr_is_one_line_with "time limit of 1.000 s reached after"
+  [ $((SECONDS - started)) -le 30 ] || fail "the limited runs took $((SECONDS - started)) s"
 }
 
 CliIssue12.BenchInterruptedLeavesWhatItDidNotProduce() {
