@@ -5,7 +5,7 @@ JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 CORRIDOR := $(BUILD)/apps/corridor/corridor
 
-.PHONY: all deps configure build demo test test-sanitize fuzz lint clean
+.PHONY: all deps configure build demo demo-viewer test test-sanitize fuzz lint clean
 
 all: build
 
@@ -26,9 +26,25 @@ demo: build
 	$(CORRIDOR) check scenarios/canyon.yaml
 	$(CORRIDOR) bench $(SUITE) --modes TEST1,TEST2,TEST3,TEST4 --execution-model paper,joint \
 	  --jobs $(JOBS) --simulate 500 --report -o results
+	@$(MAKE) --no-print-directory demo-viewer
 	@echo "report: results/report.md"
 
+# One 3D viewer page per scenario (its TEST4 joint plan with 200 Monte Carlo trajectories'
+# worth of runs, 30 drawn), linked from the report: results/viewer/NAME.html, NAME the
+# scenario's `name`.
+demo-viewer:
+	@mkdir -p results/viewer
+	@for s in $(SUITE); do \
+	  n=$$(sed -n 's/^name: *//p' $$s | head -n 1); p=results/plans/$$n-TEST4-joint.json; \
+	  $(CORRIDOR) simulate $$p --scenario $$s --runs 200 --json-trajectories 30 --no-baseline \
+	    --quiet -o results/viewer/$$n-sim >/dev/null && \
+	  $(CORRIDOR) view $$p --scenario $$s --simulation results/viewer/$$n-sim.json \
+	    -o results/viewer/$$n.html || exit 1; \
+	done
+
+# The viewer's browser test (tests/view) needs chromium: the `browser` extra installs it.
 test: build
+	@scripts/install-deps.sh browser
 	@cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
 # The whole suite under AddressSanitizer (with LeakSanitizer) and UndefinedBehaviorSanitizer,

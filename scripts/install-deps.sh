@@ -5,6 +5,13 @@
 #                                    for `make test-sanitize`, come with build-essential)
 #   scripts/install-deps.sh fuzz     those and clang with libFuzzer (`make fuzz`)
 #   scripts/install-deps.sh lint     those and clang-tidy (`make lint`)
+#   scripts/install-deps.sh browser  those and chromium, for the viewer's browser test
+#                                    (tests/view/browser_test.mjs; `make test` asks for it)
+#
+# node and npm (the viewer's build step, viewer/) come from Debian's nodejs and npm only when no
+# `node` / `npm` is on the PATH: a NodeSource nodejs already carries npm, and Debian's npm would
+# conflict with it. The browser test needs Node >= 20 (playwright-core); Debian 12's nodejs 18
+# builds the viewer, and the test then skips with a message.
 set -euo pipefail
 packages=(
   build-essential cmake pkg-config
@@ -17,9 +24,12 @@ for extra in "$@"; do
     # libclang-rt-14-dev holds libFuzzer and clang's sanitizer runtimes (only recommended by clang).
     fuzz) packages+=(clang-14 libclang-rt-14-dev) ;;
     lint) packages+=(clang-14 clang-tidy-14) ;;  # clang-14: the compile database is clang's
-    *) echo "install-deps.sh: unknown extra '$extra' (fuzz, lint)" >&2; exit 2 ;;
+    browser) packages+=(chromium) ;;
+    *) echo "install-deps.sh: unknown extra '$extra' (fuzz, lint, browser)" >&2; exit 2 ;;
   esac
 done
+command -v node >/dev/null 2>&1 || packages+=(nodejs)
+command -v npm >/dev/null 2>&1 || packages+=(npm)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

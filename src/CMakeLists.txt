@@ -1,5 +1,5 @@
 # One library per concept of the paper; the order is the dependency order.
-foreach(module core map baseline availability navigation guidance safety io search smoothing pipeline simulation report)
+foreach(module core map baseline availability navigation guidance safety io search smoothing pipeline simulation report view)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

@@ -1,6 +1,7 @@
 add_executable(corridor
   main.cc check_command.cc plan_command.cc bench_command.cc simulate_command.cc
-  movingai_command.cc report_text.cc)
+  movingai_command.cc report_text.cc
+  view_command.cc progress_display.cc)
 target_compile_options(corridor PRIVATE ${CORRIDOR_WARNINGS})
 target_link_libraries(corridor PRIVATE corridor::pipeline corridor::plan_io corridor::report corridor::baseline
-  corridor::simulation_figures CLI11::CLI11)
+  corridor::simulation_figures corridor::view CLI11::CLI11)

@@ -11,6 +11,7 @@
 #include "corridor/report/benchmark.h"
 #include "corridor/report/benchmark_report.h"
 #include "corridor/report/timing.h"
+#include "progress_display.h"
 
 namespace corridor::app {
 namespace {
@@ -28,6 +29,7 @@ struct BenchFlags {
   double time_limit_s = 0.0;
   std::uint64_t memory_limit_mib = 0;
   bool timing = false;
+  bool quiet = false;
   int repeat = 5;
   std::size_t max_nodes = default_max_nodes();
 };
@@ -126,17 +128,22 @@ int run_bench(const BenchFlags& flags) {
   options.simulate_runs = flags.simulate_runs;
   options.max_nodes = flags.max_nodes;
   set_budgets(flags, options.planner);
-  options.progress = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
+  // Runs done, expansions and time left on a terminal; the per-run lines print around it.
+  TerminalProgress display("corridor bench", flags.quiet);
+  options.on_progress = display.callback();
+  options.progress = [&display](const std::string& line) { display.print_line(line); };
 
   const std::filesystem::path out(flags.output);
   ScenarioDone figures;
   if (flags.report) {
     figures = [&](const PlanningSession& session, std::span<const BenchmarkRow> rows) {
-      std::fprintf(stderr, "figures for %s\n", rows.empty() ? "?" : rows.front().scenario.c_str());
+      display.print_line("figures for " +
+                         (rows.empty() ? std::string("?") : rows.front().scenario));
       return write_scenario_figures(session, rows, (out / "figures").string());
     };
   }
   auto result = run_benchmark(options, figures);
+  display.clear();
   if (!result) {
     std::fprintf(stderr, "%s\n", result.error().message.c_str());
     return result.error().code == ErrorCode::kIo ? kExitIo : kExitBadInput;
@@ -188,6 +195,8 @@ void add_bench_command(CLI::App& app) {
       ->capture_default_str();
   auto* report =
       cmd->add_flag("--report", flags->report, "Also write report.md with figures (PNG)");
+  cmd->add_flag("-q,--quiet", flags->quiet,
+                "No progress line on stderr (shown only on a terminal)");
   cmd->add_flag("--record-time", flags->record_time,
                 "Write planning times into the plan files (the tables always show them)");
   cmd->add_option("--jobs", flags->jobs,

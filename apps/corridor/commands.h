@@ -38,5 +38,6 @@ void add_plan_command(CLI::App& app);
 void add_bench_command(CLI::App& app);
 void add_movingai_command(CLI::App& app);
 void add_simulate_command(CLI::App& app);
+void add_view_command(CLI::App& app);
 
 }  // namespace corridor::app

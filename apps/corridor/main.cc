@@ -60,6 +60,7 @@ int main(int argc, char** argv) try {
   add_bench_command(app);
   add_simulate_command(app);
   add_movingai_command(app);
+  add_view_command(app);
   std::signal(SIGINT, on_sigint);
   try {
     app.parse(argc, argv);

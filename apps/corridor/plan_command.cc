@@ -4,6 +4,7 @@
 #include "commands.h"
 #include "corridor/io/plan_io.h"
 #include "corridor/pipeline/planning_session.h"
+#include "progress_display.h"
 #include "report_text.h"
 
 namespace corridor::app {
@@ -19,6 +20,7 @@ struct PlanFlags {
   std::uint64_t memory_limit_mib = 0;
   bool no_smooth = false;
   bool record_time = false;
+  bool quiet = false;
   int threads = default_map_threads();
   std::size_t max_nodes = default_max_nodes();
 };
@@ -86,7 +88,13 @@ int run_plan(const PlanFlags& flags) {
   if (Status endpoints = check_endpoints(session.scenario(), session.map()); !endpoints) {
     std::fprintf(stderr, "%s\n", endpoints.error().message.c_str());
   }
-  Plan plan = session.plan(options);
+  Plan plan;
+  {
+    // A search longer than a second shows its expansions on a terminal.
+    TerminalProgress display("corridor plan", flags.quiet, 1.0);
+    options.progress = display.callback();
+    plan = session.plan(options);
+  }
   // The search states the limit it was given, the part left after the maps: name both.
   if (const std::string search_limit =
           "memory limit of " + std::to_string(options.memory_limit_bytes >> 20) + " MiB reached";
@@ -149,6 +157,8 @@ void add_plan_command(CLI::App& app) {
       ->check(CLI::Range(std::uint64_t{0}, std::uint64_t{1} << 40))
       ->capture_default_str();
   cmd->add_flag("--no-smooth", flags->no_smooth, "Skip the Theta*-like smoothing");
+  cmd->add_flag("-q,--quiet", flags->quiet,
+                "No progress line on stderr (shown only on a terminal, for searches over 1 s)");
   cmd->add_flag("--record-time", flags->record_time,
                 "Write the planning time into the plan file (stats.time_ms; otherwise 0, so that "
                 "the same input writes the same bytes)");

@@ -11,6 +11,7 @@
 #include "corridor/pipeline/planning_session.h"
 #include "corridor/simulation/simulation_figure.h"
 #include "corridor/simulation/simulation_report.h"
+#include "progress_display.h"
 
 namespace corridor::app {
 namespace {
@@ -23,9 +24,11 @@ struct SimulateFlags {
   std::string output;
   int threads = std::clamp(int(std::thread::hardware_concurrency()), 1, 2);
   std::size_t trajectories = 30;
+  std::size_t json_trajectories = 0;
   bool no_baseline = false;
   bool no_feedforward = false;
   bool exact_truth = false;
+  bool quiet = false;
   std::string filter = "nominal";
   std::size_t max_nodes = default_max_nodes();
   double time_limit_s = 0.0;                                    // 0: no limit
@@ -100,6 +103,7 @@ int run_simulate(const SimulateFlags& flags) {
   options.simulation.time_limit_s = flags.time_limit_s;
   options.simulation.keep_partial = true;
   options.baseline = !flags.no_baseline;
+  options.json_trajectories = flags.json_trajectories;
 
   // --memory-limit bounds the maps the session builds (estimated per node) and the run records
   // of both flights (the runs are capped at what fits before any is flown).
@@ -126,7 +130,13 @@ int run_simulate(const SimulateFlags& flags) {
     return kExitBadInput;
   }
   const auto t0 = std::chrono::steady_clock::now();
-  Result<SimulationReport> report = simulate_plan(session, *plan, options);
+  std::optional<Result<SimulationReport>> flown;
+  {
+    TerminalProgress display("corridor simulate", flags.quiet);
+    options.simulation.progress = display.callback();
+    flown.emplace(simulate_plan(session, *plan, options));
+  }
+  Result<SimulationReport>& report = *flown;
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!report) {
@@ -196,11 +206,18 @@ void add_simulate_command(CLI::App& app) {
   cmd->add_option("--trajectories", flags->trajectories,
                   "True paths of the first this many runs drawn in the figure")
       ->capture_default_str();
+  cmd->add_option("--json-trajectories", flags->json_trajectories,
+                  "Also write the true paths of the first this many runs (at most --trajectories) "
+                  "into REPORT.json, to the millimetre, for `corridor view --simulation`")
+      ->check(CLI::Range(std::size_t(0), std::size_t(1000)))
+      ->capture_default_str();
   cmd->add_option("--filter", flags->filter,
                   "The vehicle's filter: nominal (linearized on the plan's reference, the filter "
                   "the plan's P describes) or ekf (linearized at its estimate)")
       ->check(CLI::IsMember({"nominal", "ekf"}))
       ->capture_default_str();
+  cmd->add_flag("-q,--quiet", flags->quiet,
+                "No progress line on stderr (shown only on a terminal)");
   cmd->add_flag("--no-baseline", flags->no_baseline, "Skip the uncertainty-blind shortest path");
   cmd->add_flag("--no-feedforward", flags->no_feedforward,
                 "Do not feed the nominal turn forward at the nodes (turns become transients)");

@@ -1,5 +1,6 @@
 #include "corridor/report/benchmark.h"
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
@@ -88,6 +89,9 @@ Result<BenchmarkResult> run_benchmark(const BenchmarkOptions& options,
       options.mode_sets.size() * options.execution_models.size() * options.scenarios.size();
   std::size_t done = 0;
   std::mutex progress_mutex;
+  ProgressReporter reporter(options.on_progress);
+  std::atomic<std::uint64_t> expansions{0};
+  std::atomic<std::uint64_t> runs_done{0};
 
   for (const std::string& file : options.scenarios) {
     auto scenario = load_scenario(file, {options.max_nodes});
@@ -117,7 +121,20 @@ Result<BenchmarkResult> run_benchmark(const BenchmarkOptions& options,
     const auto worker = [&] {
       for (std::size_t r = next++; r < rows.size(); r = next++) {
         BenchmarkRow& row = rows[r];
-        row.plan = session.plan(runs[r]);
+        PlannerOptions run = runs[r];
+        std::uint64_t counted = 0;  // this run's expansions already in `expansions`
+        if (reporter.active()) {
+          run.progress = [&](const Progress& p) {
+            expansions += p.expansions - counted;
+            counted = p.expansions;
+            reporter.report({"bench", runs_done.load(), total, expansions.load()});
+          };
+        }
+        row.plan = session.plan(run);
+        if (reporter.active()) {
+          expansions += row.plan.stats.expanded - std::min(counted, row.plan.stats.expanded);
+          reporter.report({"bench", ++runs_done, total, expansions.load()});
+        }
         row.shares = mode_shares(row.plan.smoothed);
         row.exposure = path_exposure(session, row.plan.smoothed);
         if (options.simulate_runs > 0 && row.plan.status == PlanStatus::kFound) {

@@ -175,7 +175,10 @@ class Search {
         break;
       }
       if ((budget = check_budget(expansions, t0))) break;
-      ++expansions;
+      if ((++expansions & 4095) == 0 && options_.progress) {
+        const std::chrono::duration<double> elapsed = std::chrono::steady_clock::now() - t0;
+        options_.progress({"search", 0, 0, expansions, elapsed.count()});
+      }
       expand(top.label, goal_position);
       peak_bytes_ = std::max(peak_bytes_, bytes_in_use());
     }

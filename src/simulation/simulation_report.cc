@@ -1,6 +1,7 @@
 #include "corridor/simulation/simulation_report.h"
 
 #include <Eigen/Cholesky>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -124,17 +125,44 @@ Json node_json(const NodeConsistency& n) {
   return j;
 }
 
-Json flight_json(const FlightReport& f) {
+double millimetre(double x) { return std::round(x * 1000.0) / 1000.0 + 0.0; }
+
+// The first `count` sampled trajectories: run, whether and where it first touched an obstacle,
+// its true positions (the start and every sub-step) to the millimetre.
+Json trajectories_json(const FlightReport& f, std::size_t count) {
+  Json tracks = Json::array();
+  for (std::size_t r = 0; r < std::min(count, f.trajectories.size()); ++r) {
+    const std::vector<Vec3>& points = f.trajectories[r];
+    Json positions = Json::array();
+    for (const Vec3& p : points) {
+      positions.push_back({millimetre(p.x()), millimetre(p.y()), millimetre(p.z())});
+    }
+    const bool collided = r < f.trajectory_collided.size() && f.trajectory_collided[r];
+    const std::size_t sample =
+        r < f.trajectory_collision_sample.size() ? f.trajectory_collision_sample[r] : 0;
+    Json collision;
+    if (collided && sample < points.size()) collision = positions[sample];
+    tracks.push_back({{"run", r},
+                      {"collided", collided},
+                      {"collision", std::move(collision)},
+                      {"positions", std::move(positions)}});
+  }
+  return tracks;
+}
+
+Json flight_json(const FlightReport& f, std::size_t json_trajectories) {
   Json nodes = Json::array();
   for (const NodeConsistency& n : f.nodes) nodes.push_back(node_json(n));
-  return {{"name", f.name},
-          {"length_m", f.length_m},
-          {"duration_s", f.duration_s},
-          {"ins_only_s", f.ins_only_s},
-          {"collisions", f.collisions},
-          {"collision_rate", f.collision_rate},
-          {"collision_ci", interval_json(f.collision_ci)},
-          {"nodes", std::move(nodes)}};
+  Json j = {{"name", f.name},
+            {"length_m", f.length_m},
+            {"duration_s", f.duration_s},
+            {"ins_only_s", f.ins_only_s},
+            {"collisions", f.collisions},
+            {"collision_rate", f.collision_rate},
+            {"collision_ci", interval_json(f.collision_ci)},
+            {"nodes", std::move(nodes)}};
+  if (json_trajectories > 0) j["trajectories"] = trajectories_json(f, json_trajectories);
+  return j;
 }
 
 // ----------------------------------------------------------------------------------------------
@@ -242,6 +270,7 @@ FlightReport summarize_flight(const Flight& flight, const MonteCarloResult& mc, 
   report.trajectories = mc.trajectories;
   for (std::size_t r = 0; r < mc.trajectories.size(); ++r) {
     report.trajectory_collided.push_back(mc.outcomes[r].collided);
+    report.trajectory_collision_sample.push_back(mc.outcomes[r].collision_sample);
   }
   report.corridor = flight.corridor;
   report.legs = flight.legs;
@@ -391,6 +420,7 @@ Result<SimulationReport> simulate_plan(const PlanningSession& session, const Pla
   report.plan_execution_model = std::string(to_string(*plan_model));
   report.runs = mc->runs;
   report.seed = options.simulation.seed;
+  report.json_trajectories = options.json_trajectories;
   report.requested_runs = requested;
   report.stop = stop;
   if (stop != SimulationStop::kNone) report.stop_message = stop_message(mc->runs);
@@ -428,8 +458,9 @@ std::string simulation_report_to_json(const SimulationReport& report) {
                        {"nees_position_bounds", interval_json(x.nees_position_mean)},
                        {"inside_2sigma", x.inside_2sigma},
                        {"inside_2sigma_range", interval_json(x.inside_2sigma_range)}};
-  j["plan"] = flight_json(report.plan);
-  j["baseline"] = report.baseline ? flight_json(*report.baseline) : Json();
+  j["plan"] = flight_json(report.plan, report.json_trajectories);
+  j["baseline"] =
+      report.baseline ? flight_json(*report.baseline, report.json_trajectories) : Json();
   if (!report.baseline) j["baseline_problem"] = report.baseline_problem;
   return j.dump(2) + "\n";
 }

@@ -111,9 +111,10 @@ class ClosedLoop {
     errors[0] = node_error(truth, estimate, start, start_velocity);
     if (trajectory != nullptr) trajectory->push_back(truth.head<3>());
     if (!context_.safety.posable(truth.head<3>(), safety_shape_)) {
-      outcome = {true, 0, 0.0};
+      outcome = {true, 0, 0.0, 0};
     }
 
+    std::size_t sample = 0;
     for (std::size_t l = 0; l < legs_.size(); ++l) {
       const LegSetup& leg = legs_[l];
       if (l > 0 && options_.corner_feedforward) {
@@ -132,6 +133,7 @@ class ClosedLoop {
         Vec3 acceleration = command;
         if (process_std_ > 0.0) acceleration += (process_std_ / sqrt_h) * random.normal3();
 
+        ++sample;
         const Vec3 previous = truth.head<3>();
         truth.head<3>() += h * truth.tail<3>();
         if (options_.exact_truth) truth.head<3>() += (0.5 * h * h) * acceleration;
@@ -146,7 +148,7 @@ class ClosedLoop {
         if (!outcome.collided && (!context_.safety.posable(truth.head<3>(), safety_shape_) ||
                                   !context_.safety.sweep_clear(previous, safety_shape_,
                                                                truth.head<3>(), safety_shape_))) {
-          outcome = {true, l, leg.start_time_s + double(i) * h};
+          outcome = {true, l, leg.start_time_s + double(i) * h, sample};
         }
         if (trajectory != nullptr) trajectory->push_back(truth.head<3>());
       }
@@ -399,6 +401,8 @@ Result<MonteCarloResult> simulate_flight(const PlanningContext& context, const F
   const ClosedLoop loop(context, flight, options);
   const auto started = std::chrono::steady_clock::now();
   std::atomic<std::size_t> next_run{0};
+  std::atomic<std::size_t> runs_flown{0};
+  ProgressReporter progress(options.progress);
   std::atomic<int> stop{int(SimulationStop::kNone)};
   const auto stop_with = [&](SimulationStop why) {
     int none = int(SimulationStop::kNone);
@@ -424,6 +428,7 @@ Result<MonteCarloResult> simulate_flight(const PlanningContext& context, const F
       std::vector<Vec3>* trajectory =
           run < result.trajectories.size() ? &result.trajectories[run] : nullptr;
       loop.fly(run, &result.errors[run * result.node_count], result.outcomes[run], trajectory);
+      if (progress.active()) progress.report({flight.name, ++runs_flown, runs});
     }
   };
   const int threads = std::max(1, options.threads);

@@ -1,3 +1,3 @@
 corridor_add_test(core_test
-  SOURCES modes_test.cc
-  DEPENDS corridor::core)
+  SOURCES modes_test.cc progress_test.cc
+  DEPENDS corridor::core Threads::Threads)

@@ -9,3 +9,7 @@ corridor_add_test(experiment_test
 corridor_add_test(timing_test
   SOURCES timing_test.cc
   DEPENDS corridor::report)
+
+corridor_add_test(progress_test
+  SOURCES progress_test.cc
+  DEPENDS corridor::report)

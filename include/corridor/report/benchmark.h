@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "corridor/core/modes.h"
+#include "corridor/core/progress.h"
 #include "corridor/core/result.h"
 #include "corridor/guidance/execution_model.h"
 #include "corridor/search/plan.h"
@@ -35,6 +36,9 @@ struct BenchmarkOptions {
   std::uint64_t simulate_seed = 1;
   std::size_t max_nodes = 200'000'000;
   std::function<void(const std::string&)> progress;  // one line per finished run
+  // Runs done of all runs and the expansions of every search so far (stage "bench"), at most
+  // every 0.1 s and at the last run (core/progress.h); changes nothing.
+  ProgressCallback on_progress;
 };
 
 class PlanningSession;

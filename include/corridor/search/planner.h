@@ -19,6 +19,7 @@
 #include <cstdint>
 
 #include "corridor/core/modes.h"
+#include "corridor/core/progress.h"
 #include "corridor/guidance/execution_model.h"
 #include "corridor/search/path_evaluation.h"
 #include "corridor/search/plan.h"
@@ -34,6 +35,8 @@ struct PlannerOptions {
   std::uint64_t memory_limit_bytes = 0;  // 0: no limit (search labels and open list)
   bool smooth = true;                    // run the Theta*-like post-processing (pipeline)
   const std::atomic<bool>* cancel = nullptr;  // set to true to stop (treated as a budget)
+  // Called every 4096 expansions with stage "search" (core/progress.h); changes nothing.
+  ProgressCallback progress;
 };
 
 struct SearchResult {

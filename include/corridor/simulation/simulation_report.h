@@ -69,6 +69,7 @@ struct FlightReport {
   // For the figure (not written to the JSON):
   std::vector<std::vector<Vec3>> trajectories;
   std::vector<bool> trajectory_collided;
+  std::vector<std::size_t> trajectory_collision_sample;  // index of the first contact's point
   std::vector<CorridorSample> corridor;
   std::vector<FlightLeg> legs;
 };
@@ -103,6 +104,9 @@ struct SimulationReport {
   bool exact_truth = false;
   FilterLinearization filter_linearization = FilterLinearization::kNominal;
   ConsistencyExpectations expectations;
+  // Sampled true trajectories written to the JSON per flight (at most the sampled ones; 0: none),
+  // positions to the millimetre: what `corridor view --simulation` draws.
+  std::size_t json_trajectories = 0;
   FlightReport plan;
   std::optional<FlightReport> baseline;
   std::string baseline_problem;  // why there is no baseline, when there is none
@@ -111,6 +115,8 @@ struct SimulationReport {
 struct SimulatePlanOptions {
   SimulationOptions simulation;
   bool baseline = true;  // also plan and fly the uncertainty-blind shortest path
+  // Trajectories written to the JSON: SimulationReport::json_trajectories.
+  std::size_t json_trajectories = 0;
   double confidence = 0.95;
 };
 

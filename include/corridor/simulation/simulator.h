@@ -45,6 +45,7 @@
 #include <string_view>
 #include <vector>
 
+#include "corridor/core/progress.h"
 #include "corridor/core/result.h"
 #include "corridor/core/types.h"
 #include "corridor/search/planning_context.h"
@@ -90,6 +91,9 @@ struct SimulationOptions {
   bool exact_truth = false;
   FilterLinearization filter_linearization = FilterLinearization::kNominal;
   const std::atomic<bool>* cancel = nullptr;  // polled between runs
+  // Runs flown of the runs to fly (stage: the flight's name), at most every 0.1 s and at the
+  // last run; changes nothing.
+  ProgressCallback progress;
   // Limits. The time (wall clock from the call, 0: none) is checked before each run starts. The
   // memory is the run records the result keeps (simulation_record_bytes; 0: none): the runs are
   // capped at what fits before any is flown.
@@ -114,6 +118,8 @@ struct RunOutcome {
   std::size_t collision_leg = 0;  // the leg (into node collision_leg + 1) of the first contact;
                                   // 0 with collision_time_s 0 for a contact at the start
   double collision_time_s = 0.0;  // nominal time of the first contact
+  // The first contact's sample: 0 the start, then one per sub-step (its index in a trajectory).
+  std::size_t collision_sample = 0;
 };
 
 struct MonteCarloResult {
