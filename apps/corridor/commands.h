@@ -39,5 +39,6 @@ void add_bench_command(CLI::App& app);
 void add_movingai_command(CLI::App& app);
 void add_simulate_command(CLI::App& app);
 void add_export_command(CLI::App& app);
+void add_view_command(CLI::App& app);
 
 }  // namespace corridor::app

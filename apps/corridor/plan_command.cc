@@ -8,6 +8,7 @@
 #include "corridor/io/plan_io.h"
 #include "corridor/pipeline/planning_session.h"
 #include "flags.h"
+#include "progress_display.h"
 #include "report_text.h"
 
 namespace corridor::app {
@@ -23,6 +24,7 @@ struct PlanFlags {
   std::uint64_t memory_limit_mib = 0;
   bool no_smooth = false;
   bool record_time = false;
+  bool quiet = false;
   int threads = default_map_threads();
   std::size_t max_nodes = default_max_nodes();
 };
@@ -96,6 +98,10 @@ int run_plan(const PlanFlags& flags) {
   }
   Plan plan;
   try {
+    // A search longer than a second shows its expansions on a terminal (the line is cleared when
+    // `display` ends, before the summary is printed).
+    TerminalProgress display("corridor plan", flags.quiet, 1.0);
+    options.progress = display.callback();
     plan = session.plan(options);
   } catch (const std::bad_alloc&) {
     // The machine (or ulimit -v) ran out before --memory-limit did: still a budget, and still a
@@ -172,6 +178,8 @@ void add_plan_command(CLI::App& app) {
       ->check(integer_in(0, kMaxMemoryMib))
       ->capture_default_str();
   cmd->add_flag("--no-smooth", flags->no_smooth, "Skip the Theta*-like smoothing");
+  cmd->add_flag("-q,--quiet", flags->quiet,
+                "No progress line on stderr (shown only on a terminal, for searches over 1 s)");
   cmd->add_flag("--record-time", flags->record_time,
                 "Write the planning time into the plan file (stats.time_ms; otherwise 0, so that "
                 "the same input writes the same bytes)");
