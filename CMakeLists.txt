@@ -9,17 +9,62 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 
-option(CORRIDOR_BUILD_TESTS "Build the test suite" ON)
+# What to build. The library itself (every module but `report` and `simulation_figures`) needs
+# only Eigen3, yaml-cpp, nlohmann_json and Threads; each option below adds its own dependencies.
+include(CMakeDependentOption)
+option(CORRIDOR_BUILD_FIGURES "Build the PNG figures and the benchmark report (corridor::report, corridor::simulation_figures; Cairo)" ON)
+cmake_dependent_option(CORRIDOR_BUILD_APPS "Build the corridor command line (CLI11; needs CORRIDOR_BUILD_FIGURES)" ON
+                       "CORRIDOR_BUILD_FIGURES" OFF)
+option(CORRIDOR_BUILD_TESTS "Build the test suite (GTest)" ON)
 option(CORRIDOR_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
+option(CORRIDOR_BUILD_EXAMPLES "Build examples/ against the in-tree libraries" ON)
 option(CORRIDOR_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# CORRIDOR_BUILD_PYTHON (the pybind11 module) is decided below, once pybind11 has been looked for.
 
-find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(yaml-cpp REQUIRED)
-find_package(nlohmann_json 3.10 REQUIRED)
-find_package(CLI11 REQUIRED)
-find_package(Threads REQUIRED)
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+include(cmake/CorridorPackage.cmake)  # corridor_find_dependency, corridor_pkg_dependency, install
+
+# Dependencies of the installed libraries: one line each, repeated by corridorConfig.cmake.
+corridor_find_dependency(Eigen3 3.3 NO_MODULE)
+corridor_find_dependency(yaml-cpp)
+corridor_find_dependency(nlohmann_json 3.10)
+corridor_find_dependency(Threads)
+if(CORRIDOR_BUILD_FIGURES)
+  corridor_pkg_dependency(CAIRO cairo)
+endif()
+# Dependencies of what is not installed as a library (the command line):
+if(CORRIDOR_BUILD_APPS)
+  find_package(CLI11 REQUIRED)
+endif()
+
+# The Python module: pybind11 with CMake's FindPython. Without -DPython_EXECUTABLE, the first
+# python3 that has numpy and pytest (the tests need them), the one on PATH first, else the
+# system's, so that a pyenv or conda shim without them does not hide Debian's python3.
+if(NOT DEFINED Python_EXECUTABLE)
+  find_program(CORRIDOR_PATH_PYTHON NAMES python3 NO_CACHE)
+  foreach(candidate IN ITEMS ${CORRIDOR_PATH_PYTHON} /usr/bin/python3)
+    execute_process(COMMAND ${candidate} -c "import numpy, pytest, sys; print(sys.executable)"
+                    RESULT_VARIABLE failed OUTPUT_VARIABLE found OUTPUT_STRIP_TRAILING_WHITESPACE
+                    ERROR_QUIET)
+    if(NOT failed)
+      set(Python_EXECUTABLE ${found} CACHE FILEPATH "Python interpreter of the corridor module")
+      break()
+    endif()
+  endforeach()
+endif()
+find_package(Python 3.8 COMPONENTS Interpreter Development.Module QUIET)
+if(Python_FOUND)
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 2.6 CONFIG QUIET)
+endif()
+# Not in the sanitizer and fuzzing builds: an instrumented module cannot load into python3.
+cmake_dependent_option(CORRIDOR_BUILD_PYTHON "Build the Python module corridor (pybind11)" ON
+                       "pybind11_FOUND;NOT CORRIDOR_SANITIZE;NOT CORRIDOR_FUZZ" OFF)
+if(CORRIDOR_BUILD_PYTHON)
+  # The module is a shared object: every static library it links must be position independent.
+  # Set for all corridor libraries (the module links all of them but the figures); measured to
+  # cost nothing on the planner (docs/python.md).
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
 
 # Warnings are errors on the project's own code only (targets made with corridor_add_library / apps).
 # -Wno-restrict: GCC 12 reports false positives inside std::string concatenation (GCC bug 105329).
@@ -45,18 +90,34 @@ endif()
 
 # corridor_add_library(NAME SOURCES ... DEPENDS ...): one static library per module of the paper,
 # exported as corridor::NAME.
+# exported as corridor::NAME, installed and part of the corridor::corridor umbrella target. A
+# dependency outside corridor must come from corridor_find_dependency / corridor_pkg_dependency
+# (checked by corridor_install_package) so that the installed package finds it too.
 function(corridor_add_library name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPENDS" ${ARGN})
   add_library(corridor_${name} STATIC ${ARG_SOURCES})
   add_library(corridor::${name} ALIAS corridor_${name})
-  target_include_directories(corridor_${name} PUBLIC ${PROJECT_SOURCE_DIR}/include
+  set_target_properties(corridor_${name} PROPERTIES EXPORT_NAME ${name})
+  target_include_directories(corridor_${name} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+                                                     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
                                               PRIVATE ${PROJECT_SOURCE_DIR}/src)
   target_compile_options(corridor_${name} PRIVATE ${CORRIDOR_WARNINGS})
   target_link_libraries(corridor_${name} PUBLIC ${ARG_DEPENDS})
+  corridor_register_library(corridor_${name})
 endfunction()
 
 add_subdirectory(src)
-add_subdirectory(apps)
+if(CORRIDOR_BUILD_APPS)
+  add_subdirectory(apps)
+endif()
+# The umbrella target, headers, libraries, corridorConfig.cmake (cmake/CorridorPackage.cmake).
+corridor_install_package()
+if(CORRIDOR_BUILD_EXAMPLES)
+  add_subdirectory(examples/plan_from_code)
+endif()
+if(CORRIDOR_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 if(CORRIDOR_FUZZ)
   add_subdirectory(fuzz)
 endif()
@@ -70,8 +131,15 @@ if(CORRIDOR_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)
   # corridor_add_test(NAME SOURCES ... DEPENDS ...): one GoogleTest binary per module.
+  # A test of a library that is not built (CORRIDOR_BUILD_FIGURES=OFF) is left out, and said so.
   function(corridor_add_test name)
     cmake_parse_arguments(ARG "" "" "SOURCES;DEPENDS" ${ARGN})
+    foreach(dependency IN LISTS ARG_DEPENDS)
+      if(dependency MATCHES "^corridor::" AND NOT TARGET ${dependency})
+        message(STATUS "corridor: test ${name} left out: ${dependency} is not built")
+        return()
+      endif()
+    endforeach()
     add_executable(${name} ${ARG_SOURCES})
     target_compile_options(${name} PRIVATE ${CORRIDOR_WARNINGS})
     target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)

@@ -11,6 +11,7 @@ packages=(
   libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libcairo2-dev
+  python3-dev pybind11-dev python3-pytest python3-numpy
 )
 for extra in "$@"; do
   case "$extra" in

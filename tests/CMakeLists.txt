@@ -1,4 +1,4 @@
-foreach(module core map baseline availability navigation guidance safety io search smoothing pipeline simulation report apps)
+foreach(module core map baseline availability navigation guidance safety io search smoothing pipeline simulation report apps package python)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

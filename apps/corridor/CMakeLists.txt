@@ -4,3 +4,4 @@ add_executable(corridor
 target_compile_options(corridor PRIVATE ${CORRIDOR_WARNINGS})
 target_link_libraries(corridor PRIVATE corridor::pipeline corridor::plan_io corridor::report corridor::baseline
   corridor::simulation_figures CLI11::CLI11)
+install(TARGETS corridor RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

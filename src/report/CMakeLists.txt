@@ -1,3 +1,7 @@
+# The benchmark runner, its report and the PNG figures: built with CORRIDOR_BUILD_FIGURES (Cairo).
+if(NOT CORRIDOR_BUILD_FIGURES)
+  return()
+endif()
 corridor_add_library(report
   SOURCES drawing.cc figures.cc benchmark.cc benchmark_report.cc timing.cc
   DEPENDS corridor::pipeline corridor::plan_io corridor::simulation corridor::baseline

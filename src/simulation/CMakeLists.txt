@@ -12,6 +12,8 @@ corridor_add_library(simulation
 
 # Its figures and the report writer (JSON, Markdown and PNG): apart, so that corridor::report may
 # depend on corridor::simulation without a cycle.
-corridor_add_library(simulation_figures
-  SOURCES simulation_figure.cc
-  DEPENDS corridor::simulation corridor::report)
+if(CORRIDOR_BUILD_FIGURES)
+  corridor_add_library(simulation_figures
+    SOURCES simulation_figure.cc
+    DEPENDS corridor::simulation corridor::report)
+endif()

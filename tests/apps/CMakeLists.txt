@@ -1,6 +1,9 @@
 # End-to-end tests of the `corridor` command line (issue 7): exit codes, one-line messages naming
 # the file, limits with partial results, Ctrl-C and byte-identical outputs. Each case is a
 # function of cli_test.sh, run with bash in its own folder of the build tree.
+if(NOT TARGET corridor)  # CORRIDOR_BUILD_APPS=OFF
+  return()
+endif()
 set(CLI_CASES
   CliIo.BadScenarios
   CliIo.OccupiedStartOrGoal

@@ -4,6 +4,9 @@ corridor_add_test(simulation_test
 
 # Opt-in, not registered with ctest: minutes of Monte Carlo behind docs/simulation.md.
 #   cmake --build BUILD --target simulation_long_test && BUILD/tests/simulation/simulation_long_test
+if(NOT TARGET corridor::simulation_figures)  # CORRIDOR_BUILD_FIGURES=OFF
+  return()
+endif()
 add_executable(simulation_long_test long_test.cc)
 target_compile_options(simulation_long_test PRIVATE ${CORRIDOR_WARNINGS})
 target_include_directories(simulation_long_test PRIVATE ${PROJECT_SOURCE_DIR}/tests)
