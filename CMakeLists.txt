@@ -61,8 +61,8 @@ cmake_dependent_option(CORRIDOR_BUILD_PYTHON "Build the Python module corridor (
                        "pybind11_FOUND;NOT CORRIDOR_SANITIZE;NOT CORRIDOR_FUZZ" OFF)
 if(CORRIDOR_BUILD_PYTHON)
   # The module is a shared object: every static library it links must be position independent.
-  # Set for all corridor libraries (the module links all of them but the figures); measured to
-  # cost nothing on the planner (docs/python.md).
+  # It links every library of the planner (all but the figures), so this is set for the whole
+  # build rather than per target (docs/python.md).
   set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 endif()
 
