@@ -14,6 +14,6 @@ add_test(NAME Package.InstallAndBuildExampleAgainstIt
     -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
     -DCXX_COMPILER_LAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}
     -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
-    "-DEXTRA_LINK_FLAGS=$<$<BOOL:${CORRIDOR_SANITIZE}>:-fsanitize=address,undefined>"
+    "-DEXTRA_LINK_FLAGS=$<$<BOOL:${CORRIDOR_SANITIZE}>:-fsanitize=address$<COMMA>undefined>"
     -P ${CMAKE_CURRENT_SOURCE_DIR}/install_and_consume.cmake)
 set_tests_properties(Package.InstallAndBuildExampleAgainstIt PROPERTIES TIMEOUT 600)
