@@ -18,13 +18,12 @@ packages=(
   libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libcairo2-dev
-<<<<<<< HEAD
-  # city maps and georeferencing (issue 13)
+  # city maps and georeferencing (issue 13), mission exports (issue 14)
   libproj-dev proj-data proj-bin libgeographiclib-dev
   libosmium2-dev libprotozero-dev libbz2-dev zlib1g-dev libexpat1-dev liboctomap-dev
-=======
-  libproj-dev proj-data proj-bin libgeographiclib-dev python3 python3-jsonschema nodejs npm  # mission exports
->>>>>>> h14a
+  python3 python3-jsonschema
+  # the Python module and its tests (issue 15)
+  python3-dev pybind11-dev python3-pytest python3-numpy
 )
 for extra in "$@"; do
   case "$extra" in
