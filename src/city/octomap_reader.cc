@@ -121,6 +121,13 @@ Result<OctomapTree> OctomapTree::read(const std::string& path) {
       if (binary) {
         impl->tree = std::make_unique<octomap::OcTree>(header->resolution);
         if (!impl->tree->readBinary(in)) {
+          const long long read_nodes = static_cast<long long>(impl->tree->size());
+          if (read_nodes != header->size) {
+            return make_error(ErrorCode::kInvalidInput,
+                              path + ": truncated or corrupt OctoMap: the header announces " +
+                                  std::to_string(header->size) + " nodes, the data holds " +
+                                  std::to_string(read_nodes));
+          }
           return make_error(ErrorCode::kInvalidInput,
                             path + ": liboctomap cannot read the tree (" + capture.text() + ")");
         }

@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <map>
 #include <osmium/area/assembler.hpp>
 #include <osmium/area/multipolygon_manager.hpp>
 #include <osmium/handler.hpp>
@@ -14,6 +15,7 @@
 #include <osmium/relations/manager_util.hpp>
 #include <osmium/tags/tags_filter.hpp>
 #include <osmium/visitor.hpp>
+#include <set>
 #include <stdexcept>
 
 namespace corridor::city {
@@ -24,6 +26,16 @@ bool is_building(const osmium::TagList& tags) {
   const char* part = tags.get_value_by_key("building:part");
   return (building != nullptr && std::strcmp(building, "no") != 0) ||
          (part != nullptr && std::strcmp(part, "no") != 0);
+}
+
+std::vector<Vec3> ring_points(const osmium::NodeRefList& ring, double z) {
+  std::vector<Vec3> points;
+  for (const osmium::NodeRef& n : ring) {
+    const Vec3 p(n.location().lon(), n.location().lat(), z);
+    if (points.empty() || points.back() != p) points.push_back(p);
+  }
+  if (points.size() > 1 && points.front() == points.back()) points.pop_back();
+  return points;
 }
 
 // The first building way whose nodes are not all in the file.
@@ -49,11 +61,25 @@ class MissingNodeCheck : public osmium::handler::Handler {
       }
       return;
     }
-    if (is_building(way.tags()) && !way.ends_have_same_location() && way.nodes().size() > 1) {
+    if (!is_building(way.tags())) return;
+    // The area assembler needs a closed ring of at least 4 node references (3 distinct).
+    if (!way.ends_have_same_location() || way.nodes().size() < 4) {
       ++stats_.buildings_not_closed;
+      return;
     }
+    // Kept in case the assembler refuses the ring (a self-intersecting outline).
+    RawBuilding raw;
+    raw.ring = ring_points(way.nodes(), 0.0);
+    raw.tags.reserve(way.tags().size());
+    for (const osmium::Tag& tag : way.tags()) raw.tags.emplace_back(tag.key(), tag.value());
+    closed_buildings.emplace(way.id(), std::move(raw));
   }
   std::string error;
+  struct RawBuilding {
+    std::vector<Vec3> ring;
+    std::vector<std::pair<std::string, std::string>> tags;
+  };
+  std::map<osmium::object_id_type, RawBuilding> closed_buildings;
 
  private:
   OsmReadStats& stats_;
@@ -65,8 +91,20 @@ struct Heights {
   const char* source = "default";
 };
 
-Heights building_heights(const osmium::TagList& tags, const OsmReadOptions& o,
-                         OsmReadStats& stats) {
+// Tags of a way kept for later (libosmium's buffers are gone by then).
+struct StoredTags {
+  const std::vector<std::pair<std::string, std::string>>& tags;
+  const char* get_value_by_key(const char* key) const {
+    for (const auto& [k, v] : tags) {
+      if (k == key) return v.c_str();
+    }
+    return nullptr;
+  }
+  bool has_key(const char* key) const { return get_value_by_key(key) != nullptr; }
+};
+
+template <class Tags>
+Heights building_heights(const Tags& tags, const OsmReadOptions& o, OsmReadStats& stats) {
   Heights h;
   const char* height = tags.get_value_by_key("height");
   const std::optional<double> height_m =
@@ -97,41 +135,55 @@ Heights building_heights(const osmium::TagList& tags, const OsmReadOptions& o,
   return h;
 }
 
-std::vector<Vec3> ring_points(const osmium::NodeRefList& ring, double z) {
-  std::vector<Vec3> points;
-  for (const osmium::NodeRef& n : ring) {
-    const Vec3 p(n.location().lon(), n.location().lat(), z);
-    if (points.empty() || points.back() != p) points.push_back(p);
+// One polygon of an area: its outer ring and holes, (lon, lat) at z = 0.
+struct Polygon {
+  std::vector<Vec3> outer;
+  std::vector<std::vector<Vec3>> holes;
+};
+
+std::vector<Polygon> area_polygons(const osmium::Area& area) {
+  std::vector<Polygon> polygons;
+  for (const osmium::OuterRing& outer : area.outer_rings()) {
+    Polygon p;
+    p.outer = ring_points(outer, 0.0);
+    if (p.outer.size() < 3) continue;
+    for (const osmium::InnerRing& inner : area.inner_rings(outer)) {
+      std::vector<Vec3> hole = ring_points(inner, 0.0);
+      if (hole.size() >= 3) p.holes.push_back(std::move(hole));
+    }
+    polygons.push_back(std::move(p));
   }
-  if (points.size() > 1 && points.front() == points.back()) points.pop_back();
-  return points;
+  return polygons;
 }
 
-// Floor, roof and walls of one area: a closed shell (every edge shared by two faces).
-CitySolid extrude(const osmium::Area& area, double z0, double z1) {
+std::vector<Vec3> at_height(std::vector<Vec3> ring, double z) {
+  for (Vec3& p : ring) p.z() = z;
+  return ring;
+}
+
+// Floor, roof and one wall per ring edge: a closed shell (every edge shared by two faces).
+CitySolid extrude(const std::vector<Polygon>& polygons, double z0, double z1) {
   CitySolid solid;
-  for (const osmium::OuterRing& outer : area.outer_rings()) {
+  for (const Polygon& polygon : polygons) {
     CitySurface floor, roof;
     floor.semantic = SurfaceSemantic::kGround;
     roof.semantic = SurfaceSemantic::kRoof;
-    floor.outer = ring_points(outer, z0);
-    roof.outer = ring_points(outer, z1);
-    if (floor.outer.size() < 3) continue;
-    std::vector<std::vector<Vec3>> rings = {floor.outer};
-    for (const osmium::InnerRing& inner : area.inner_rings(outer)) {
-      std::vector<Vec3> hole = ring_points(inner, z0);
-      if (hole.size() < 3) continue;
-      rings.push_back(hole);
-      floor.inner.push_back(hole);
-      roof.inner.push_back(ring_points(inner, z1));
+    floor.outer = at_height(polygon.outer, z0);
+    roof.outer = at_height(polygon.outer, z1);
+    std::vector<const std::vector<Vec3>*> rings = {&polygon.outer};
+    for (const std::vector<Vec3>& hole : polygon.holes) {
+      rings.push_back(&hole);
+      floor.inner.push_back(at_height(hole, z0));
+      roof.inner.push_back(at_height(hole, z1));
     }
-    for (const std::vector<Vec3>& ring : rings) {
-      for (std::size_t a = 0; a < ring.size(); ++a) {
-        const Vec3& p = ring[a];
-        const Vec3& q = ring[(a + 1) % ring.size()];
+    for (const std::vector<Vec3>* ring : rings) {
+      for (std::size_t a = 0; a < ring->size(); ++a) {
+        const Vec3& p = (*ring)[a];
+        const Vec3& q = (*ring)[(a + 1) % ring->size()];
         CitySurface wall;
         wall.semantic = SurfaceSemantic::kWall;
-        wall.outer = {p, q, Vec3(q.x(), q.y(), z1), Vec3(p.x(), p.y(), z1)};
+        wall.outer = {Vec3(p.x(), p.y(), z0), Vec3(q.x(), q.y(), z0), Vec3(q.x(), q.y(), z1),
+                      Vec3(p.x(), p.y(), z1)};
         solid.surfaces.push_back(std::move(wall));
       }
     }
@@ -185,35 +237,48 @@ Result<CityModel> read_osm(const std::string& path, const OsmReadOptions& option
     osmium::io::Reader reader{file, osmium::io::read_meta::no};
     osmium::io::Header header = reader.header();
     model.version = header.get("version", "0.6");
+    std::set<osmium::object_id_type> assembled_ways;
+    auto add_building = [&](const std::string& id, const auto& tags,
+                            const std::vector<Polygon>& polygons) {
+      const Heights h = building_heights(tags, options, stats);
+      CityObject object;
+      object.id = id;
+      object.type =
+          tags.has_key("building:part") && !tags.has_key("building") ? "building:part" : "building";
+      object.label = Label::kBuilding;
+      CitySolid solid = extrude(polygons, options.ground_z + h.base, options.ground_z + h.top);
+      if (solid.surfaces.empty()) {
+        ++stats.areas_failed;
+        return;
+      }
+      object.solids.push_back(std::move(solid));
+      object.ground_z = options.ground_z;
+      object.ground_source = GroundSource::kNone;
+      object.measured_height_m = h.top;
+      object.height_source = h.source;
+      if (options.bounds && !options.bounds->intersects(object_box(object))) {
+        ++model.objects_outside_bounds;
+        return;
+      }
+      ++model.count_by_type[object.type];
+      ++model.count_by_height_source[object.height_source];
+      ++model.count_by_ground_source[std::string(to_string(object.ground_source))];
+      model.objects.push_back(std::move(object));
+    };
     auto on_areas = [&](osmium::memory::Buffer&& buffer) {
       for (const osmium::Area& area : buffer.select<osmium::Area>()) {
         if (!is_building(area.tags())) continue;
-        const Heights h = building_heights(area.tags(), options, stats);
-        CityObject object;
-        object.id =
-            std::string(area.from_way() ? "way/" : "relation/") + std::to_string(area.orig_id());
-        object.type = area.tags().has_key("building:part") && !area.tags().has_key("building")
-                          ? "building:part"
-                          : "building";
-        object.label = Label::kBuilding;
-        CitySolid solid = extrude(area, options.ground_z + h.base, options.ground_z + h.top);
-        if (solid.surfaces.empty()) {
-          ++stats.areas_failed;
+        // The assembler emits an empty area for rings it cannot build; a way's ring is then
+        // taken as drawn below.
+        std::vector<Polygon> polygons = area_polygons(area);
+        if (polygons.empty()) {
+          if (!area.from_way()) ++stats.areas_failed;
           continue;
         }
-        object.solids.push_back(std::move(solid));
-        object.ground_z = options.ground_z;
-        object.ground_source = GroundSource::kNone;
-        object.measured_height_m = h.top;
-        object.height_source = h.source;
-        if (options.bounds && !options.bounds->intersects(object_box(object))) {
-          ++model.objects_outside_bounds;
-          continue;
-        }
-        ++model.count_by_type[object.type];
-        ++model.count_by_height_source[object.height_source];
-        ++model.count_by_ground_source[std::string(to_string(object.ground_source))];
-        model.objects.push_back(std::move(object));
+        if (area.from_way()) assembled_ways.insert(area.orig_id());
+        add_building(
+            std::string(area.from_way() ? "way/" : "relation/") + std::to_string(area.orig_id()),
+            area.tags(), polygons);
       }
     };
     osmium::apply(reader, locations, check, manager.handler(on_areas));
@@ -221,10 +286,16 @@ Result<CityModel> read_osm(const std::string& path, const OsmReadOptions& option
     if (!check.error.empty()) {
       return make_error(ErrorCode::kInvalidInput, path + ": " + check.error);
     }
+    // Closed building ways the assembler refused (a self-intersecting outline, duplicate
+    // nodes): extruded from the ring as drawn rather than lost; the voxelizer's even-odd rule
+    // takes a bow-tie as what it encloses.
+    for (const auto& [way_id, raw] : check.closed_buildings) {
+      if (assembled_ways.count(way_id) != 0 || raw.ring.size() < 3) continue;
+      ++stats.outlines_as_drawn;
+      add_building("way/" + std::to_string(way_id), StoredTags{raw.tags}, {Polygon{raw.ring, {}}});
+    }
     manager.for_each_incomplete_relation(
         [&](const osmium::relations::RelationHandle&) { ++stats.incomplete_relations; });
-    stats.areas_failed += static_cast<long long>(manager.stats().area_really_complex_case +
-                                                 manager.stats().no_way_in_mp_relation);
   } catch (const std::bad_alloc&) {
     return make_error(ErrorCode::kInvalidInput, path + ": out of memory while reading OSM data");
   } catch (const std::exception& e) {

@@ -573,8 +573,9 @@ void CityScenarioReader::resolve_city(Scenario& s) {
   }
   const bool osm = city->format == "osm";
   const bool octomap = city->format == "octomap";
-  const YAML::Node& bounds_or_map = spec_.bounds_node.IsDefined() ? spec_.bounds_node : map_node_;
-  const std::string bounds_path = spec_.bounds_node.IsDefined() ? "map.bounds" : "map";
+  const bool has_bounds = spec_.bounds_min || spec_.bounds_min_lat_lon;
+  const YAML::Node& bounds_or_map = has_bounds ? spec_.bounds_node : map_node_;
+  const std::string bounds_path = has_bounds ? "map.bounds" : "map";
 
   // The CRS: the scenario's overrides the file's.
   std::shared_ptr<const geo::CrsConverter> crs;
@@ -806,6 +807,13 @@ void CityScenarioReader::resolve_city(Scenario& s) {
         reader_.fail(spec_.source_node, "map.source", city->source_file + ": " + problem);
         return;
       }
+      // OSM's ground is flat by definition (osm_reader.h): keep it at the local 0 rather than
+      // at the ENU frame's curvature drop (millimetres), so that the ground layer is ground.
+      if (osm) {
+        for (city::CityObject& object : city->model.objects) {
+          if (object.ground_z) object.ground_z = 0.0;
+        }
+      }
     } else {
       city::translate(city->model, -origin_source);
     }
@@ -831,6 +839,8 @@ void CityScenarioReader::resolve_city(Scenario& s) {
   if (osm) {
     city->notes["osm buildings not closed"] = osm_stats.buildings_not_closed;
     city->notes["osm areas failed"] = osm_stats.areas_failed;
+    city->notes["osm outlines refused by the area assembler, extruded as drawn"] =
+        osm_stats.outlines_as_drawn;
     city->notes["osm incomplete relations"] = osm_stats.incomplete_relations;
     city->notes["osm ways cut by the extract"] = osm_stats.ways_with_missing_nodes;
     city->notes["osm unparsable heights"] = osm_stats.height_unparsable;

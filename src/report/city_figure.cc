@@ -157,7 +157,9 @@ Status render_city_figure(const PlanningSession& session, const std::string& png
       } else if (top_label[c] == Label::kOther) {
         colour = mix(kOtherLow, kOtherHigh, std::clamp(height[c] / tallest, 0.0, 1.0));
       } else {
-        const double span = std::max(terrain_hi - terrain_lo, 1e-9);
+        // Terrain differences below 0.5 m are not shown (an ENU frame's curvature drop alone
+        // is millimetres).
+        const double span = std::max(terrain_hi - terrain_lo, 0.5);
         colour = mix(kGroundLow, kGroundHigh, (t - terrain_lo) / span);
       }
       raster.set(i, g.size.j - 1 - j, colour);

@@ -18,3 +18,9 @@ corridor_add_test(io_fuzz_regression_test
 corridor_add_test(io_hostile_input_test
   SOURCES hostile_input_test.cc
   DEPENDS corridor::io corridor::plan_io corridor::baseline)
+
+# Issue 13: the city keys (map.source, crs, bounds, limits, lat/lon endpoints) on the shipped
+# city files.
+corridor_add_test(city_scenario_test
+  SOURCES city_scenario_test.cc
+  DEPENDS corridor::io)

@@ -20,7 +20,9 @@
 // A building way whose nodes are not in the file (an extract cut through it) is refused with one
 // message naming the way and the missing node: a building silently left out would be a hole in
 // the obstacles. Other ways with missing nodes (streets cut by the extract) are only counted.
-// Buildings that are not closed or whose rings do not assemble are counted as skipped.
+// Building ways that are not closed rings are counted and skipped; a closed way the area
+// assembler refuses (a self-intersecting outline) is extruded from its ring as drawn and counted
+// (`outlines_as_drawn`): a building is never silently lost.
 #pragma once
 
 #include <optional>
@@ -41,7 +43,9 @@ struct OsmReadOptions {
 struct OsmReadStats {
   long long nodes = 0, ways = 0, relations = 0;
   long long buildings_not_closed = 0;     // building ways that are not rings
-  long long areas_failed = 0;             // rings the assembler could not close
+  long long areas_failed = 0;             // areas without a usable ring (not extruded)
+  long long outlines_as_drawn = 0;        // closed ways the assembler refused (e.g. a self-
+                                          // intersecting outline), extruded as drawn
   long long incomplete_relations = 0;     // multipolygon relations with members missing
   long long ways_with_missing_nodes = 0;  // non-building ways cut by the extract
   long long height_unparsable = 0;        // `height` tags that are not metres
