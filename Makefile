@@ -20,11 +20,15 @@ build: configure
 
 SUITE := scenarios/wall.yaml scenarios/gap.yaml scenarios/canyon.yaml scenarios/field.yaml \
 	scenarios/downtown.yaml
+# Real cities (issue 13; data/cities/, licences in its README): a section each in the report.
+CITIES := scenarios/delfshaven.yaml scenarios/delft.yaml scenarios/munich.yaml
 
 # The paper's experiment (section VI) on the suite: plans, tables and figures in results/.
 demo: build
 	$(CORRIDOR) check scenarios/canyon.yaml
-	$(CORRIDOR) bench $(SUITE) --modes TEST1,TEST2,TEST3,TEST4 --execution-model paper,joint \
+	@mkdir -p results
+	$(CORRIDOR) check scenarios/delfshaven.yaml --figure results/delfshaven_check.png
+	$(CORRIDOR) bench $(SUITE) $(CITIES) --modes TEST1,TEST2,TEST3,TEST4 --execution-model paper,joint \
 	  --jobs $(JOBS) --simulate 500 --report -o results
 	@echo "report: results/report.md"
 

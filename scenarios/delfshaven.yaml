@@ -7,18 +7,20 @@
 # canyons and the taller blocks cut the sky view below the GPS threshold (90 deg) and the
 # uncertainty grows between open squares.
 # The map: RD New's own grid axes, translated to the district's south-west corner on NAP 0 m
-# (the lowest ground), 6 x 6 x 3 m (175 x 109 x 9 nodes): at 4 m a TEST4 plan took 110 s on a
-# shared machine, at 6 m 10 to 40 s (measured; docs/cities.md).
+# (the lowest ground), 8 x 8 x 3 m (131 x 82 x 9 nodes). Measured on a loaded 2-core machine
+# (docs/cities.md): TEST4 joint took 110 s at 4 m, 63 s at 6 m; 8 m keeps the 8 runs of the demo
+# to a few minutes.
 # Start in WGS84, goal in RD New, both 12 m above the ground under them (FORMATS.md forms).
 name: delfshaven
 description: >-
   Rotterdam Delfshaven (CityJSON LoD2, 853 buildings) crossed corner to corner under a 24 m
-  ceiling, below the tallest roofs: street flying where the blocks shadow GPS.
+  ceiling, below the tallest roofs: street flying where the blocks shadow GPS. Data: CityJSON
+  example dataset Rotterdam/Delfshaven (cityjson/specs), CC0 1.0.
 
 map:
   source: ../data/cities/delfshaven.city.json   # CRS from the file: EPSG:7415
   bounds: {min: [90409, 435440], max: [91454, 436090]}
-  resolution: [6, 6, 3]
+  resolution: [8, 8, 3]
   height: 24
 limits:
   ceiling: {agl: 24}

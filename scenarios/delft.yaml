@@ -11,7 +11,7 @@
 name: delft
 description: >-
   Delft (CityJSON LoD1, 160 buildings with trees, bridges and roads): a crossing of the built
-  block written in RD New coordinates.
+  block written in RD New coordinates. Data: cjio test data delft.json (cityjson/cjio), MIT.
 
 map:
   source: ../data/cities/delft.json

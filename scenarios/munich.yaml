@@ -9,7 +9,8 @@
 name: munich
 description: >-
   An OpenStreetMap extract (33 buildings, heights from levels or a default) in an ENU frame,
-  with a ceiling and a no-fly zone written in WGS84.
+  with a ceiling and a no-fly zone written in WGS84. Data: (c) OpenStreetMap contributors,
+  ODbL 1.0 (extract from the osmnx test data).
 
 map:
   source: ../data/cities/munich_small.osm

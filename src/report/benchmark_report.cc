@@ -90,8 +90,9 @@ void canyon_findings(const BenchmarkResult& result, std::vector<Finding>& out) {
       if (!t[k]) continue;
       Finding f;
       f.scenario = "canyon";
-      f.claim = "TEST" + std::to_string(k) + " does not fly the GPS-denied canyon at the flight level (" +
-                model_name(model) + ")";
+      f.claim = "TEST" + std::to_string(k) +
+                " does not fly the GPS-denied canyon at the flight level (" + model_name(model) +
+                ")";
       const double denied = t[k]->exposure.gps_denied_at_flight_level_m;
       f.holds = found(t[k]) ? denied < 2.0 : true;
       f.evidence = found(t[k]) ? fixed(denied, 1) + " m GPS-denied at the flight level, length " +
@@ -105,7 +106,8 @@ void canyon_findings(const BenchmarkResult& result, std::vector<Finding>& out) {
       f.scenario = "canyon";
       f.claim = "TEST" + std::to_string(k) +
                 " flies the canyon at the flight level with wall following, on a shorter path "
-                "than TEST1 and TEST2 (" + model_name(model) + ")";
+                "than TEST1 and TEST2 (" +
+                model_name(model) + ")";
       if (!found(t[k])) {
         f.evidence = std::string(to_string(t[k]->plan.status));
         out.push_back(std::move(f));
@@ -118,9 +120,9 @@ void canyon_findings(const BenchmarkResult& result, std::vector<Finding>& out) {
         if (found(t[j])) shorter = shorter && length < t[j]->plan.smoothed.length_m;
       }
       f.holds = e.gps_denied_at_flight_level_m >= 40.0 && e.wall_following_m >= 40.0 && shorter;
-      f.evidence = fixed(e.gps_denied_at_flight_level_m, 1) + " m GPS-denied at the flight level, " +
-                   fixed(e.wall_following_m, 1) + " m wall following, length " + fixed(length, 1) +
-                   " m";
+      f.evidence = fixed(e.gps_denied_at_flight_level_m, 1) +
+                   " m GPS-denied at the flight level, " + fixed(e.wall_following_m, 1) +
+                   " m wall following, length " + fixed(length, 1) + " m";
       out.push_back(std::move(f));
     }
   }
@@ -139,6 +141,22 @@ void field_findings(const BenchmarkResult& result, std::vector<Finding>& out) {
                            : std::string(to_string(t4->plan.status));
     out.push_back(std::move(f));
   }
+}
+
+// Where a real city's plans are on the Earth (FORMATS.md "City maps and georeferenced
+// scenarios"): the plan files carry the same object, and every node its lat_lon.
+std::string georeference_line(const Georeference& g) {
+  char text[512];
+  std::snprintf(text, sizeof text,
+                "Georeferenced: source CRS %s, local frame `%s` (%s), origin (%.3f, %.3f, %.3f) "
+                "in %s = %.7f N, %.7f E; every height in %s. Plan files carry this as "
+                "`georeference` and each node's WGS84 `lat_lon`.\n\n",
+                g.crs.c_str(), std::string(to_string(g.local_frame)).c_str(),
+                g.local_frame == LocalFrame::kCrs ? "the CRS's own axes, translated"
+                                                  : "east-north-up at the origin",
+                g.origin_crs.x(), g.origin_crs.y(), g.origin_crs.z(), g.crs.c_str(),
+                g.origin_lat_lon_h.x(), g.origin_lat_lon_h.y(), g.height_datum.c_str());
+  return text;
 }
 
 }  // namespace
@@ -188,8 +206,10 @@ namespace {
 std::string paper_versus_joint(const BenchmarkResult& result, const std::string& scenario) {
   const BenchmarkRow* pairs[2][5] = {};
   for (int k = 1; k <= 4; ++k) {
-    pairs[0][k] = find_row(result, scenario, "TEST" + std::to_string(k), ExecutionModelKind::kPaper);
-    pairs[1][k] = find_row(result, scenario, "TEST" + std::to_string(k), ExecutionModelKind::kJoint);
+    pairs[0][k] =
+        find_row(result, scenario, "TEST" + std::to_string(k), ExecutionModelKind::kPaper);
+    pairs[1][k] =
+        find_row(result, scenario, "TEST" + std::to_string(k), ExecutionModelKind::kJoint);
   }
   std::string text;
   for (int k = 1; k <= 4; ++k) {
@@ -204,11 +224,12 @@ std::string paper_versus_joint(const BenchmarkResult& result, const std::string&
     }
     const double ratio = joint->plan.smoothed.cost_m3 / paper->plan.smoothed.cost_m3;
     const double ins_paper = paper->shares.navigation[0], ins_joint = joint->shares.navigation[0];
-    text += "joint costs " + fixed(ratio, 3) + " x paper (" + fixed(joint->plan.smoothed.cost_m3, 0) +
-            " vs " + fixed(paper->plan.smoothed.cost_m3, 0) + " m^3), length " +
-            fixed(joint->plan.smoothed.length_m, 1) + " vs " + fixed(paper->plan.smoothed.length_m, 1) +
-            " m, INS-only share " + fixed(100 * ins_joint, 0) + " % vs " + fixed(100 * ins_paper, 0) +
-            " %.\n";
+    text += "joint costs " + fixed(ratio, 3) + " x paper (" +
+            fixed(joint->plan.smoothed.cost_m3, 0) + " vs " +
+            fixed(paper->plan.smoothed.cost_m3, 0) + " m^3), length " +
+            fixed(joint->plan.smoothed.length_m, 1) + " vs " +
+            fixed(paper->plan.smoothed.length_m, 1) + " m, INS-only share " +
+            fixed(100 * ins_joint, 0) + " % vs " + fixed(100 * ins_paper, 0) + " %.\n";
   }
   return text;
 }
@@ -222,14 +243,18 @@ std::string collision_section(const BenchmarkResult& result, const std::string& 
     if (!any) {
       any = &*row.simulation;
       md += "Monte Carlo flight of each plan (" + std::to_string(any->runs) + " runs, seed " +
-            std::to_string(any->seed) + ", `corridor simulate`): the share of runs whose safety "
+            std::to_string(any->seed) +
+            ", `corridor simulate`): the share of runs whose safety "
             "ellipsoid S, centred on the true position, touched an occupied node, with its 95 % "
             "interval, and the mean NEES of the flown error against each model's E at the plan's "
-            "nodes (consistent: within [" + fixed(any->expectations.nees_mean.low, 2) + ", " +
-            fixed(any->expectations.nees_mean.high, 2) + "]). The baseline is a shortest path "
+            "nodes (consistent: within [" +
+            fixed(any->expectations.nees_mean.low, 2) + ", " +
+            fixed(any->expectations.nees_mean.high, 2) +
+            "]). The baseline is a shortest path "
             "that ignores uncertainty (S only, GPS/INS assumed everywhere) flown under the real "
             "availability.\n\n"
-            "| plan | collisions | 95 % interval | NEES joint (median node) | NEES paper (median node) |\n"
+            "| plan | collisions | 95 % interval | NEES joint (median node) | NEES paper (median "
+            "node) |\n"
             "|---|---:|---|---:|---:|\n";
     }
     const FlightReport& f = row.simulation->plan;
@@ -276,9 +301,10 @@ std::string models_summary(const BenchmarkResult& result) {
     with_ins += joint.shares.navigation[std::size_t(NavigationMode::kIns)] > 0 ? 1 : 0;
   }
   if (count == 0) return "No scenario was planned with both models.\n";
-  return "Over the " + std::to_string(count) + " runs planned with both models, `joint`'s cost is " +
-         fixed(lo, 3) + " to " + fixed(hi, 3) + " times `paper`'s (mean " + fixed(sum / count, 3) +
-         "); " + std::to_string(with_ins) + " of the `joint` plans fly some stretch on INS alone.\n";
+  return "Over the " + std::to_string(count) +
+         " runs planned with both models, `joint`'s cost is " + fixed(lo, 3) + " to " +
+         fixed(hi, 3) + " times `paper`'s (mean " + fixed(sum / count, 3) + "); " +
+         std::to_string(with_ins) + " of the `joint` plans fly some stretch on INS alone.\n";
 }
 
 }  // namespace
@@ -286,15 +312,18 @@ std::string models_summary(const BenchmarkResult& result) {
 std::string benchmark_report(const BenchmarkResult& result) {
   std::string md;
   md += "# corridor benchmark: the paper's experiment (section VI)\n\n";
-  md += "Every scenario of the suite planned with the four mode sets of the paper (TEST1: INS and "
-        "GPS with waypoint tracking; TEST2: + optical flow; TEST3: TEST1 + wall following; TEST4: "
-        "all four navigation and both guidance modes) and with both execution models of the "
-        "flown-path covariance E (`paper`: the paper's equations 12 and 19; `joint`: the exact "
-        "closed loop). Costs are the volume of the uncertainty corridor of the smoothed plan; "
-        "shares are of the smoothed path's length. See docs/benchmark.md for how to rerun a row.\n\n";
+  md +=
+      "Every scenario of the suite planned with the four mode sets of the paper (TEST1: INS and "
+      "GPS with waypoint tracking; TEST2: + optical flow; TEST3: TEST1 + wall following; TEST4: "
+      "all four navigation and both guidance modes) and with both execution models of the "
+      "flown-path covariance E (`paper`: the paper's equations 12 and 19; `joint`: the exact "
+      "closed loop). Costs are the volume of the uncertainty corridor of the smoothed plan; "
+      "shares are of the smoothed path's length. See docs/benchmark.md for how to rerun a row.\n\n";
 
   const std::vector<Finding> findings = check_findings(result);
-  md += "## What the experiment shows\n\n| scenario | claim | verdict | evidence |\n|---|---|---|---|\n";
+  md +=
+      "## What the experiment shows\n\n| scenario | claim | verdict | evidence "
+      "|\n|---|---|---|---|\n";
   for (const Finding& f : findings) {
     md += "| " + f.scenario + " | " + f.claim + " | " + (f.holds ? "holds" : "**does not hold**") +
           " | " + f.evidence + " |\n";
@@ -306,26 +335,29 @@ std::string benchmark_report(const BenchmarkResult& result) {
     smoothed_broken = smoothed_broken || f.claim.rfind("smoothed", 0) == 0;
   }
   if (raw_broken) {
-    md += "\nWhere the search's TEST4 path costs more than its TEST1 path the cause is the paper's "
-          "search itself: it keeps one label (cost, P, E) per node and mode pair and closes a "
-          "state when it is expanded. With more modes, a label that is cheaper so far but more "
-          "uncertain can take a state first, and the more certain label from which the rest of "
-          "TEST1's path was cheaper is never kept. Cost-to-come does not order beliefs, so A*'s "
-          "optimality argument does not hold here; a search keeping every non-dominated label per "
-          "state (MODEL.md section 8, the improvement beyond the paper) would never return a "
-          "costlier TEST4 path.\n";
+    md +=
+        "\nWhere the search's TEST4 path costs more than its TEST1 path the cause is the paper's "
+        "search itself: it keeps one label (cost, P, E) per node and mode pair and closes a "
+        "state when it is expanded. With more modes, a label that is cheaper so far but more "
+        "uncertain can take a state first, and the more certain label from which the rest of "
+        "TEST1's path was cheaper is never kept. Cost-to-come does not order beliefs, so A*'s "
+        "optimality argument does not hold here; a search keeping every non-dominated label per "
+        "state (MODEL.md section 8, the improvement beyond the paper) would never return a "
+        "costlier TEST4 path.\n";
   }
   if (smoothed_broken) {
-    md += "\nWhere only the smoothed TEST4 plan costs more, the search's TEST4 path was the "
-          "cheaper one but smoothing shortened the TEST1 path more: the Theta*-like pass can "
-          "only cut corners between nodes of its own raw path, and a raw path that detours "
-          "through a vision-navigated stretch has fewer long straight shortcuts than one that "
-          "stays on GPS.\n";
+    md +=
+        "\nWhere only the smoothed TEST4 plan costs more, the search's TEST4 path was the "
+        "cheaper one but smoothing shortened the TEST1 path more: the Theta*-like pass can "
+        "only cut corners between nodes of its own raw path, and a raw path that detours "
+        "through a vision-navigated stretch has fewer long straight shortcuts than one that "
+        "stays on GPS.\n";
   }
   md += "\n## All runs\n\n" + benchmark_table(result) + "\n";
-  md += "Columns: cost of the smoothed plan (m^3), its length and flight time, the share of its "
-        "length flown in each navigation and guidance mode, states expanded by A*, and planning "
-        "time (search, re-evaluation and smoothing; one thread).\n\n";
+  md +=
+      "Columns: cost of the smoothed plan (m^3), its length and flight time, the share of its "
+      "length flown in each navigation and guidance mode, states expanded by A*, and planning "
+      "time (search, re-evaluation and smoothing; one thread).\n\n";
 
   for (const std::string& scenario : scenarios_in_order(result)) {
     const BenchmarkRow* first = nullptr;
@@ -338,6 +370,7 @@ std::string benchmark_report(const BenchmarkResult& result) {
     md += "## " + scenario + "\n\n";
     if (first && !first->description.empty()) md += first->description + "\n\n";
     md += "Scenario file: `" + (first ? first->scenario_file : std::string()) + "`.\n\n";
+    if (first && first->plan.georeference) md += georeference_line(*first->plan.georeference);
     for (ExecutionModelKind model : models_in(result)) {
       md += "![" + scenario + ", " + model_name(model) + " model](figures/" +
             plan_figure_name(scenario, model) + ")\n\n";
@@ -347,7 +380,8 @@ std::string benchmark_report(const BenchmarkResult& result) {
             "following; the shaded band is the 2-sigma execution corridor, its thin outline the "
             "augmented (safety) corridor; yellow marks GPS-denied nodes at the flight level.*\n\n";
     }
-    md += "![" + scenario + " availability](figures/" + availability_figure_name(scenario) + ")\n\n";
+    md +=
+        "![" + scenario + " availability](figures/" + availability_figure_name(scenario) + ")\n\n";
     md += "*Where each mode is available at the flight level.*\n\n";
     md += collision_section(result, scenario);
     const std::string comparison = paper_versus_joint(result, scenario);
