@@ -29,3 +29,9 @@ corridor_add_test(io_files_test
 corridor_add_test(io_parameter_ranges_property_test
   SOURCES parameter_ranges_property_test.cc
   DEPENDS corridor::pipeline corridor::plan_io)
+
+# Issue 13: the city keys (map.source, crs, bounds, limits, lat/lon endpoints) on the shipped
+# city files.
+corridor_add_test(city_scenario_test
+  SOURCES city_scenario_test.cc
+  DEPENDS corridor::io)
