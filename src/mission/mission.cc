@@ -17,6 +17,8 @@ constexpr double kLatLonAgreementM = 1.0;
 constexpr double kMetresPerDegreeLat = 111320.0;
 // Planned ground speeds closer than this are one speed (no DO_CHANGE_SPEED between them).
 constexpr double kSpeedResolutionMps = 0.01;
+// Consecutive nodes closer than this are one point (a zero-speed edge).
+constexpr double kMinEdgeLengthM = 1e-3;
 
 std::string node_name(std::size_t i) { return "smoothed.nodes[" + std::to_string(i) + "]"; }
 
@@ -99,13 +101,18 @@ Result<std::vector<PlacedNode>> place_path(const Plan& plan, const GeoFrame& fra
       frame.to_geodetic(Vec3(nodes.front().position.x(), nodes.front().position.y(), home_z_m));
   for (std::size_t i = 0; i < nodes.size(); ++i) {
     const PlanNode& node = nodes[i];
-    if (!node.position.allFinite() || !std::isfinite(node.t_s) || !node.E.allFinite()) {
+    if (!node.position.allFinite() || !std::isfinite(node.t_s) || !node.E.allFinite() ||
+        !node.P.allFinite()) {
       return make_error(ErrorCode::kInvalidInput,
-                        node_name(i) + ": expected finite position, t_s and E");
+                        node_name(i) + ": expected finite position, t_s, P and E");
     }
     if (i > 0 && !(node.t_s > nodes[i - 1].t_s)) {
       return make_error(ErrorCode::kInvalidInput,
                         node_name(i) + ".t_s: expected a time after the previous node's");
+    }
+    if (i > 0 && !((node.position - nodes[i - 1].position).norm() > kMinEdgeLengthM)) {
+      return make_error(ErrorCode::kInvalidInput,
+                        node_name(i) + ".position: expected a node apart from the previous one");
     }
     if (i > 0 && !node.navigation) {
       return make_error(ErrorCode::kInvalidInput,
@@ -152,7 +159,10 @@ Result<Mission> build_mission(const Plan& plan, const GeoFrame& frame,
   if (auto h = frame.mean_sea_level_height_m(mission.home)) mission.home_msl_m = *h;
 
   const bool amsl = options.altitude == AltitudeReference::kMeanSeaLevel;
-  if (amsl && !mission.home_msl_m) {
+  const bool msl_known =
+      mission.home_msl_m && std::all_of(mission.nodes.begin(), mission.nodes.end(),
+                                        [](const PlacedNode& n) { return n.msl_m.has_value(); });
+  if (amsl && !msl_known) {
     return make_error(
         ErrorCode::kInvalidInput,
         "--altitude amsl: " + frame.mean_sea_level_height_m(mission.home).error().message);
@@ -163,11 +173,12 @@ Result<Mission> build_mission(const Plan& plan, const GeoFrame& frame,
            : "above home (the take-off point under the start, at local z " +
                  format_metres(options.home_z_m) + " m)";
   const auto altitude = [&](const PlacedNode& n) { return amsl ? *n.msl_m : n.above_home_m; };
+  double length_m = 0.0;
+  for (std::size_t i = 1; i < nodes.size(); ++i) {
+    length_m += (nodes[i].position - nodes[i - 1].position).norm();
+  }
   mission.cruise_speed_mps =
-      round_to(plan.smoothed.length_m > 0.0 && plan.smoothed.flight_time_s() > 0.0
-                   ? plan.smoothed.length_m / (plan.smoothed.flight_time_s() - nodes.front().t_s)
-                   : edge_speed(nodes[0], nodes[1]),
-               kSpeedResolutionMps);
+      round_to(length_m / (nodes.back().t_s - nodes.front().t_s), kSpeedResolutionMps);
 
   const bool ardupilot = options.firmware == Firmware::kArduPilot;
   auto& items = mission.items;

@@ -457,6 +457,9 @@ TEST(Exports, HostilePlansAreRefusedWithOneMessage) {
   Plan backwards = test_plan();
   backwards.smoothed.nodes[3].t_s = 0.0;
   cases.push_back({"time backwards", backwards, "smoothed.nodes[3].t_s"});
+  Plan repeated = test_plan();
+  repeated.smoothed.nodes[2].position = repeated.smoothed.nodes[1].position;
+  cases.push_back({"repeated node", repeated, "smoothed.nodes[2].position"});
   Plan far = test_plan();
   far.smoothed.nodes[1].lat_lon = Vec2(52.1, 4.36);  // 11 km from its position
   cases.push_back({"lat_lon elsewhere", far, "smoothed.nodes[1].lat_lon"});
