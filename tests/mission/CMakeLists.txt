@@ -22,3 +22,12 @@ foreach(case IN LISTS EXPORT_CLI_CASES)
     set_tests_properties(${case} PROPERTIES FIXTURES_REQUIRED export_plan)
   endif()
 endforeach()
+
+# Issue 14: a Delfshaven plan's waypoints fall on the streets (the city scenario of issue 13).
+if(EXISTS ${PROJECT_SOURCE_DIR}/scenarios/delfshaven.yaml)
+  add_test(NAME ExportCli.DelfshavenWaypointsOnStreets
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/export_cli_test.sh ExportCli.DelfshavenWaypointsOnStreets
+            $<TARGET_FILE:corridor> ${PROJECT_SOURCE_DIR}
+            ${CMAKE_CURRENT_BINARY_DIR}/ExportCli.DelfshavenWaypointsOnStreets)
+  set_tests_properties(ExportCli.DelfshavenWaypointsOnStreets PROPERTIES TIMEOUT 300)
+endif()

@@ -182,6 +182,29 @@ EOF
   [ ! -e swapped.plan ] || fail "a refused export wrote swapped.plan"
 }
 
+# A Delfshaven plan (RD New + NAP city scenario): its exported waypoints, converted back to RD
+# New by cs2cs, lie outside every building footprint of the CityJSON by the safety distance
+# (8 m horizontally, 6 m vertically), less half a voxel's diagonal: the voxelizer marks a node
+# building where its centre is inside a solid, so a wall may lie up to that much nearer than
+# the nearest building node the planner kept its distance from.
+ExportCli.DelfshavenWaypointsOnStreets() {
+  command -v cs2cs >/dev/null || fail "cs2cs (Debian proj-bin) is not installed"
+  run 0 plan "$source_dir/scenarios/delfshaven.yaml" --modes TEST4 -o plan.json
+  run 0 export plan.json -o mission.plan --altitude amsl
+  python3 "$source_dir/tests/mission/check_streets.py" mission.plan \
+    "$source_dir/data/cities/delfshaven.city.json" --safety 8,6 --tolerance 4.25 \
+    >out.txt 2>err.txt || fail "a Delfshaven waypoint is too close to a building"
+  cat out.txt
+  # The relative export of the same plan reads back strictly, positions from its own lat_lon.
+  mkdir -p exports
+  for ext in plan waypoints geojson kml csv; do
+    run 0 export plan.json -o "exports/out.$ext"
+  done
+  python3 "$source_dir/tests/mission/check_exports.py" plan.json exports --georeferenced \
+    >out.txt 2>err.txt || fail "check_exports.py refused the Delfshaven exports"
+  cat out.txt
+}
+
 # A valid plan file with its smoothed path replaced by $1 (a JSON list of nodes).
 plan_with_nodes() {
   python3 - plan.json "$1" "$2" <<'EOF'
