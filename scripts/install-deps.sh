@@ -11,7 +11,10 @@ packages=(
   libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libcairo2-dev
-  libproj-dev proj-data proj-bin libgeographiclib-dev python3 python3-jsonschema nodejs npm  # mission exports
+  # city maps and georeferencing (issue 13)
+  libproj-dev proj-data proj-bin libgeographiclib-dev
+  libosmium2-dev libprotozero-dev libbz2-dev zlib1g-dev libexpat1-dev liboctomap-dev
+  python3 python3-jsonschema nodejs npm  # mission exports' readers (issue 14)
 )
 for extra in "$@"; do
   case "$extra" in
