@@ -52,7 +52,10 @@ Result<std::string> export_plan(const ExportInput& input, ExportFormat format) {
   auto mission = build_mission(*input.plan, *input.frame, input.options);
   if (!mission) return mission.error();
   // The mission formats give home an absolute altitude (plannedHomePosition, WPL item 0).
-  if ((format == ExportFormat::kQgcPlan || format == ExportFormat::kWpl) && !mission->home_msl_m) {
+  // A plan whose datum has no relation to sea level gets 0 there (the autopilot sets home's
+  // altitude when it arms); one whose relation is known but failed (no geoid grid) is refused.
+  if ((format == ExportFormat::kQgcPlan || format == ExportFormat::kWpl) && !mission->home_msl_m &&
+      input.frame->height_datum() != HeightDatum::kUnrelated) {
     return make_error(ErrorCode::kInvalidInput,
                       std::string(to_string(format)) +
                           " needs home's height above mean sea level: " +

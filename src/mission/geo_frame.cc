@@ -24,26 +24,11 @@ std::string format_number(double v) {
 
 }  // namespace
 
-Result<HeightDatum> parse_height_datum(const std::string& name) {
+HeightDatum parse_height_datum(const std::string& name) {
   if (name == "WGS84") return HeightDatum::kWgs84Ellipsoid;
-  if (name == "EGM96") return HeightDatum::kEgm96;
+  if (name == "EGM96" || name == "MSL") return HeightDatum::kEgm96;
   if (name == "NAP") return HeightDatum::kNap;
-  return make_error(ErrorCode::kInvalidInput,
-                    "georeference.height_datum: expected WGS84, EGM96 or NAP (the datums whose "
-                    "relation to the ellipsoid and to mean sea level corridor knows), got '" +
-                        name + "'");
-}
-
-const char* to_string(HeightDatum datum) {
-  switch (datum) {
-    case HeightDatum::kWgs84Ellipsoid:
-      return "WGS84";
-    case HeightDatum::kEgm96:
-      return "EGM96";
-    case HeightDatum::kNap:
-      return "NAP";
-  }
-  return "WGS84";
+  return HeightDatum::kUnrelated;
 }
 
 struct GeoFrame::Impl {
@@ -74,9 +59,13 @@ struct GeoFrame::Impl {
   Impl& operator=(const Impl&) = delete;
 };
 
-GeoFrame::GeoFrame(std::unique_ptr<Impl> impl, HeightDatum datum, LocalFrame frame,
+GeoFrame::GeoFrame(std::unique_ptr<Impl> impl, std::string datum_name, LocalFrame frame,
                    std::string description)
-    : impl_(std::move(impl)), datum_(datum), frame_(frame), description_(std::move(description)) {}
+    : impl_(std::move(impl)),
+      datum_(parse_height_datum(datum_name)),
+      datum_name_(std::move(datum_name)),
+      frame_(frame),
+      description_(std::move(description)) {}
 GeoFrame::GeoFrame(GeoFrame&&) noexcept = default;
 GeoFrame& GeoFrame::operator=(GeoFrame&&) noexcept = default;
 GeoFrame::~GeoFrame() = default;
@@ -91,7 +80,7 @@ Result<GeoFrame> GeoFrame::from_origin(double lat_deg, double lon_deg, double he
   auto impl = std::make_unique<Impl>();
   impl->enu.emplace(lat_deg, lon_deg, height_m);
   impl->origin_height_m = height_m;
-  return GeoFrame(std::move(impl), HeightDatum::kWgs84Ellipsoid, LocalFrame::kEnu,
+  return GeoFrame(std::move(impl), "WGS84", LocalFrame::kEnu,
                   "--origin " + format_number(lat_deg) + "," + format_number(lon_deg) + "," +
                       format_number(height_m) +
                       " (east-north-up; heights above the WGS84 "
@@ -99,8 +88,6 @@ Result<GeoFrame> GeoFrame::from_origin(double lat_deg, double lon_deg, double he
 }
 
 Result<GeoFrame> GeoFrame::from_georeference(const Georeference& g) {
-  auto datum = parse_height_datum(g.height_datum);
-  if (!datum) return datum.error();
   auto impl = std::make_unique<Impl>();
   const std::string description = g.crs + ", local frame " + std::string(to_string(g.local_frame)) +
                                   ", heights in " + g.height_datum;
@@ -110,7 +97,7 @@ Result<GeoFrame> GeoFrame::from_georeference(const Georeference& g) {
     // surface, which a datum offset of tens of metres changes by micrometres over a plan.
     impl->enu.emplace(o.x(), o.y(), o.z());
     impl->origin_height_m = o.z();
-    return GeoFrame(std::move(impl), *datum, LocalFrame::kEnu, description);
+    return GeoFrame(std::move(impl), g.height_datum, LocalFrame::kEnu, description);
   }
 
   PJ* source = proj_create(impl->context, g.crs.c_str());
@@ -149,7 +136,7 @@ Result<GeoFrame> GeoFrame::from_georeference(const Georeference& g) {
     return make_error(ErrorCode::kInternal, "PROJ cannot normalize the axis order of " + g.crs);
   }
   impl->origin_crs = g.origin_crs;
-  GeoFrame frame(std::move(impl), *datum, LocalFrame::kCrs, description);
+  GeoFrame frame(std::move(impl), g.height_datum, LocalFrame::kCrs, description);
 
   // The georeference states the origin twice; a plan whose two agree by less than a metre is
   // one whose every lat_lon can be trusted to be where the plan's positions are.
@@ -207,7 +194,17 @@ Result<double> GeoFrame::egm96_undulation_m(double lat_deg, double lon_deg) cons
   return out.xyz.z;
 }
 
+Status GeoFrame::related_heights() const {
+  if (datum_ != HeightDatum::kUnrelated) return Ok{};
+  return make_error(ErrorCode::kInvalidInput,
+                    "the plan's heights are in '" + datum_name_ +
+                        "', which has no known relation to the WGS84 ellipsoid or to mean sea "
+                        "level (corridor relates WGS84, EGM96, MSL and NAP); altitudes above home "
+                        "(--altitude relative) still work");
+}
+
 Result<double> GeoFrame::ellipsoidal_height_m(const GeoPoint& point) const {
+  if (auto related = related_heights(); !related) return related.error();
   if (datum_ == HeightDatum::kWgs84Ellipsoid) return point.height_m;
   auto n = egm96_undulation_m(point.lat_deg, point.lon_deg);
   if (!n) return n.error();
@@ -215,6 +212,7 @@ Result<double> GeoFrame::ellipsoidal_height_m(const GeoPoint& point) const {
 }
 
 Result<double> GeoFrame::mean_sea_level_height_m(const GeoPoint& point) const {
+  if (auto related = related_heights(); !related) return related.error();
   if (datum_ != HeightDatum::kWgs84Ellipsoid) return point.height_m;
   auto n = egm96_undulation_m(point.lat_deg, point.lon_deg);
   if (!n) return n.error();

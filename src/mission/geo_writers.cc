@@ -94,7 +94,7 @@ std::vector<Vec2> convex_hull(std::vector<Vec2> p) {
 
 Json datum_properties(const GeoFrame& frame, Json properties) {
   properties["height_reference"] = "WGS84 ellipsoid";
-  properties["plan_height_datum"] = to_string(frame.height_datum());
+  properties["plan_height_datum"] = frame.height_datum_name();
   if (frame.height_datum() == HeightDatum::kNap) {
     properties["ellipsoidal_height_from"] =
         "NAP + EGM96 geoid height (NAP taken as EGM96 mean sea level; they differ by decimetres)";

@@ -73,7 +73,9 @@ std::string qgc_plan_text(const Plan& plan, const GeoFrame& frame, const Mission
   side["modes"] = plan.modes;
   side["frame"] = frame.description();
   side["altitudes"] = mission.altitude_datum;
-  side["home_msl_datum"] = frame.mean_sea_level_datum();
+  // plannedHomePosition's altitude is 0 when the plan's datum has no relation to sea level (the
+  // autopilot sets home's altitude itself when it arms; relative altitudes are unaffected).
+  side["home_msl_datum"] = mission.home_msl_m ? Json(frame.mean_sea_level_datum()) : Json();
   side["ekf_source_sets"] = options.firmware == Firmware::kArduPilot ? sets : Json();
   side["segments"] = std::move(segments);
 

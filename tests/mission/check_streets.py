@@ -1,14 +1,17 @@
 #!/usr/bin/env python3
 """A city plan's exported waypoints fall on the streets (issue 14):
 
-  check_streets.py MISSION.plan CITY.city.json --safety XY,Z [--tolerance T]
+  check_streets.py MISSION.plan CITY.city.json --safety XY,Z --resolution RXY,RZ
 
 MISSION.plan is `corridor export --altitude amsl` of a plan of an EPSG:7415 city (heights NAP).
 Every waypoint's lat/lon is converted back to RD New with PROJ's command-line cs2cs (EPSG:4326
 to EPSG:28992), and must lie outside every building footprint (the CityJSON's GroundSurface
-polygons, read here from the city file) by the horizontal safety distance XY, less the lattice's
-rasterization tolerance T, unless it flies above that building's highest point by the vertical
-safety distance Z. Prints the closest approach; exits 1 on a violation.
+polygons, read here from the city file) by the horizontal safety distance XY, unless it flies
+above that building's highest point by the vertical safety distance Z. The planner kept these
+distances from the voxelized city, where a node is building when its centre is inside a solid:
+a wall may then be up to half a voxel diagonal (RXY / sqrt 2) nearer than the nearest building
+node, and a roof up to RZ higher than the highest one, so both distances are checked less
+those tolerances. Prints the closest approach; exits 1 on a violation.
 """
 import argparse
 import json
@@ -66,9 +69,12 @@ def main():
     parser.add_argument("mission")
     parser.add_argument("city")
     parser.add_argument("--safety", required=True)
-    parser.add_argument("--tolerance", type=float, default=0.0)
+    parser.add_argument("--resolution", required=True)
     args = parser.parse_args()
     safety_xy, safety_z = (float(v) for v in args.safety.split(","))
+    res_xy, res_z = (float(v) for v in args.resolution.split(","))
+    min_xy = safety_xy - res_xy / math.sqrt(2)
+    min_z = safety_z - res_z
     doc = json.load(open(args.mission))
     items = [i for i in doc["mission"]["items"] if i["command"] == 16]
     if not items or any(i["frame"] != 0 for i in items):
@@ -83,17 +89,17 @@ def main():
     for k, ((x, y), item) in enumerate(zip(rd, items)):
         h = item["params"][6]
         for oid, top, rings in buildings:
-            if h - safety_z >= top:
+            if h - top >= min_z:
                 continue  # above this building by the vertical safety distance
             d = 0.0 if any(inside(x, y, r) for r in rings) else min(
                 distance_to_ring(x, y, r) for r in rings)
             if d < closest[0]:
                 closest = (d, f"waypoint {k} at RD ({x:.1f}, {y:.1f}), NAP {h:.1f} m, building "
                               f"{oid} (top {top:.1f} m)")
-            if d < safety_xy - args.tolerance:
+            if d < min_xy:
                 failures.append(f"waypoint {k} at RD ({x:.1f}, {y:.1f}), NAP {h:.1f} m is {d:.2f} m "
                                 f"from building {oid} (top {top:.1f} m); expected at least "
-                                f"{safety_xy - args.tolerance:.2f} m")
+                                f"{min_xy:.2f} m")
     for f in failures:
         print("FAIL:", f, file=sys.stderr)
     print(f"{len(items)} waypoints, {len(buildings)} buildings: closest {closest[0]:.2f} m "

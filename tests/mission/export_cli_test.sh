@@ -184,15 +184,16 @@ EOF
 
 # A Delfshaven plan (RD New + NAP city scenario): its exported waypoints, converted back to RD
 # New by cs2cs, lie outside every building footprint of the CityJSON by the safety distance
-# (8 m horizontally, 6 m vertically), less half a voxel's diagonal: the voxelizer marks a node
-# building where its centre is inside a solid, so a wall may lie up to that much nearer than
-# the nearest building node the planner kept its distance from.
+# (8 m horizontally, 6 m vertically) of the scenario's vehicle, less the voxelization's
+# tolerances at its 6 x 6 x 3 m resolution (check_streets.py: a node is building when its
+# centre is inside a solid, so a wall may be half a voxel diagonal nearer and a roof one voxel
+# higher than the building nodes the planner kept its distance from).
 ExportCli.DelfshavenWaypointsOnStreets() {
   command -v cs2cs >/dev/null || fail "cs2cs (Debian proj-bin) is not installed"
   run 0 plan "$source_dir/scenarios/delfshaven.yaml" --modes TEST4 -o plan.json
   run 0 export plan.json -o mission.plan --altitude amsl
   python3 "$source_dir/tests/mission/check_streets.py" mission.plan \
-    "$source_dir/data/cities/delfshaven.city.json" --safety 8,6 --tolerance 4.25 \
+    "$source_dir/data/cities/delfshaven.city.json" --safety 8,6 --resolution 6,3 \
     >out.txt 2>err.txt || fail "a Delfshaven waypoint is too close to a building"
   cat out.txt
   # The relative export of the same plan reads back strictly, positions from its own lat_lon.

@@ -137,15 +137,6 @@ TEST(GeoFrame, GeoreferenceWhoseTwoOriginsDisagreeIsRefused) {
   EXPECT_NE(frame.error().message.find("m apart"), std::string::npos) << frame.error().message;
 }
 
-TEST(GeoFrame, UnknownHeightDatumIsRefused) {
-  Georeference g;
-  g.crs = "EPSG:28992";
-  g.height_datum = "DHHN2016";
-  auto frame = GeoFrame::from_georeference(g);
-  ASSERT_FALSE(frame);
-  EXPECT_NE(frame.error().message.find("WGS84, EGM96 or NAP"), std::string::npos);
-}
-
 TEST(GeoFrame, Egm96GeoidHeights) {
   const GeoFrame frame = delft_origin();
   // EGM96 geoid heights (NGA's EGM96 15' grid): 17.16 m at 0 N 0 E; about 43-44 m over the
@@ -259,6 +250,31 @@ TEST(Mission, SourceSetTableParsing) {
   EXPECT_FALSE(parse_source_set_table("gps=4"));
   EXPECT_FALSE(parse_source_set_table("lidar=1"));
   EXPECT_FALSE(parse_source_set_table("gps"));
+}
+
+TEST(GeoFrame, UnrelatedHeightDatumKeepsRelativeAltitudesOnly) {
+  Georeference g;
+  g.crs = "EPSG:4326";
+  g.origin_lat_lon_h = Vec3(48.135, 10.068, 0);
+  g.height_datum = "ground";  // an OSM city without map.ground_amsl
+  g.local_frame = LocalFrame::kEnu;
+  auto frame = GeoFrame::from_georeference(g);
+  ASSERT_TRUE(frame) << frame.error().message;
+  const Plan plan = test_plan();
+  ExportInput input{&plan, &*frame, {}};
+  auto mission = export_plan(input, ExportFormat::kQgcPlan);
+  ASSERT_TRUE(mission) << mission.error().message;
+  const Json j = Json::parse(*mission);
+  EXPECT_EQ(j["mission"]["plannedHomePosition"][2], 0.0);
+  EXPECT_TRUE(j["corridor"]["home_msl_datum"].is_null());
+  EXPECT_NEAR(j["mission"]["items"][0]["params"][6].get<double>(), 12.0, 1e-6);
+  for (ExportFormat f : {ExportFormat::kGeoJson, ExportFormat::kKml}) {
+    auto text = export_plan(input, f);
+    ASSERT_FALSE(text) << to_string(f);
+    EXPECT_NE(text.error().message.find("'ground'"), std::string::npos) << text.error().message;
+  }
+  input.options.altitude = AltitudeReference::kMeanSeaLevel;
+  EXPECT_FALSE(export_plan(input, ExportFormat::kWpl));
 }
 
 // --- Exports read back by strict readers --------------------------------------------------------

@@ -19,6 +19,11 @@
 //    no NAP grid, so an NAP height is never silently an ellipsoidal one: it is used as the mean
 //    sea level height as it is (NAP and EGM96 differ by decimetres in the Netherlands), and its
 //    ellipsoidal height is NAP + N_EGM96, which `HeightConversion::kNapAsEgm96` marks as such.
+//  - "MSL": a mean sea level the source does not name further (OSM with map.ground_amsl): used
+//    as EGM96.
+//  - any other name ("ground", "unstated", ...): heights with no known relation to the ellipsoid
+//    or to mean sea level. Differences of heights (altitudes above home) are still exact; the
+//    ellipsoidal and mean-sea-level heights are refused with the datum's name.
 // The EGM96 undulation comes from PROJ's egm96_15.gtx (Debian proj-data).
 #pragma once
 
@@ -35,13 +40,12 @@ namespace corridor::mission {
 // How a height in the frame's datum relates to the ellipsoid and to mean sea level.
 enum class HeightDatum {
   kWgs84Ellipsoid,  // "WGS84"
-  kEgm96,           // "EGM96"
+  kEgm96,           // "EGM96", "MSL"
   kNap,             // "NAP": mean sea level as it is; ellipsoidal via EGM96 (approximate)
+  kUnrelated,       // anything else: only height differences are meaningful
 };
 
-// "WGS84", "EGM96", "NAP"; other names are refused with the list.
-Result<HeightDatum> parse_height_datum(const std::string& name);
-const char* to_string(HeightDatum datum);
+HeightDatum parse_height_datum(const std::string& name);
 
 // A point on the Earth: WGS84 degrees, and its height in the frame's datum.
 struct GeoPoint {
@@ -66,6 +70,8 @@ class GeoFrame {
   Vec3 to_local(const GeoPoint& point) const;
 
   HeightDatum height_datum() const { return datum_; }
+  // The datum's name as the plan states it ("NAP", "WGS84", "ground" ...).
+  const std::string& height_datum_name() const { return datum_name_; }
   LocalFrame local_frame() const { return frame_; }
   // "EPSG:7415 (RD New + NAP), local frame crs" or "--origin 51.9,4.45,0 (WGS84 ellipsoid), enu".
   const std::string& description() const { return description_; }
@@ -82,10 +88,13 @@ class GeoFrame {
 
  private:
   struct Impl;
-  explicit GeoFrame(std::unique_ptr<Impl> impl, HeightDatum datum, LocalFrame frame,
+  explicit GeoFrame(std::unique_ptr<Impl> impl, std::string datum_name, LocalFrame frame,
                     std::string description);
+  // An error naming the datum when its heights relate to neither the ellipsoid nor sea level.
+  Status related_heights() const;
   std::unique_ptr<Impl> impl_;
   HeightDatum datum_ = HeightDatum::kWgs84Ellipsoid;
+  std::string datum_name_;
   LocalFrame frame_ = LocalFrame::kEnu;
   std::string description_;
 };
