@@ -26,6 +26,7 @@ struct BenchFlags {
   int jobs = 1;
   std::uint64_t max_expansions = 0;
   double time_limit_s = 0.0;
+  double suboptimality = 1.0;
   std::uint64_t memory_limit_mib = 0;
   bool timing = false;
   int repeat = 5;
@@ -67,6 +68,7 @@ bool parse_runs(const BenchFlags& flags, std::vector<ModeSet>& mode_sets,
 void set_budgets(const BenchFlags& flags, PlannerOptions& planner) {
   planner.max_expansions = flags.max_expansions;
   planner.time_limit_s = flags.time_limit_s;
+  planner.suboptimality = flags.suboptimality;
   planner.memory_limit_bytes = flags.memory_limit_mib << 20;
   planner.cancel = &interrupted();
 }
@@ -200,6 +202,11 @@ void add_bench_command(CLI::App& app) {
                       "Carlo runs; the collision rates go into the report (0: none)")
           ->capture_default_str();
   cmd->add_option("--max-expansions", flags->max_expansions, "Per run, 0: no limit")
+      ->capture_default_str();
+  cmd->add_option("--suboptimality", flags->suboptimality,
+                  "Weighted A*: the plan costs at most this factor times the exact search's "
+                  "(1: exact)")
+      ->check(CLI::Range(1.0, 1e6))
       ->capture_default_str();
   cmd->add_option("--time-limit", flags->time_limit_s, "Seconds per run, 0: no limit")
       ->check(CLI::NonNegativeNumber)

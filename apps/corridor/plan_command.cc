@@ -16,6 +16,7 @@ struct PlanFlags {
   std::string output;
   std::uint64_t max_expansions = 0;
   double time_limit_s = 0.0;
+  double suboptimality = 1.0;
   std::uint64_t memory_limit_mib = 0;
   bool no_smooth = false;
   bool record_time = false;
@@ -48,6 +49,7 @@ int run_plan(const PlanFlags& flags) {
   }
   options.max_expansions = flags.max_expansions;
   options.time_limit_s = flags.time_limit_s;
+  options.suboptimality = flags.suboptimality;
   options.smooth = !flags.no_smooth;
   options.cancel = &interrupted();
 
@@ -138,6 +140,11 @@ void add_plan_command(CLI::App& app) {
   cmd->add_option("-o,--output", flags->output, "Write the plan (corridor-plan/1 JSON) here");
   cmd->add_option("--max-expansions", flags->max_expansions,
                   "Stop after this many expansions with budget_exceeded (0: no limit)")
+      ->capture_default_str();
+  cmd->add_option("--suboptimality", flags->suboptimality,
+                  "Weighted A*: the plan costs at most this factor times the exact search's "
+                  "(1: exact)")
+      ->check(CLI::Range(1.0, 1e6))
       ->capture_default_str();
   cmd->add_option("--time-limit", flags->time_limit_s,
                   "Stop after this many seconds of search with budget_exceeded (0: no limit)")

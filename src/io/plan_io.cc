@@ -406,6 +406,8 @@ std::string plan_to_json(const Plan& plan, const PlanWriteOptions& options) {
                 {"edges_evaluated", plan.stats.edges_evaluated},
                 {"time_ms", options.record_time ? plan.stats.time_ms : 0.0},
                 {"peak_bytes", plan.stats.peak_bytes}};
+  // Only a bounded-suboptimal search states its bound: exact plans keep their bytes.
+  if (plan.stats.suboptimality != 1.0) j["stats"]["suboptimality"] = plan.stats.suboptimality;
   return j.dump(2) + "\n";
 }
 
@@ -489,14 +491,18 @@ Result<Plan> parse_plan(const std::string& json_text, const std::string& source)
     if (!stats->is_object()) {
       r.fail("stats", "an object");
     } else {
-      r.only_keys(*stats, "stats",
-                  {"expanded", "generated", "edges_evaluated", "time_ms", "peak_bytes"});
+      r.only_keys(
+          *stats, "stats",
+          {"expanded", "generated", "edges_evaluated", "time_ms", "peak_bytes", "suboptimality"});
       plan.stats.expanded = r.count(r.member(*stats, "stats", "expanded"), "stats.expanded");
       plan.stats.generated = r.count(r.member(*stats, "stats", "generated"), "stats.generated");
       plan.stats.edges_evaluated =
           r.count(r.member(*stats, "stats", "edges_evaluated", false), "stats.edges_evaluated");
       plan.stats.time_ms = r.number(r.member(*stats, "stats", "time_ms"), "stats.time_ms");
       plan.stats.peak_bytes = r.count(r.member(*stats, "stats", "peak_bytes"), "stats.peak_bytes");
+      if (const Json* w = r.member(*stats, "stats", "suboptimality", false)) {
+        plan.stats.suboptimality = r.number(w, "stats.suboptimality");
+      }
     }
   }
   if (r.failed()) return make_error(ErrorCode::kInvalidInput, r.error());

@@ -57,18 +57,23 @@ class OpenList {
 
   bool empty() const { return size_ == 0; }
   std::size_t size() const { return size_; }
+  // Bytes of the entries' buffers (their capacities: what the list holds from the allocator).
+  std::size_t bytes() const {
+    return capacity_ * sizeof(OpenEntry) + ring_.capacity() * sizeof(ring_[0]);
+  }
 
   void push(const OpenEntry& entry) {
     ++size_;
     const std::uint64_t bucket = bucket_of(entry.f);
     if (bucket <= current_) {
-      heap_.push_back(entry);
+      append(heap_, entry);
       std::push_heap(heap_.begin(), heap_.end(), LowerPriority{});
     } else if (bucket - current_ < kRing) {
-      ring_[bucket % kRing].push_back(entry);
+      append(ring_[bucket % kRing], entry);
       ++in_ring_;
     } else {
-      far_.push(entry);
+      append(far_, entry);
+      std::push_heap(far_.begin(), far_.end(), LowerPriority{});
     }
   }
 
@@ -86,6 +91,12 @@ class OpenList {
   static constexpr std::uint64_t kRing = 4096;
   static constexpr std::uint64_t kLast = std::uint64_t(1) << 62;
 
+  void append(std::vector<OpenEntry>& entries, const OpenEntry& entry) {
+    const std::size_t before = entries.capacity();
+    entries.push_back(entry);
+    capacity_ += entries.capacity() - before;
+  }
+
   std::uint64_t bucket_of(double f) const {
     const double b = f / width_;
     // Keys are >= 0; a negative one counts as the first bucket, and huge or non-finite keys all
@@ -98,21 +109,27 @@ class OpenList {
   void advance() {
     if (in_ring_ == 0) {
       // Jump to the far heap's first bucket.
-      current_ = bucket_of(far_.top().f) - 1;
+      current_ = bucket_of(far_.front().f) - 1;
     }
     do {
       ++current_;
       // Entries of the far heap whose bucket the ring now covers move into it.
-      while (!far_.empty() && bucket_of(far_.top().f) - current_ < kRing) {
-        const std::uint64_t bucket = bucket_of(far_.top().f);
-        ring_[bucket % kRing].push_back(far_.top());
+      while (!far_.empty() && bucket_of(far_.front().f) - current_ < kRing) {
+        const std::uint64_t bucket = bucket_of(far_.front().f);
+        std::pop_heap(far_.begin(), far_.end(), LowerPriority{});
+        append(ring_[bucket % kRing], far_.back());
         ++in_ring_;
-        far_.pop();
+        far_.pop_back();
       }
     } while (ring_[current_ % kRing].empty());
     std::vector<OpenEntry>& slot = ring_[current_ % kRing];
     in_ring_ -= slot.size();
-    heap_.swap(slot);  // heap_ was empty: the buffers trade places, nothing is allocated
+    heap_.swap(slot);
+    // The finished bucket's buffer (now in the slot, empty) is freed rather than kept: every
+    // slot keeping the largest buffer it ever held made the ring hold several times the live
+    // entries (issue 16: about 700 MB of the 1.85 GB of downtown at 2 m).
+    capacity_ -= slot.capacity();
+    std::vector<OpenEntry>().swap(slot);
     std::make_heap(heap_.begin(), heap_.end(), LowerPriority{});
   }
 
@@ -122,8 +139,9 @@ class OpenList {
   // Bucket b, current_ < b < current_ + kRing, at ring_[b % kRing].
   std::vector<std::vector<OpenEntry>> ring_;
   std::size_t in_ring_ = 0;
-  std::priority_queue<OpenEntry, std::vector<OpenEntry>, LowerPriority> far_;
+  std::vector<OpenEntry> far_;  // buckets from current_ + kRing on, a heap
   std::size_t size_ = 0;
+  std::size_t capacity_ = 0;  // entries the buffers above can hold
 };
 
 }  // namespace corridor::internal

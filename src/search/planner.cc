@@ -159,6 +159,7 @@ class Search {
         moves_(internal::lattice_moves(g_, context.cost, evaluator_.safety_shape_matrix())),
         statics_(context, evaluator_.safety_shape_matrix()),
         S_(evaluator_.safety_shape_matrix()),
+        weight_(options.suboptimality),
         states_(g_.node_count() * kNavigationModeCount * kGuidanceModeCount),
         open_(open_bucket_width()) {}
 
@@ -176,7 +177,7 @@ class Search {
     root.h = heuristic(start, g_.position(start), goal_position);
     const StateId root_state = state_id(start, root.navigation, root.guidance);
     states_.set(root_state, 0);
-    open_.push({root.h, root.h, 0.0, root_state, 0, -1});
+    open_.push({key(0.0, root.h), root.h, 0.0, root_state, 0, -1});
 
     std::int32_t reached_goal = -1;
     std::int32_t closest = 0;
@@ -207,6 +208,7 @@ class Search {
     result.stats.generated = generated_;
     result.stats.edges_evaluated = edges_evaluated_;
     result.stats.peak_bytes = peak_bytes_;
+    result.stats.suboptimality = weight_;
     result.stats.time_ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 
@@ -238,6 +240,11 @@ class Search {
   double heuristic(NodeId node, const Vec3& position, const Vec3& goal_position) const {
     return std::max(context_.cost.heuristic(position, goal_position), cost_to_go_.at(node));
   }
+
+  // The open list's key: f = g + w h (w = 1: A*; 1 * h == h exactly, so the exact search's keys
+  // are bit for bit those of g + h). The lazy-move argument holds for any w: a move's floor and
+  // its successor's label share the node's h, so a cheaper floor still has a smaller key.
+  double key(double g, double h) const { return g + weight_ * h; }
 
   std::optional<std::string> check_budget(std::uint64_t expansions,
                                           std::chrono::steady_clock::time_point t0) const {
@@ -274,8 +281,8 @@ class Search {
   }
 
   std::uint64_t bytes_in_use() const {
-    return labels_.bytes() + beliefs_.bytes() + open_.size() * sizeof(OpenEntry) + states_.bytes() +
-           statics_.bytes() + evaluator_.cache_bytes();
+    return labels_.bytes() + beliefs_.bytes() + open_.bytes() + states_.bytes() + statics_.bytes() +
+           evaluator_.cache_bytes();
   }
 
   // Lazy edge evaluation: expanding a label only queues its moves, each keyed by the floor of its
@@ -304,7 +311,7 @@ class Search {
       StateList first;
       if (improvable_states(nb, g_floor, first, 1) == 0) continue;
       ++from.pending;
-      open_.push({g_floor + h, h, g_floor, state_id(nb, NavigationMode(0), GuidanceMode(0)),
+      open_.push({key(g_floor, h), h, g_floor, state_id(nb, NavigationMode(0), GuidanceMode(0)),
                   from_label, std::int8_t(m)});
     }
   }
@@ -408,7 +415,7 @@ class Search {
       label.guidance = guid;
       label.closed = false;
       ++generated_;
-      open_.push({g + entry.h, entry.h, g, state, index, -1});
+      open_.push({key(g, entry.h), entry.h, g, state, index, -1});
     }
   }
 
@@ -462,6 +469,7 @@ class Search {
   std::array<Move, 26> moves_;
   StaticClearance statics_;
   Mat3 S_;
+  double weight_;
   StateTable states_;
   internal::PagedVector<SearchLabel, 14> labels_;
   BeliefPool<N> beliefs_;
@@ -535,6 +543,11 @@ void solve_with(const PlanningContext& context, const PlannerOptions& options,
   if (std::string problem = endpoint_problem<N>(context, options.execution_model, start, goal);
       !problem.empty()) {
     result.message = problem;
+    return;
+  }
+  if (!(options.suboptimality >= 1.0) || !std::isfinite(options.suboptimality)) {
+    result.message = "suboptimality must be a finite factor of at least 1, got " +
+                     format_number(options.suboptimality);
     return;
   }
   if (result.modes.empty()) {

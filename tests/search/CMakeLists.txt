@@ -8,3 +8,7 @@ corridor_add_test(search_open_list_test
   SOURCES open_list_test.cc
   DEPENDS corridor::core)
 target_include_directories(search_open_list_test PRIVATE ${PROJECT_SOURCE_DIR}/src)
+
+corridor_add_test(search_suboptimality_test
+  SOURCES suboptimality_test.cc
+  DEPENDS corridor::pipeline corridor::plan_io corridor::io)

@@ -54,6 +54,9 @@ struct PlanStats {
   std::uint64_t edges_evaluated = 0;
   double time_ms = 0.0;
   std::uint64_t peak_bytes = 0;
+  // The search's stated bound on its cost over the exact search's: the heuristic weight w of
+  // PlannerOptions::suboptimality (1: exact). Written to the plan file only when above 1.
+  double suboptimality = 1.0;
 };
 
 struct Plan {

@@ -33,6 +33,11 @@ struct PlannerOptions {
   double time_limit_s = 0.0;             // 0: no limit (wall clock)
   std::uint64_t memory_limit_bytes = 0;  // 0: no limit (search labels and open list)
   bool smooth = true;                    // run the Theta*-like post-processing (pipeline)
+  // Bounded-suboptimal search (weighted A*, issue 16): keys are g + w h with the consistent
+  // heuristic h, so the path found costs at most w times what the exact search (w = 1, the
+  // default) finds on the same graph, for far fewer expansions on large maps. w >= 1; the plan
+  // records it (PlanStats::suboptimality).
+  double suboptimality = 1.0;
   const std::atomic<bool>* cancel = nullptr;  // set to true to stop (treated as a budget)
 };
 
