@@ -14,6 +14,7 @@
 #include <unordered_map>
 #include <utility>
 
+#include "corridor/core/text.h"
 #include "shell_check.h"
 
 namespace corridor::city {
@@ -60,31 +61,12 @@ const json& member(const json& obj, const char* key, const Place& place, const s
 
 std::string type_name(const json& v) { return v.type_name(); }
 
-// Maximum nesting of [ and { outside strings, checked before parsing so that a hostile file
-// cannot make the parser (or the destructor of its result) recurse without bound.
+// Nesting checked before parsing, so that a hostile file cannot make the parser (or the
+// destructor of its result) recurse without bound.
 void check_nesting(std::string_view text, int max_depth, const Place& place) {
-  int depth = 0;
-  bool in_string = false;
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    const char c = text[i];
-    if (in_string) {
-      if (c == '\\') {
-        ++i;
-      } else if (c == '"') {
-        in_string = false;
-      }
-      continue;
-    }
-    if (c == '"') {
-      in_string = true;
-    } else if (c == '[' || c == '{') {
-      if (++depth > max_depth) {
-        place.fail("nesting deeper than " + std::to_string(max_depth) + " levels at byte " +
-                   std::to_string(i) + " (CityJSON needs 7)");
-      }
-    } else if (c == ']' || c == '}') {
-      --depth;
-    }
+  if (const std::size_t at = json_nesting_beyond(text, max_depth); at != std::string_view::npos) {
+    place.fail("nesting deeper than " + std::to_string(max_depth) + " levels at byte " +
+               std::to_string(at) + " (CityJSON needs 7)");
   }
 }
 

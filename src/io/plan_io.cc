@@ -119,31 +119,6 @@ std::string covariance_problem(const Mat6& m) {
   return {};
 }
 
-// The byte offset where `text` nests arrays and objects deeper than `limit`, or npos. Strings are
-// skipped (with their escapes), so brackets inside them do not count. nlohmann-json has no depth
-// limit of its own; a plan nests 6 levels (top, path, nodes, node, matrix, row).
-std::size_t nesting_beyond(std::string_view text, int limit) {
-  int depth = 0;
-  bool in_string = false;
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    const char c = text[i];
-    if (in_string) {
-      if (c == '\\') {
-        ++i;
-      } else if (c == '"') {
-        in_string = false;
-      }
-    } else if (c == '"') {
-      in_string = true;
-    } else if (c == '[' || c == '{') {
-      if (++depth > limit) return i;
-    } else if (c == ']' || c == '}') {
-      --depth;
-    }
-  }
-  return std::string_view::npos;
-}
-
 // Strict reading: each accessor checks the type and reports the key path.
 class Reader {
  public:
@@ -275,7 +250,8 @@ class Reader {
       if (const auto f = parse_local_frame(frame)) {
         g.local_frame = *f;
       } else {
-        fail(join(key, "local_frame"), "\"crs\" or \"enu\", got '" + escaped_excerpt(frame, 40) + "'");
+        fail(join(key, "local_frame"),
+             "\"crs\" or \"enu\", got '" + escaped_excerpt(frame, 40) + "'");
       }
     }
     if (!failed() && g.crs.empty()) fail(join(key, "crs"), "a CRS name such as EPSG:7415");
@@ -425,7 +401,7 @@ Result<Plan> parse_plan(const std::string& json_text, const std::string& source)
                                                     std::to_string(kMaxPlanBytes >> 20) +
                                                     " MiB a plan may have");
   }
-  if (const std::size_t at = nesting_beyond(json_text, kMaxNesting); at != std::string::npos) {
+  if (const std::size_t at = json_nesting_beyond(json_text, kMaxNesting); at != std::string::npos) {
     return make_error(ErrorCode::kInvalidInput, source + ": JSON nested deeper than " +
                                                     std::to_string(kMaxNesting) +
                                                     " levels at byte " + std::to_string(at) +

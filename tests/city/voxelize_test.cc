@@ -113,6 +113,14 @@ Agreement compare(const CityModel& model, const Vec3& res, std::size_t stride,
   return a;
 }
 
+LatticeGeometry lattice(const Vec3& origin, const Vec3& resolution, const NodeIndex& size) {
+  LatticeGeometry g;
+  g.origin = origin;
+  g.resolution = resolution;
+  g.size = size;
+  return g;
+}
+
 bool by_rays(const CityObject& o, const Vec3& p) { return test::inside_object(o, p); }
 
 // Delft LoD1: inside the xy footprint (the union of the roof polygons, point in polygon) and
@@ -260,11 +268,8 @@ TEST(Voxelize, TerrainFromTheData) {
   // Delfshaven: every GroundSurface is at NAP 0, so is every column, and the nodes at z = 0
   // outside buildings are ground.
   const CityModel m = load_local("delfshaven.city.json", kRotterdam);
-  LatticeGeometry g;
-  g.origin = Vec3(0.0, 0.0, 0.0);
-  g.resolution = Vec3(2.0, 2.0, 3.0);
-  g.size = {523, 326, 16};
-  OccupancyMap map(g);
+  OccupancyMap map(lattice(Vec3(0.0, 0.0, 0.0), Vec3(2.0, 2.0, 3.0), {523, 326, 16}));
+  const LatticeGeometry& g = map.geometry();
   const Result<VoxelizeReport> r = voxelize(m, map);
   ASSERT_TRUE(r.ok()) << r.error().message;
   EXPECT_EQ(r->columns_ground_surface, 0u);
@@ -282,16 +287,14 @@ TEST(Voxelize, TerrainFromTheData) {
   }
   // Delft: roads and land use give the ground where they are; bridges are sheets (other).
   const CityModel d = load_local("delft.json", kDelft);
-  LatticeGeometry gd;
-  gd.origin = Vec3(0.0, 0.0, -1.5);
-  gd.resolution = Vec3(2.0, 2.0, 1.0);
-  gd.size = {263, 165, 20};
-  OccupancyMap dm(gd);
+  OccupancyMap dm(lattice(Vec3(0.0, 0.0, -1.5), Vec3(2.0, 2.0, 1.0), {263, 165, 20}));
+  const LatticeGeometry& gd = dm.geometry();
   const Result<VoxelizeReport> rd = voxelize(d, dm);
   ASSERT_TRUE(rd.ok()) << rd.error().message;
   EXPECT_GT(rd->columns_ground_surface, 5000u);
   EXPECT_GT(rd->other_nodes, 0u);
-  EXPECT_EQ(rd->open_columns, rd->columns_ground_building > 0 ? rd->open_columns : 0u);
+  // No Delft LoD1 solid has a floor: every column under a building is open (filled full height).
+  EXPECT_GT(rd->open_columns, 2000u);
   // Under building b1105d28c (lowest vertex 0.352) the terrain is its ground.
   const NodeIndex under = gd.nearest_unclamped(Vec3(396.359, 54.834, 0.0));
   EXPECT_DOUBLE_EQ(dm.terrain_elevation(under.i, under.j), 0.352);

@@ -13,4 +13,9 @@ namespace corridor {
 // "..." when `text` was longer.
 std::string escaped_excerpt(std::string_view text, std::size_t limit);
 
+// The byte offset where JSON `text` nests arrays and objects deeper than `limit`, or npos.
+// Strings are skipped (with their escapes), so brackets inside them do not count. nlohmann-json
+// has no depth limit of its own: readers check this before parsing.
+std::size_t json_nesting_beyond(std::string_view text, int limit);
+
 }  // namespace corridor
