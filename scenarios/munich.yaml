@@ -1,5 +1,5 @@
 # munich: an OpenStreetMap extract (data/cities/munich_small.osm, osmnx test data,
-# (c) OpenStreetMap contributors, ODbL 1.0): 33 building ways, 8 of them with building:levels,
+# (c) OpenStreetMap contributors, ODbL 1.0): 34 building ways (32 rings), 9 with building:levels,
 # none with a height tag.
 #
 # What it shows: buildings extruded from OSM footprints (levels x 3 m, else the default 10 m),
@@ -8,7 +8,7 @@
 # longitude. OSM has no terrain: the ground is flat and every height is above it.
 name: munich
 description: >-
-  An OpenStreetMap extract (33 buildings, heights from levels or a default) in an ENU frame,
+  An OpenStreetMap extract (32 buildings, heights from levels or a default) in an ENU frame,
   with a ceiling and a no-fly zone written in WGS84. Data: (c) OpenStreetMap contributors,
   ODbL 1.0 (extract from the osmnx test data).
 

@@ -207,12 +207,11 @@ std::optional<double> parse_osm_metres(const char* text) {
   return v;
 }
 
-Result<CityModel> read_osm(const std::string& path, const OsmReadOptions& options,
-                           OsmReadStats* stats_out) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) {
-    return make_error(ErrorCode::kIo, path + ": cannot open: not a readable file");
-  }
+namespace {
+
+// `path` names the data in messages; `file` is where libosmium reads it from.
+Result<CityModel> read_osm_file(const osmium::io::File& file, const std::string& path,
+                                const OsmReadOptions& options, OsmReadStats* stats_out) {
   OsmReadStats stats;
   CityModel model;
   model.source_file = path;
@@ -220,7 +219,6 @@ Result<CityModel> read_osm(const std::string& path, const OsmReadOptions& option
   model.crs = "EPSG:4326";
   model.crs_as_written = "WGS84 longitude/latitude (OSM)";
   try {
-    const osmium::io::File file(path);
     osmium::area::Assembler::config_type config;
     osmium::TagsFilter filter{false};
     filter.add_rule(true, osmium::TagMatcher{"building"});
@@ -312,6 +310,33 @@ Result<CityModel> read_osm(const std::string& path, const OsmReadOptions& option
   update_box(model);
   if (stats_out != nullptr) *stats_out = stats;
   return model;
+}
+
+}  // namespace
+
+Result<CityModel> read_osm(const std::string& path, const OsmReadOptions& options,
+                           OsmReadStats* stats) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    return make_error(ErrorCode::kIo, path + ": cannot open: not a readable file");
+  }
+  try {
+    return read_osm_file(osmium::io::File(path), path, options, stats);
+  } catch (const std::exception& e) {  // an unknown file name suffix
+    return make_error(ErrorCode::kInvalidInput,
+                      path + ": not readable as OpenStreetMap data (" + e.what() + ")");
+  }
+}
+
+Result<CityModel> parse_osm(std::string_view data, const std::string& source_name,
+                            const std::string& format, const OsmReadOptions& options,
+                            OsmReadStats* stats) {
+  if (format != "osm" && format != "pbf") {
+    return make_error(ErrorCode::kInvalidInput,
+                      source_name + ": OSM data format must be osm or pbf, got " + format);
+  }
+  return read_osm_file(osmium::io::File(data.data(), data.size(), format), source_name, options,
+                       stats);
 }
 
 }  // namespace corridor::city

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <mutex>
+#include <optional>
 #include <string_view>
 
 namespace corridor::geo {
@@ -171,37 +172,46 @@ Result<CrsConverter> CrsConverter::create(const std::string& crs) {
   return CrsConverter(std::move(impl));
 }
 
+// One horizontal conversion through `to_wgs84` (forward: CRS -> lon/lat; else back); nullopt
+// with PROJ's reason in `problem` when the point cannot be converted.
+std::optional<Vec2> CrsConverter::horizontal(const Vec2& in, bool forward,
+                                             std::string& problem) const {
+  const std::lock_guard lock(impl_->mutex);
+  proj_errno_reset(impl_->to_wgs84.get());
+  const PJ_COORD out = proj_trans(impl_->to_wgs84.get(), forward ? PJ_FWD : PJ_INV,
+                                  proj_coord(in.x(), in.y(), 0.0, 0.0));
+  if (!std::isfinite(out.xy.x) || !std::isfinite(out.xy.y) || out.xy.x == HUGE_VAL) {
+    problem = proj_error(impl_->context.get());
+    return std::nullopt;
+  }
+  return Vec2(out.xy.x, out.xy.y);
+}
+
 Result<Vec2> CrsConverter::to_lat_lon(const Vec2& xy_crs) const {
   if (!xy_crs.allFinite()) return invalid("cannot convert a non-finite coordinate to WGS84");
-  const std::lock_guard lock(impl_->mutex);
-  PJ_COORD in = proj_coord(xy_crs.x(), xy_crs.y(), 0.0, 0.0);
-  proj_errno_reset(impl_->to_wgs84.get());
-  const PJ_COORD out = proj_trans(impl_->to_wgs84.get(), PJ_FWD, in);
-  if (!std::isfinite(out.xy.x) || !std::isfinite(out.xy.y) || out.xy.x == HUGE_VAL) {
+  std::string problem;
+  const std::optional<Vec2> lon_lat = horizontal(xy_crs, true, problem);
+  if (!lon_lat) {
     return invalid("cannot convert (" + std::to_string(xy_crs.x()) + ", " +
                    std::to_string(xy_crs.y()) + ") in " + impl_->info.name + " to WGS84 (" +
-                   proj_error(impl_->context.get()) + ")");
+                   problem + ")");
   }
-  return Vec2(out.xy.y, out.xy.x);
+  return Vec2(lon_lat->y(), lon_lat->x());
 }
 
 Result<Vec2> CrsConverter::from_lat_lon(const Vec2& lat_lon_deg) const {
+  const std::string where = "latitude " + std::to_string(lat_lon_deg.x()) + ", longitude " +
+                            std::to_string(lat_lon_deg.y());
   if (!lat_lon_deg.allFinite() || std::abs(lat_lon_deg.x()) > 90.0 ||
       std::abs(lat_lon_deg.y()) > 180.0) {
-    return invalid("latitude " + std::to_string(lat_lon_deg.x()) + ", longitude " +
-                   std::to_string(lat_lon_deg.y()) +
+    return invalid(where +
                    " is not a WGS84 position (latitude in [-90, 90], longitude in [-180, 180])");
   }
-  const std::lock_guard lock(impl_->mutex);
-  PJ_COORD in = proj_coord(lat_lon_deg.y(), lat_lon_deg.x(), 0.0, 0.0);
-  proj_errno_reset(impl_->to_wgs84.get());
-  const PJ_COORD out = proj_trans(impl_->to_wgs84.get(), PJ_INV, in);
-  if (!std::isfinite(out.xy.x) || !std::isfinite(out.xy.y) || out.xy.x == HUGE_VAL) {
-    return invalid("cannot convert latitude " + std::to_string(lat_lon_deg.x()) + ", longitude " +
-                   std::to_string(lat_lon_deg.y()) + " to " + impl_->info.name + " (" +
-                   proj_error(impl_->context.get()) + ")");
-  }
-  return Vec2(out.xy.x, out.xy.y);
+  std::string problem;
+  const std::optional<Vec2> xy = horizontal({lat_lon_deg.y(), lat_lon_deg.x()}, false, problem);
+  if (!xy)
+    return invalid("cannot convert " + where + " to " + impl_->info.name + " (" + problem + ")");
+  return *xy;
 }
 
 Result<double> CrsConverter::ellipsoidal_height(const Vec3& xyz_crs) const {

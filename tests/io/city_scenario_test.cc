@@ -47,9 +47,9 @@ TEST(CityScenario, DelfshavenIsGeoreferencedInRdNew) {
   // printf "90409 435440\n" | cs2cs -d 10 EPSG:28992 EPSG:4326 -> 51.9037127366 4.4486271296
   EXPECT_NEAR(g.origin_lat_lon_h.x(), 51.9037127366, 1e-7);
   EXPECT_NEAR(g.origin_lat_lon_h.y(), 4.4486271296, 1e-7);
-  // 1045 m x 650 m x 24 m at 6 x 6 x 3 m.
-  EXPECT_EQ(s->lattice.size.i, 175);
-  EXPECT_EQ(s->lattice.size.j, 109);
+  // 1045 m x 650 m x 24 m at 8 x 8 x 3 m.
+  EXPECT_EQ(s->lattice.size.i, 131);
+  EXPECT_EQ(s->lattice.size.j, 82);
   EXPECT_EQ(s->lattice.size.k, 9);
   EXPECT_EQ(s->lattice.origin, Vec3::Zero());
   // The goal in RD New: exactly CRS - origin_crs; 12 m above the terrain of its column.

@@ -27,6 +27,7 @@
 
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include "corridor/city/city_model.h"
 #include "corridor/core/result.h"
@@ -54,6 +55,12 @@ struct OsmReadStats {
 // Reads `path`; `format_hint` "osm" or empty (the file extension decides XML, bz2, gz or PBF).
 Result<CityModel> read_osm(const std::string& path, const OsmReadOptions& options,
                            OsmReadStats* stats = nullptr);
+
+// The same from data in memory: `format` "osm" (XML) or "pbf"; `source_name` names it in
+// messages (the fuzz target's entry point).
+Result<CityModel> parse_osm(std::string_view data, const std::string& source_name,
+                            const std::string& format, const OsmReadOptions& options,
+                            OsmReadStats* stats = nullptr);
 
 // The number in an OSM length tag, in metres ("12", "12 m", "12.5m"), or nullopt.
 std::optional<double> parse_osm_metres(const char* text);

@@ -19,6 +19,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "corridor/core/result.h"
@@ -64,6 +65,7 @@ class CrsConverter {
   explicit CrsConverter(std::unique_ptr<Impl> impl);
   // Finds a real (non-ballpark) operation to WGS84 ellipsoidal heights, once; under the mutex.
   void prepare_ellipsoidal() const;
+  std::optional<Vec2> horizontal(const Vec2& in, bool forward, std::string& problem) const;
   std::unique_ptr<Impl> impl_;
 };
 
