@@ -14,7 +14,10 @@ set(CLI_CASES
   CliPlan.SameBytesForAnyThreadCount
   CliSimulate.LimitsWritePartialReports
   CliSimulate.CtrlCStopsCleanlyWithAPartialReport
-  CliSimulate.SameBytesForAnyThreadCount)
+  CliSimulate.SameBytesForAnyThreadCount
+  CliView.BadInputsWriteNothing
+  CliProgress.NothingWhenStderrIsNotATerminal
+  CliProgress.OnATerminalRedrawnInPlace)
 foreach(case IN LISTS CLI_CASES)
   add_test(NAME ${case}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh ${case} $<TARGET_FILE:corridor>
@@ -22,11 +25,3 @@ foreach(case IN LISTS CLI_CASES)
   set_tests_properties(${case} PROPERTIES TIMEOUT 120)
 endforeach()
 
-# corridor view and the progress line (issue 14).
-foreach(case CliView.BadInputsWriteNothing CliProgress.NothingWhenStderrIsNotATerminal
-             CliProgress.OnATerminalRedrawnInPlace)
-  add_test(NAME ${case}
-    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/view_progress_test.sh ${case} $<TARGET_FILE:corridor>
-            ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/${case})
-  set_tests_properties(${case} PROPERTIES TIMEOUT 120)
-endforeach()

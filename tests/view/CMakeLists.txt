@@ -12,6 +12,6 @@ if(CORRIDOR_VIEWER_BUILT)
       --source ${PROJECT_SOURCE_DIR} --out ${CMAKE_CURRENT_BINARY_DIR}/screenshots)
 else()
   add_test(NAME view_browser
-    COMMAND sh -c "echo 'view_browser: skipped: this build has no viewer (node and npm were not found)'; exit 77")
+    COMMAND sh -c "echo 'view_browser: skipped: ${CORRIDOR_VIEWER_MISSING}'; exit 77")
 endif()
 set_tests_properties(view_browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT ${CORRIDOR_TEST_TIMEOUT})
