@@ -59,7 +59,7 @@ class OpenList {
   std::size_t size() const { return size_; }
   // Bytes of the entries' buffers (their capacities: what the list holds from the allocator).
   std::size_t bytes() const {
-    return capacity_ * sizeof(OpenEntry) + ring_.capacity() * sizeof(ring_[0]);
+    return capacity_ * sizeof(OpenEntry) + ring_.capacity() * sizeof(std::vector<OpenEntry>);
   }
 
   void push(const OpenEntry& entry) {
