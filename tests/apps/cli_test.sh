@@ -539,6 +539,7 @@ CliIssue12.BenchInterruptedLeavesWhatItDidNotProduce() {
     fail "the TEST1 run never started but its plan changed"
   grep -l '"message": "interrupted after' out/plans/*.json >/dev/null ||
     fail "the interrupted run's partial plan is missing"
+}
 
 # --- corridor view and the progress line (issue 14) ---
 
