@@ -38,7 +38,7 @@ demo: build
 # scenario's `name`.
 demo-viewer:
 	@mkdir -p results/viewer
-	@for s in $(SUITE); do \
+	@for s in $(SUITE) $(CITIES); do \
 	  n=$$(sed -n 's/^name: *//p' $$s | head -n 1); p=results/plans/$$n-TEST4-joint.json; \
 	  $(CORRIDOR) simulate $$p --scenario $$s --runs 200 --json-trajectories 30 --no-baseline \
 	    --quiet -o results/viewer/$$n-sim >/dev/null && \
