@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <osmium/area/assembler.hpp>
 #include <osmium/area/multipolygon_manager.hpp>
@@ -107,17 +108,19 @@ template <class Tags>
 Heights building_heights(const Tags& tags, const OsmReadOptions& o, OsmReadStats& stats) {
   Heights h;
   const char* height = tags.get_value_by_key("height");
-  const std::optional<double> height_m =
-      height != nullptr ? parse_osm_metres(height) : std::nullopt;
-  if (height != nullptr && !height_m) ++stats.height_unparsable;
+  // NaN where a tag is absent or unparsable (NaN > 0 is false). Plain doubles rather than
+  // optionals: GCC 12 reports the optional's value as maybe-uninitialized once this is inlined.
+  constexpr double kAbsent = std::numeric_limits<double>::quiet_NaN();
+  const double height_m = height != nullptr ? parse_osm_metres(height).value_or(kAbsent) : kAbsent;
+  if (height != nullptr && std::isnan(height_m)) ++stats.height_unparsable;
   const char* levels = tags.get_value_by_key("building:levels");
-  const std::optional<double> level_count =
-      levels != nullptr ? parse_osm_metres(levels) : std::nullopt;
-  if (height_m && *height_m > 0.0) {
-    h.top = *height_m;
+  const double level_count =
+      levels != nullptr ? parse_osm_metres(levels).value_or(kAbsent) : kAbsent;
+  if (height_m > 0.0) {
+    h.top = height_m;
     h.source = "height";
-  } else if (level_count && *level_count > 0.0) {
-    h.top = *level_count * o.level_height_m;
+  } else if (level_count > 0.0) {
+    h.top = level_count * o.level_height_m;
     if (const char* roof = tags.get_value_by_key("roof:height")) {
       if (const auto r = parse_osm_metres(roof); r && *r > 0.0) h.top += *r;
     }
