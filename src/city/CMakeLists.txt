@@ -5,9 +5,6 @@ corridor_add_library(city
 # OpenStreetMap (libosmium, header-only: XML through expat, .bz2/.gz through bzip2/zlib, PBF
 # through protozero + zlib) and OctoMap (liboctomap) readers (owned by the georeferencing part
 # of issue 13).
-find_package(EXPAT REQUIRED)
-find_package(BZip2 REQUIRED)
-find_package(ZLIB REQUIRED)
 find_path(OSMIUM_INCLUDE_DIR osmium/osm.hpp REQUIRED)
 find_path(PROTOZERO_INCLUDE_DIR protozero/pbf_reader.hpp REQUIRED)
 find_package(octomap REQUIRED CONFIG)

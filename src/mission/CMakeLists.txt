@@ -1,8 +1,6 @@
 # A plan placed on the Earth and written for autopilots, ground stations and GIS (FORMATS.md
 # "Exports", docs/missions.md). PROJ converts projected CRSs and EGM96 heights; GeographicLib's
 # LocalCartesian is the east-north-up frame.
-find_package(PROJ 9 REQUIRED CONFIG)
-pkg_check_modules(GEOGRAPHICLIB REQUIRED IMPORTED_TARGET geographiclib)
 corridor_add_library(mission
   SOURCES
     geo_frame.cc

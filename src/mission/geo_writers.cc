@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
+#include "corridor/core/text.h"
 #include "corridor/mission/exports.h"
 
 namespace corridor::mission {
@@ -100,29 +101,6 @@ Json datum_properties(const GeoFrame& frame, Json properties) {
         "NAP + EGM96 geoid height (NAP taken as EGM96 mean sea level; they differ by decimetres)";
   }
   return properties;
-}
-
-std::string kml_escape(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
 }
 
 // KML colours are aabbggrr: one per navigation mode, as in corridor's figures.
@@ -244,9 +222,9 @@ Result<std::string> kml_text(const Plan& plan, const GeoFrame& frame, const Miss
   std::string text =
       "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
       "<kml xmlns=\"http://www.opengis.net/kml/2.2\">\n<Document>\n";
-  text += "<name>" + kml_escape("corridor plan: " + plan.scenario + " " + plan.modes) + "</name>\n";
+  text += "<name>" + xml_escape("corridor plan: " + plan.scenario + " " + plan.modes) + "</name>\n";
   text += "<description>" +
-          kml_escape(std::string("Altitudes absolute: above mean sea level (") +
+          xml_escape(std::string("Altitudes absolute: above mean sea level (") +
                      frame.mean_sea_level_datum() + "). Colour: navigation mode (ins red, gps " +
                      "green, optical_flow blue, landmark orange); wide lines: wall following.") +
           "</description>\n";
@@ -270,7 +248,7 @@ Result<std::string> kml_text(const Plan& plan, const GeoFrame& frame, const Miss
         std::string(to_string(s.navigation)) + " / " + std::string(to_string(s.guidance));
     std::snprintf(buffer, sizeof buffer, "t %.1f s to %.1f s", nodes[s.first_node].t_s,
                   nodes[s.last_node].t_s);
-    text += "<Placemark><name>" + kml_escape(name) + "</name><description>" + buffer +
+    text += "<Placemark><name>" + xml_escape(name) + "</name><description>" + buffer +
             "</description><styleUrl>#" + style_id(s.navigation, s.guidance) +
             "</styleUrl>\n<LineString><altitudeMode>absolute</altitudeMode><coordinates>";
     for (std::size_t i = s.first_node; i <= s.last_node; ++i) {

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <string_view>
 
+#include "corridor/core/text.h"
 #include "corridor/report/benchmark.h"
 #include "corridor/report/figures.h"
 #include "corridor/safety/safety.h"
@@ -223,29 +224,6 @@ Json palette_json() {
   return p;
 }
 
-std::string html_escape(std::string_view text) {
-  std::string out;
-  for (const char c : text) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
-
 }  // namespace
 
 std::vector<NodeBox> merge_voxels(const LatticeGeometry& geometry,
@@ -423,7 +401,7 @@ Result<std::string> viewer_page(const ViewerInput& input) {
                                       ", " + input.plan.execution_model + ")"
                                 : input.title;
   const std::pair<std::string_view, std::string> fills[] = {
-      {"{{TITLE}}", html_escape(title)},
+      {"{{TITLE}}", xml_escape(title)},
       {"{{THREE_VERSION}}", view_detail::kThreeVersion},
       {"{{THREE_LICENSE}}", view_detail::kThreeLicense},
       {"{{DATA}}", viewer_scene_json(input)},

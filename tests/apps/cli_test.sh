@@ -14,32 +14,9 @@ source_dir=$3
 work=$4
 rm -rf "$work" && mkdir -p "$work" && cd "$work" || exit 1
 
-fail() {
-  echo "FAIL: $*" >&2
-  for f in out.txt err.txt; do
-    [ -f "$f" ] && { echo "--- $f" >&2; head -c 3000 "$f" >&2; }
-  done
-  exit 1
-}
-
-# run EXPECTED_CODE ARGS...: runs corridor with ARGS, stdout to out.txt, stderr to err.txt.
-run() {
-  local expected=$1
-  shift
-  "$corridor" "$@" >out.txt 2>err.txt
-  local code=$?
-  [ "$code" -eq "$expected" ] || fail "corridor $* exited $code, expected $expected"
-}
-
-# stderr_is_one_line_with TEXT...: stderr is exactly one line and contains every TEXT.
-stderr_is_one_line_with() {
-  local lines
-  lines=$(wc -l <err.txt)
-  [ "$lines" -eq 1 ] || fail "stderr has $lines lines, expected 1"
-  for text in "$@"; do
-    grep -qF -- "$text" err.txt || fail "stderr lacks '$text'"
-  done
-}
+# fail, run and stderr_is_one_line_with: the helpers shared with the export tests.
+# shellcheck source=../support/cli_helpers.sh
+source "$source_dir/tests/support/cli_helpers.sh"
 
 stderr_has() {
   for text in "$@"; do

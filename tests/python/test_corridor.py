@@ -138,7 +138,7 @@ def test_missing_file_raises_file_error(tmp_path):
         corridor.load_scenario(missing)
     assert isinstance(raised.value, OSError)
     assert str(raised.value) == missing + ": cannot open: No such file or directory"
-    with pytest.raises(OSError, match="cannot open for reading"):
+    with pytest.raises(OSError, match="cannot open: No such file or directory"):
         corridor.read_plan(missing)
     plan = corridor.plan(corridor.Scenario(**SMALL), modes="TEST1")
     with pytest.raises(corridor.FileError, match="cannot open for writing"):

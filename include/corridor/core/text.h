@@ -18,4 +18,8 @@ std::string escaped_excerpt(std::string_view text, std::size_t limit);
 // has no depth limit of its own: readers check this before parsing.
 std::size_t json_nesting_beyond(std::string_view text, int limit);
 
+// `text` with &, <, > and " written as XML/HTML character entities: safe inside an element or a
+// double-quoted attribute of KML, HTML and other XML documents.
+std::string xml_escape(std::string_view text);
+
 }  // namespace corridor
