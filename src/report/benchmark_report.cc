@@ -382,8 +382,11 @@ std::string benchmark_report(const BenchmarkResult& result) {
             "augmented (safety) corridor; yellow marks GPS-denied nodes at the flight level.*\n\n";
     }
     md += "![" + scenario + " availability](figures/" + availability_figure_name(scenario) + ")\n\n";
-    md += "3D view of the TEST4 `joint` plan with 30 simulated flights: [viewer/" + scenario +
-          ".html](viewer/" + scenario + ".html) (`make demo`; docs/viewer.md).\n\n";
+    md += "3D view of the TEST4 `joint` plan with 30 simulated flights: [viewer/";
+    md += scenario;
+    md += ".html](viewer/";
+    md += scenario;
+    md += ".html) (`make demo`; docs/viewer.md).\n\n";
     md += "*Where each mode is available at the flight level.*\n\n";
     md += collision_section(result, scenario);
     const std::string comparison = paper_versus_joint(result, scenario);
