@@ -141,7 +141,7 @@ def test_missing_file_raises_file_error(tmp_path):
     with pytest.raises(OSError, match="cannot open: No such file or directory"):
         corridor.read_plan(missing)
     plan = corridor.plan(corridor.Scenario(**SMALL), modes="TEST1")
-    with pytest.raises(corridor.FileError, match="cannot open for writing"):
+    with pytest.raises(corridor.FileError, match="cannot create a temporary file in .*no/such: No such file"):
         corridor.write_plan(plan, str(tmp_path / "no" / "such" / "dir.json"))
 
 
