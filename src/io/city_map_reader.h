@@ -35,7 +35,10 @@ class CityScenarioReader {
   // imported map, and puts endpoints and limits into the local frame.
   void finish(Scenario& s);
 
-  struct Endpoint {
+  // These keep the YAML node for messages about values found only after reading (an endpoint
+  // outside the map). yaml-cpp 0.7's Node assignment is not noexcept, so the implicit move
+  // assignment of a struct holding one may throw; nothing here relies on it not throwing.
+  struct Endpoint {  // NOLINT(bugprone-exception-escape)
     YAML::Node node;
     std::string path;
     std::optional<Vec2> lat_lon;
@@ -43,13 +46,13 @@ class CityScenarioReader {
     double height = 0.0;
     bool agl = true;
   };
-  struct Height {
+  struct Height {  // NOLINT(bugprone-exception-escape): as Endpoint
     YAML::Node node;
     std::string path;
     double value = 0.0;
     bool agl = true;
   };
-  struct Zone {
+  struct Zone {  // NOLINT(bugprone-exception-escape): as Endpoint
     YAML::Node node;
     std::string path;
     std::vector<Vec2> points;  // lat, lon or source-CRS x, y
