@@ -8,6 +8,7 @@
 #include <fstream>
 #include <iostream>
 #include <sstream>
+#include <utility>
 
 namespace corridor::city {
 namespace {
@@ -63,13 +64,18 @@ Result<Header> read_header(std::istream& in, const std::string& path, bool binar
     } else if (key == "res") {
       words >> h.resolution;
     } else {
-      return make_error(ErrorCode::kInvalidInput, path + ":" + std::to_string(line_no) +
-                                                      ": unknown OctoMap header key '" + key +
-                                                      "' (expected id, size, res or data)");
+      std::string message = path + ":" + std::to_string(line_no);
+      message += ": unknown OctoMap header key '";
+      message += key;
+      message += "' (expected id, size, res or data)";
+      return make_error(ErrorCode::kInvalidInput, std::move(message));
     }
     if (words.fail()) {
-      return make_error(ErrorCode::kInvalidInput, path + ":" + std::to_string(line_no) +
-                                                      ": unreadable value of '" + key + "'");
+      std::string message = path + ":" + std::to_string(line_no);
+      message += ": unreadable value of '";
+      message += key;
+      message += "'";
+      return make_error(ErrorCode::kInvalidInput, std::move(message));
     }
   }
   if (in.eof() && line != "data") {
@@ -138,8 +144,9 @@ Result<OctomapTree> OctomapTree::read(const std::string& path) {
           return make_error(ErrorCode::kInvalidInput,
                             path + ": liboctomap cannot read the tree (" + capture.text() + ")");
         }
-        any.release();
+        // The tree changes owner: `tree` is `any`'s pointer, now held by impl->tree.
         impl->tree.reset(tree);
+        static_cast<void>(any.release());
       }
     } catch (const std::exception& e) {
       return make_error(ErrorCode::kInvalidInput,
