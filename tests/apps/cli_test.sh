@@ -477,16 +477,22 @@ PY
   [ $((SECONDS - started)) -le 60 ] || fail "the refusals took $((SECONDS - started)) s"
   # The run's --time-limit bounds bench's Monte Carlo too, and simulate's records grow with the
   # runs flown (3e6 asked: 2.6 GB allocated before the first run, 10 s, before issue 12).
+  # The limit is 8 s so that the search (0.2 s here, 2 to 3 s under the sanitizers of `make
+  # test-sanitize`) ends well inside it and the Monte Carlo (over 50 s for these runs) is cut.
   started=$SECONDS
-  run 3 bench "$gap" --modes TEST1 --execution-model joint --simulate 300000 --time-limit 2 -o b
-  stderr_has "the simulation of gap TEST1 stopped: time limit of 2.000 s reached"
+  run 3 bench "$gap" --modes TEST1 --execution-model joint --simulate 300000 --time-limit 8 -o b
+  stderr_has "the simulation of gap TEST1 stopped: time limit of 8.000 s reached"
   "$corridor" plan "$gap" --modes TEST1 -o gap.json >/dev/null 2>&1 || fail "planning gap failed"
-  (ulimit -v 1000000; "$corridor" simulate gap.json --scenario "$gap" --runs 3000000 \
+  # AddressSanitizer reserves terabytes of address space for its shadow memory, so a
+  # sanitizer build (ASAN_OPTIONS set by `make test-sanitize`) runs this without the 1 GB cap.
+  local cap_kib=1000000
+  [ -n "${ASAN_OPTIONS:-}" ] && cap_kib=unlimited
+  (ulimit -v "$cap_kib"; "$corridor" simulate gap.json --scenario "$gap" --runs 3000000 \
     --time-limit 1 -o sim >out.txt 2>err.txt)
   local code=$?
-  [ "$code" -eq 3 ] || fail "simulate --runs 3000000 under 1 GB exited $code, expected 3"
+  [ "$code" -eq 3 ] || fail "simulate --runs 3000000 under a $cap_kib KiB cap exited $code, expected 3"
   stderr_is_one_line_with "time limit of 1.000 s reached after"
-  [ $((SECONDS - started)) -le 30 ] || fail "the limited runs took $((SECONDS - started)) s"
+  [ $((SECONDS - started)) -le 60 ] || fail "the limited runs took $((SECONDS - started)) s"
 }
 
 CliIssue12.BenchInterruptedLeavesWhatItDidNotProduce() {
