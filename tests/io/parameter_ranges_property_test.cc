@@ -20,6 +20,14 @@
 namespace corridor {
 namespace {
 
+// How much slower this build runs than a Release build: `make test-sanitize` builds with
+// AddressSanitizer at -O1 (gcc defines __SANITIZE_ADDRESS__ then).
+#if defined(__SANITIZE_ADDRESS__)
+constexpr double kSlowdown = 10.0;
+#else
+constexpr double kSlowdown = 1.0;
+#endif
+
 // One parameter: where it goes in the YAML and its documented range.
 struct Parameter {
   const char* section;  // "" for a map key
@@ -178,7 +186,9 @@ TEST(ParameterRangesProperty, EveryScenarioIsRefusedClearlyOrPlansToFiniteReread
     PlannerOptions options;
     options.modes = ModeSet::all();
     options.max_expansions = 3000;
-    options.time_limit_s = 0.5;  // slow vehicles make every edge thousands of sub-steps
+    // Slow vehicles make every edge thousands of sub-steps; the limit scales with the build's
+    // speed so that the same draws are found under the sanitizers (about 10 times slower).
+    options.time_limit_s = 0.5 * kSlowdown;
     const Plan plan = session.plan(options);
     found += plan.status == PlanStatus::kFound ? 1 : 0;
     expect_finite(plan.raw, what);
