@@ -1,9 +1,10 @@
 # The 3D viewer page (corridor view): the scene of a plan as JSON and the page that draws it with
 # three.js. The page's template and script are embedded in the binary at build time: npm installs
 # viewer/package-lock.json's packages into the build tree (three.js, esbuild to bundle it,
-# playwright-core for the browser test) and viewer/build.mjs writes viewer_assets.cc. Without
-# node and npm the library builds with a stub whose viewer_available() is false, and
-# `corridor view` says so.
+# playwright-core for the browser test) and viewer/build.mjs writes viewer_assets.cc. A build
+# without node and npm (or with CORRIDOR_VIEWER=OFF) has no page to embed: viewer_assets.cc then
+# holds only the reason, viewer_available() is false, and `corridor view` refuses with that
+# reason and exit 1 (docs/cli.md) instead of writing a page without its viewer.
 option(CORRIDOR_VIEWER "Embed the 3D viewer page (needs node and npm at build time)" ON)
 find_program(CORRIDOR_NPM npm)
 find_program(CORRIDOR_NODE node)

@@ -67,8 +67,7 @@ TEST(PlanIo, RoundTripIsExact) {
 TEST(PlanIo, TimeIsWrittenOnlyWhenAskedFor) {
   const Plan plan = sample_plan();
   EXPECT_NE(plan_to_json(plan).find("\"time_ms\": 0.0"), std::string::npos);
-  EXPECT_NE(plan_to_json(plan, {.record_time = true}).find("\"time_ms\": 7.25"),
-            std::string::npos);
+  EXPECT_NE(plan_to_json(plan, {.record_time = true}).find("\"time_ms\": 7.25"), std::string::npos);
 }
 
 TEST(PlanIo, FirstNodeHasNoModes) {
@@ -82,17 +81,8 @@ struct BadPlan {
   const char* message;
 };
 
-TEST(PlanIo, RefusesBadFilesNamingTheKey) {
-  const std::string good = plan_to_json(sample_plan());
-  const BadPlan cases[] = {
-      {"\"format\": \"corridor-plan/1\"", "\"format\": \"corridor-plan/9\"", "key 'format'"},
-      {"\"status\": \"found\"", "\"status\": \"lost\"", "key 'status'"},
-      {"\"modes\": \"TEST3\"", "\"modes\": 3", "key 'modes': expected a string"},
-      {"\"scenario\"", "\"scenery\"", "key 'scenery': expected no such key"},
-      {"\"navigation\": \"gps\"", "\"navigation\": \"radar\"", "raw.nodes[1].navigation"},
-      {"\"t_s\": 0.1", "\"t_s\": \"soon\"", "raw.nodes[1].t_s"},
-      {"\"expanded\": 12", "\"expanded\": -12", "stats.expanded"},
-  };
+// Applies each case's edit to `good` and expects the reader to refuse it naming c.message.
+void expect_refused(const std::string& good, std::initializer_list<BadPlan> cases) {
   for (const BadPlan& c : cases) {
     std::string text = good;
     const auto at = text.find(c.find);
@@ -103,6 +93,21 @@ TEST(PlanIo, RefusesBadFilesNamingTheKey) {
     EXPECT_NE(plan.error().message.find(c.message), std::string::npos) << plan.error().message;
     EXPECT_EQ(plan.error().message.rfind("bad.json", 0), 0u) << plan.error().message;
   }
+}
+
+TEST(PlanIo, RefusesBadFilesNamingTheKey) {
+  const std::string good = plan_to_json(sample_plan());
+  expect_refused(
+      good,
+      {
+          {"\"format\": \"corridor-plan/1\"", "\"format\": \"corridor-plan/9\"", "key 'format'"},
+          {"\"status\": \"found\"", "\"status\": \"lost\"", "key 'status'"},
+          {"\"modes\": \"TEST3\"", "\"modes\": 3", "key 'modes': expected a string"},
+          {"\"scenario\"", "\"scenery\"", "key 'scenery': expected no such key"},
+          {"\"navigation\": \"gps\"", "\"navigation\": \"radar\"", "raw.nodes[1].navigation"},
+          {"\"t_s\": 0.1", "\"t_s\": \"soon\"", "raw.nodes[1].t_s"},
+          {"\"expanded\": 12", "\"expanded\": -12", "stats.expanded"},
+      });
 }
 
 TEST(PlanIo, RefusesGarbageTruncationAndWrongShapes) {
@@ -150,22 +155,15 @@ TEST(PlanIo, GeoreferenceRoundTripsExactly) {
 
 TEST(PlanIo, RefusesBadGeoreferences) {
   const std::string good = plan_to_json(georeferenced_plan());
-  const BadPlan cases[] = {
-      {"\"local_frame\": \"crs\"", "\"local_frame\": \"ned\"", "georeference.local_frame"},
-      {"\"crs\": \"EPSG:7415\"", "\"crs\": \"\"", "georeference.crs"},
-      {"\"height_datum\": \"NAP\"", "\"height_datum\": 5", "georeference.height_datum"},
-      {"\"lat_lon\": [\n          51.9041", "\"lat_lon\": [\n          91.9041",
-       "smoothed.nodes[0].lat_lon"},
-  };
-  for (const BadPlan& c : cases) {
-    std::string text = good;
-    const auto at = text.find(c.find);
-    ASSERT_NE(at, std::string::npos) << c.find;
-    text.replace(at, std::strlen(c.find), c.replace);
-    const auto plan = parse_plan(text, "bad.json");
-    ASSERT_FALSE(plan.ok()) << c.replace;
-    EXPECT_NE(plan.error().message.find(c.message), std::string::npos) << plan.error().message;
-  }
+  expect_refused(
+      good,
+      {
+          {"\"local_frame\": \"crs\"", "\"local_frame\": \"ned\"", "georeference.local_frame"},
+          {"\"crs\": \"EPSG:7415\"", "\"crs\": \"\"", "georeference.crs"},
+          {"\"height_datum\": \"NAP\"", "\"height_datum\": 5", "georeference.height_datum"},
+          {"\"lat_lon\": [\n          51.9041", "\"lat_lon\": [\n          91.9041",
+           "smoothed.nodes[0].lat_lon"},
+      });
 }
 
 TEST(PlanIo, ReadingAMissingFileSaysSo) {
