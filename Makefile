@@ -52,14 +52,19 @@ test: build
 	@cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
 # The whole suite under AddressSanitizer (with LeakSanitizer) and UndefinedBehaviorSanitizer,
-# built with gcc at -O1 with assertions on, in its own build directory. Every test runs; the
-# planning tests take up to ~10 times their Release time, so the per-test timeout is 900 s here
-# (the slowest took 224 s, docs/reliability.md). SANITIZE_EXCLUDE is an optional ctest -E regex.
+# built with gcc at -O1 with assertions on, in its own build directory. The planning tests take
+# up to ~10 times their Release time, so the per-test timeout is 900 s here (the slowest took
+# 224 s, docs/reliability.md). -g1 (line tables only) keeps file:line in the stack traces and
+# compiles faster than -g (planner.cc: 67 s against 92 to 134 s, objects 8 MB against 22 MB).
+# SANITIZE_EXCLUDE is a ctest -E regex; by default the two tests whose code under test is not
+# corridor's: the viewer's browser test (chromium drives the page; the C++ that writes it runs
+# sanitized in CliView.* and ViewerPage.*) and the install-and-consume test (cmake --install and a
+# rebuild of the example; the in-tree example runs sanitized).
 SANITIZE_BUILD ?= build-sanitize
-SANITIZE_EXCLUDE ?=
+SANITIZE_EXCLUDE ?= ^(view_browser|Package\.InstallAndBuildExampleAgainstIt)$$
 test-sanitize: deps
 	@cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-	  "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g" -DCORRIDOR_SANITIZE=ON \
+	  "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1" -DCORRIDOR_SANITIZE=ON \
 	  -DCORRIDOR_BUILD_BENCHMARKS=OFF -DCORRIDOR_TEST_TIMEOUT=900 \
 	  -DCORRIDOR_TEST_DISCOVERY_TIMEOUT=300 $(CMAKE_FLAGS) >/dev/null
 	@cmake --build $(SANITIZE_BUILD) -j $(JOBS)
