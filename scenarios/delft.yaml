@@ -4,7 +4,8 @@
 #
 # What it shows: a LoD1 city with its non-building objects: trees and bridges are obstacles
 # labelled other (no wall following along them), roads and land use give the ground height.
-# The crossing goes over the built block from south-west to north-east at 12 m above the ground;
+# The crossing goes over the built block from south-west to north-east at 15 m above the ground
+# (12 m left no room under the cells of the ground, docs/cities.md);
 # the blocks are at most 8 m high, so GPS is rarely shadowed and the plan is mostly GPS
 # waypoints with the blocks as obstacles to keep the safety distance from.
 # Start and goal are written in the source CRS (RD New x, y), heights above the ground.
@@ -17,5 +18,5 @@ map:
   source: ../data/cities/delft.json
   resolution: [4, 4, 3]
   height: 24
-start: {x: 84856, y: 447443, agl: 12}
-goal: {x: 85086, y: 447623, agl: 12}
+start: {x: 84856, y: 447443, agl: 15}
+goal: {x: 85086, y: 447623, agl: 15}

@@ -25,5 +25,5 @@ limits:
     - {name: north-west, polygon_lat_lon: [[48.1362, 10.0680], [48.1370, 10.0680],
                                            [48.1370, 10.0690], [48.1362, 10.0690]],
        z_agl: [0, 100]}
-start: {lat: 48.1352, lon: 10.0683, agl: 12}
-goal: {lat: 48.1368, lon: 10.0706, agl: 12}
+start: {lat: 48.1352, lon: 10.0683, agl: 15}
+goal: {lat: 48.1368, lon: 10.0706, agl: 15}

@@ -122,6 +122,114 @@ void scan_surface(const CitySurface& surface, const LatticeGeometry& g, std::vec
   }
 }
 
+// One Sutherland-Hodgman step: the part of the polygon `in` with (axis coordinate - bound) of the
+// sign `keep_above` says, boundary included.
+void clip_half_space(const std::vector<Vec3>& in, std::vector<Vec3>& out, int axis, double bound,
+                     bool keep_above) {
+  out.clear();
+  const std::size_t n = in.size();
+  for (std::size_t a = 0; a < n; ++a) {
+    const Vec3& p = in[a];
+    const Vec3& q = in[(a + 1) % n];
+    const double dp = keep_above ? p[axis] - bound : bound - p[axis];
+    const double dq = keep_above ? q[axis] - bound : bound - q[axis];
+    if (dp >= 0.0) out.push_back(p);
+    if ((dp >= 0.0) != (dq >= 0.0)) out.push_back(p + (dp / (dp - dq)) * (q - p));
+  }
+}
+
+// A column's closed prism [x0, x1] x [y0, y1] (all heights).
+struct Prism {
+  double x0, x1, y0, y1;
+};
+
+// `ring` clipped to the prism into `out` (empty when they do not meet); `tmp` is scratch.
+void clip_to_prism(const std::vector<Vec3>& ring, const Prism& prism, std::vector<Vec3>& out,
+                   std::vector<Vec3>& tmp) {
+  clip_half_space(ring, tmp, 0, prism.x0, true);
+  clip_half_space(tmp, out, 0, prism.x1, false);
+  clip_half_space(out, tmp, 1, prism.y0, true);
+  clip_half_space(tmp, out, 1, prism.y1, false);
+}
+
+double xy_area(const std::vector<Vec3>& ring) {
+  double twice = 0.0;
+  for (std::size_t a = 0; a < ring.size(); ++a) {
+    const Vec3& p = ring[a];
+    const Vec3& q = ring[(a + 1) % ring.size()];
+    twice += p.x() * q.y() - q.x() * p.y();
+  }
+  return 0.5 * std::abs(twice);
+}
+
+struct CellScratch {
+  std::vector<Vec3> clipped;
+  std::vector<Vec3> tmp;
+  std::vector<Vec3> rect;
+};
+
+// Calls visit(i, j, z_lo, z_hi) for every lattice column whose closed prism meets `surface`,
+// [z_lo, z_hi] the heights of the surface inside that prism. A non-vertical surface whose hole
+// covers the whole prism does not meet it (a vertical one keeps its holes filled: conservative).
+template <class Visit>
+void clip_surface_to_columns(const CitySurface& surface, const LatticeGeometry& g,
+                             CellScratch& scratch, Visit&& visit) {
+  if (surface.outer.size() < 3) return;
+  Vec2 lo(std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity());
+  Vec2 hi = -lo;
+  for (const Vec3& p : surface.outer) {
+    lo = lo.cwiseMin(p.head<2>());
+    hi = hi.cwiseMax(p.head<2>());
+  }
+  if (!lo.allFinite() || !hi.allFinite()) return;
+  const double ox = g.origin.x();
+  const double oy = g.origin.y();
+  const double dx = g.resolution.x();
+  const double dy = g.resolution.y();
+  // Columns whose prism [x_i - dx/2, x_i + dx/2] meets [lo.x, hi.x], and the same in y.
+  const double i_lo = std::ceil((lo.x() - ox) / dx - 0.5);
+  const double i_hi = std::floor((hi.x() - ox) / dx + 0.5);
+  const double j_lo = std::ceil((lo.y() - oy) / dy - 0.5);
+  const double j_hi = std::floor((hi.y() - oy) / dy + 0.5);
+  if (i_hi < 0.0 || j_hi < 0.0 || i_lo > double(g.size.i - 1) || j_lo > double(g.size.j - 1)) {
+    return;
+  }
+  const int i0 = clamped_index(i_lo, 0, g.size.i - 1);
+  const int i1 = clamped_index(i_hi, 0, g.size.i - 1);
+  const int j0 = clamped_index(j_lo, 0, g.size.j - 1);
+  const int j1 = clamped_index(j_hi, 0, g.size.j - 1);
+  const bool vertical = detail::newell_normal(surface.outer).z() == 0.0;
+  const bool check_holes = !vertical && !surface.inner.empty();
+  for (int j = j0; j <= j1; ++j) {
+    for (int i = i0; i <= i1; ++i) {
+      const double x = ox + i * dx;
+      const double y = oy + j * dy;
+      const Prism prism{x - 0.5 * dx, x + 0.5 * dx, y - 0.5 * dy, y + 0.5 * dy};
+      clip_to_prism(surface.outer, prism, scratch.clipped, scratch.tmp);
+      if (scratch.clipped.empty()) continue;
+      double z_lo = std::numeric_limits<double>::infinity();
+      double z_hi = -z_lo;
+      for (const Vec3& p : scratch.clipped) {
+        z_lo = std::min(z_lo, p.z());
+        z_hi = std::max(z_hi, p.z());
+      }
+      if (check_holes) {
+        bool in_hole = false;
+        for (const std::vector<Vec3>& hole : surface.inner) {
+          // The hole covers the prism when its part inside has the prism's whole area.
+          clip_to_prism(hole, prism, scratch.rect, scratch.tmp);
+          if (!scratch.rect.empty() && xy_area(scratch.rect) >= dx * dy * (1.0 - 1e-9)) {
+            in_hole = true;
+            break;
+          }
+        }
+        if (in_hole) continue;
+      }
+      visit(i, j, z_lo, z_hi);
+    }
+  }
+}
+
 struct Crossing {
   std::uint32_t column;
   double z;
@@ -180,6 +288,30 @@ void solid_intervals(const CitySolid& solid, const LatticeGeometry& g, Scratch& 
     }
     a = b;
   }
+}
+
+// kCell: per column, the heights of the solid's boundary inside the column's prism, as one
+// interval (the hull: the solid within the prism reaches no higher or lower).
+void solid_cell_intervals(const CitySolid& solid, const LatticeGeometry& g, CellScratch& scratch,
+                          std::vector<Interval>& out) {
+  const std::size_t first = out.size();
+  for (const CitySurface& s : solid.surfaces) {
+    clip_surface_to_columns(s, g, scratch, [&](int i, int j, double z_lo, double z_hi) {
+      out.push_back({std::uint32_t(g.column(i, j)), z_lo, z_hi});
+    });
+  }
+  std::sort(out.begin() + std::ptrdiff_t(first), out.end(),
+            [](const Interval& a, const Interval& b) { return a.column < b.column; });
+  std::size_t w = first;
+  for (std::size_t r = first; r < out.size(); ++r) {
+    if (w > first && out[w - 1].column == out[r].column) {
+      out[w - 1].z_in = std::min(out[w - 1].z_in, out[r].z_in);
+      out[w - 1].z_out = std::max(out[w - 1].z_out, out[r].z_out);
+    } else {
+      out[w++] = out[r];
+    }
+  }
+  out.resize(w);
 }
 
 // Node range [k0, k1] whose centres lie in [z_lo, z_hi] (boundaries included, up to rounding).
@@ -242,6 +374,8 @@ std::string box_text(double x0, double y0, double x1, double y1) {
 
 }  // namespace
 
+std::string_view to_string(VoxelRule rule) { return rule == VoxelRule::kCell ? "cell" : "centre"; }
+
 Result<VoxelizeReport> voxelize(const CityModel& model, OccupancyMap& map,
                                 const VoxelizeOptions& options) {
   const LatticeGeometry& g = map.geometry();
@@ -263,10 +397,19 @@ Result<VoxelizeReport> voxelize(const CityModel& model, OccupancyMap& map,
             "): was the model translated into the lattice's frame?");
   }
 
+  const bool cells = options.rule == VoxelRule::kCell;
+  // kCell: a node whose cell meets [z_lo, z_hi] is one whose centre lies within half a
+  // resolution of it.
+  const double half_dz = cells ? 0.5 * g.resolution.z() : 0.0;
   Scratch scratch;
-  // Inside intervals per object (solids), and sheet crossings per object.
+  CellScratch cell_scratch;
+  // Inside intervals per object (solids), and sheet crossings per object (kCell: sheet
+  // intervals, in `sheet_cells`).
   std::vector<std::vector<Interval>> intervals(model.objects.size());
   std::vector<std::vector<Crossing>> sheets(model.objects.size());
+  std::vector<std::vector<Interval>> sheet_cells(model.objects.size());
+  // kCell: how many intervals of each object the centre rule gave (the rest are the cells').
+  std::vector<std::size_t> centre_intervals(model.objects.size(), 0);
   std::vector<double> ground(g.column_count(), kNaN);
   std::vector<double> building_ground(g.column_count(), kNaN);
   for (std::size_t n = 0; n < model.objects.size(); ++n) {
@@ -274,6 +417,10 @@ Result<VoxelizeReport> voxelize(const CityModel& model, OccupancyMap& map,
     if (!overlaps_lattice(object_box(o), g)) continue;
     for (const CitySolid& s : o.solids) {
       solid_intervals(s, g, scratch, intervals[n], report.open_columns);
+    }
+    centre_intervals[n] = intervals[n].size();
+    if (cells) {
+      for (const CitySolid& s : o.solids) solid_cell_intervals(s, g, cell_scratch, intervals[n]);
     }
     if (o.label == Label::kBuilding && o.ground_z) {
       for (const Interval& v : intervals[n]) {
@@ -283,6 +430,17 @@ Result<VoxelizeReport> voxelize(const CityModel& model, OccupancyMap& map,
     }
     if (o.flat_role == FlatRole::kOutline) continue;
     for (const CitySurface& s : o.flat_surfaces) {
+      if (cells) {
+        clip_surface_to_columns(s, g, cell_scratch, [&](int i, int j, double z_lo, double z_hi) {
+          const std::size_t c = g.column(i, j);
+          if (o.flat_role == FlatRole::kGround) {
+            ground[c] = std::isnan(ground[c]) ? z_hi : std::max(ground[c], z_hi);
+          } else {
+            sheet_cells[n].push_back({std::uint32_t(c), z_lo, z_hi});
+          }
+        });
+        continue;
+      }
       scan_surface(s, g, scratch.edges, scratch.xs, [&](int i, int j, double z) {
         const std::size_t c = g.column(i, j);
         if (o.flat_role == FlatRole::kGround) {
@@ -316,23 +474,42 @@ Result<VoxelizeReport> voxelize(const CityModel& model, OccupancyMap& map,
       for (int i = 0; i < g.size.i; ++i) {
         const double z = ground[g.column(i, j)];
         map.set_terrain_elevation(i, j, z);
-        const auto [k0, k1] = node_range(-std::numeric_limits<double>::infinity(), z, g);
+        const auto [k0, k1] = node_range(-std::numeric_limits<double>::infinity(), z + half_dz, g);
         for (int k = k0; k <= k1; ++k) map.set_label(g.id({i, j, k}), Label::kGround);
       }
     }
   }
 
+  // kCell: the nodes the centre rule alone labels, to count what the cells add.
+  std::vector<bool> by_centre(cells ? g.node_count() : 0, false);
   // Other objects first, buildings last: a building's node is a building whatever else is there.
   for (const Label pass : {Label::kOther, Label::kBuilding}) {
     for (std::size_t n = 0; n < model.objects.size(); ++n) {
       const CityObject& o = model.objects[n];
       if (o.label != pass) continue;
       bool labelled = false;
-      for (const Interval& v : intervals[n]) {
+      for (std::size_t a = 0; a < intervals[n].size(); ++a) {
+        const Interval& v = intervals[n][a];
         const int i = int(v.column % std::uint32_t(g.size.i));
         const int j = int(v.column / std::uint32_t(g.size.i));
-        const auto [k0, k1] = node_range(v.z_in, v.z_out, g);
-        for (int k = k0; k <= k1; ++k) map.set_label(g.id({i, j, k}), o.label);
+        const bool centre = a < centre_intervals[n];
+        const double pad = centre ? 0.0 : half_dz;
+        const auto [k0, k1] = node_range(v.z_in - pad, v.z_out + pad, g);
+        for (int k = k0; k <= k1; ++k) {
+          const NodeId id = g.id({i, j, k});
+          map.set_label(id, o.label);
+          if (cells && centre) by_centre[id] = true;
+        }
+        labelled = labelled || k0 <= k1;
+      }
+      for (const Interval& v : sheet_cells[n]) {
+        const int i = int(v.column % std::uint32_t(g.size.i));
+        const int j = int(v.column / std::uint32_t(g.size.i));
+        const auto [k0, k1] = node_range(v.z_in - half_dz, v.z_out + half_dz, g);
+        for (int k = k0; k <= k1; ++k) {
+          const NodeId id = g.id({i, j, k});
+          if (map.label(id) != Label::kBuilding) map.set_label(id, o.label);
+        }
         labelled = labelled || k0 <= k1;
       }
       for (const Crossing& c : sheets[n]) {
@@ -347,6 +524,14 @@ Result<VoxelizeReport> voxelize(const CityModel& model, OccupancyMap& map,
       }
       report.objects_in_lattice += labelled ? 1 : 0;
     }
+  }
+  if (cells) {
+    // Only solids' nodes are counted against the centre rule (sheets had no centre volume).
+    for (NodeId id = 0; id < NodeId(g.node_count()); ++id) {
+      const Label l = map.label(id);
+      if ((l == Label::kBuilding || l == Label::kOther) && !by_centre[id]) ++report.cell_only_nodes;
+    }
+    map.set_occupied_cell_half_extent(0.5 * g.resolution);
   }
 
   for (const Label l : map.labels()) {

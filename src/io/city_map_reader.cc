@@ -147,10 +147,11 @@ void CityScenarioReader::read_map(const Fields& top) {
                  "remove the terrain key");
     return;
   }
-  const Fields map = reader_.map(top, "map",
-                                 {"source", "format", "crs", "lod", "bounds", "resolution",
-                                  "height", "default_building_height", "level_height", "unknown",
-                                  "occupancy_threshold", "ground_amsl", "height_datum"});
+  const Fields map =
+      reader_.map(top, "map",
+                  {"source", "format", "crs", "lod", "bounds", "resolution", "height",
+                   "default_building_height", "level_height", "unknown", "occupancy_threshold",
+                   "ground_amsl", "height_datum", "voxelization"});
   if (reader_.failed()) return;
   map_node_ = map.node();
   for (const char* key : {"source", "resolution"}) reader_.require(map, key);
@@ -194,6 +195,15 @@ void CityScenarioReader::read_map(const Fields& top) {
       reader_.fail(
           *unknown, "map.unknown",
           "expected occupied or free (OctoMap unknown space), got '" + spec_.unknown + "'");
+    }
+  }
+  if (const YAML::Node* rule = reader_.value_of(map, "voxelization")) {
+    reader_.string(map, "voxelization", spec_.voxelization);
+    if (!reader_.failed() && spec_.voxelization != "cell" && spec_.voxelization != "centre") {
+      reader_.fail(*rule, "map.voxelization",
+                   "expected cell (a node is occupied when its cell meets an obstacle, the "
+                   "default) or centre (when its centre is inside one), got '" +
+                       spec_.voxelization + "'");
     }
   }
   if (map.has("bounds")) {
@@ -788,6 +798,8 @@ void CityScenarioReader::resolve_city(Scenario& s) {
     options.unknown_is_occupied = spec_.unknown == "occupied";
     std::map<std::string, long long> resampled;
     city->map = tree->resample(g, origin_source, options, &resampled);
+    // The resampling is conservative by cells (octomap_reader.h): the safety tests keep off them.
+    city->map.set_occupied_cell_half_extent(0.5 * g.resolution);
     for (const auto& [k, v] : resampled) city->notes["nodes " + k] = v;
     city::translate(city->model, -origin_source);
   } else {
@@ -820,6 +832,8 @@ void CityScenarioReader::resolve_city(Scenario& s) {
     city->map = OccupancyMap(g);
     city::VoxelizeOptions options;
     options.default_ground_z = 0.0;  // the lowest ground in bounds
+    options.rule =
+        spec_.voxelization == "centre" ? city::VoxelRule::kCentre : city::VoxelRule::kCell;
     const Result<city::VoxelizeReport> report = city::voxelize(city->model, city->map, options);
     if (!report) {
       reader_.fail(bounds_or_map, bounds_path, city->source_file + ": " + report.error().message);
@@ -834,6 +848,10 @@ void CityScenarioReader::resolve_city(Scenario& s) {
     city->notes["columns with the default terrain"] =
         static_cast<long long>(report->columns_ground_default);
     city->notes["open solid columns filled"] = static_cast<long long>(report->open_columns);
+    if (options.rule == city::VoxelRule::kCell) {
+      city->notes["object nodes added by the cell rule"] =
+          static_cast<long long>(report->cell_only_nodes);
+    }
     city->notes["objects in the lattice"] = static_cast<long long>(report->objects_in_lattice);
   }
   if (osm) {

@@ -74,6 +74,7 @@ class CityScenarioReader {
   YAML::Node map_node_;
   struct Spec {
     std::string source, format, crs, lod, unknown = "occupied", height_datum;
+    std::string voxelization = "cell";  // "cell" (conservative) or "centre" (voxelize.h)
     YAML::Node source_node, format_node, crs_node, bounds_node, height_node;
     std::optional<Vec2> bounds_min, bounds_max;  // source CRS x, y
     std::optional<Vec2> bounds_min_lat_lon, bounds_max_lat_lon;

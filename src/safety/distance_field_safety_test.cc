@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include "safety/safety_internal.h"
 
@@ -72,7 +73,10 @@ float round_down(double x) {
 }  // namespace
 
 DistanceFieldSafetyTest::DistanceFieldSafetyTest(const OccupancyMap& map)
-    : map_(map), exact_(map), clearance_(map.geometry().node_count()) {
+    : map_(map),
+      cell_half_extent_(map.occupied_cell_half_extent()),
+      exact_(map, /*widen_for_cells=*/false),
+      clearance_(map.geometry().node_count()) {
   const LatticeGeometry& g = map.geometry();
   const int size[3] = {g.size.i, g.size.j, g.size.k};
   const std::size_t stride[3] = {1, std::size_t(g.size.i), std::size_t(g.size.i) * g.size.j};
@@ -165,14 +169,34 @@ double DistanceFieldSafetyTest::clearance_upper_at(const Vec3& p) const {
   return upper_bound(nearest_clearance(map_.geometry(), clearance_, p));
 }
 
-bool DistanceFieldSafetyTest::certainly_posable(const Vec3& c, const Mat3& M) const {
+namespace {
+
+bool has_cells(const Vec3& h) { return h.maxCoeff() > 0.0; }
+
+Mat3 widened_pose(const Mat3& M, const Vec3& h) {
+  return has_cells(h) ? cell_widened_shape(M, h, cell_trace_optimal_p(M, h)) : M;
+}
+
+// Both ends of an edge widened with one p (safety.h: the widening then commutes with the
+// interpolation of the swept test).
+std::pair<Mat3, Mat3> widened_edge(const Mat3& M_a, const Mat3& M_b, const Vec3& h) {
+  if (!has_cells(h)) return {M_a, M_b};
+  const double p = cell_trace_optimal_p(0.5 * (M_a + M_b), h);
+  return {cell_widened_shape(M_a, h, p), cell_widened_shape(M_b, h, p)};
+}
+
+}  // namespace
+
+bool DistanceFieldSafetyTest::certainly_posable(const Vec3& c, const Mat3& shape) const {
+  const Mat3 M = widened_pose(shape, cell_half_extent_);
   // The ellipsoid lies strictly inside the ball of radius clearance about c, so even a node on
   // the ellipsoid's (inclusive) boundary would be closer than the nearest occupied node.
   return safety_internal::positive_definite(M) &&
          safety_internal::shape_inside_ball(M, clearance_at(c));
 }
 
-bool DistanceFieldSafetyTest::certainly_not_posable(const Vec3& c, const Mat3& M) const {
+bool DistanceFieldSafetyTest::certainly_not_posable(const Vec3& c, const Mat3& shape) const {
+  const Mat3 M = widened_pose(shape, cell_half_extent_);
   // The nearest occupied node is within the ball of radius clearance_upper_at(c), which lies
   // strictly inside the ellipsoid.
   return safety_internal::ball_inside_shape(M, clearance_upper_at(c));
@@ -180,6 +204,13 @@ bool DistanceFieldSafetyTest::certainly_not_posable(const Vec3& c, const Mat3& M
 
 bool DistanceFieldSafetyTest::certainly_sweep_clear(const Vec3& a, const Mat3& M_a, const Vec3& b,
                                                     const Mat3& M_b) const {
+  if (!has_cells(cell_half_extent_)) return raw_certainly_sweep_clear(a, M_a, b, M_b);
+  const auto [W_a, W_b] = widened_edge(M_a, M_b, cell_half_extent_);
+  return raw_certainly_sweep_clear(a, W_a, b, W_b);
+}
+
+bool DistanceFieldSafetyTest::raw_certainly_sweep_clear(const Vec3& a, const Mat3& M_a,
+                                                        const Vec3& b, const Mat3& M_b) const {
   if (!safety_internal::positive_definite(M_a) || !safety_internal::positive_definite(M_b)) {
     return false;
   }
@@ -191,6 +222,11 @@ bool DistanceFieldSafetyTest::certainly_sweep_clear(const Vec3& a, const Mat3& M
 }
 
 bool DistanceFieldSafetyTest::posable(const Vec3& c, const Mat3& M) const {
+  if (!has_cells(cell_half_extent_)) return raw_posable(c, M);
+  return raw_posable(c, widened_pose(M, cell_half_extent_));
+}
+
+bool DistanceFieldSafetyTest::raw_posable(const Vec3& c, const Mat3& M) const {
   // certainly_posable and certainly_not_posable, sharing the look-up of the nearest node.
   if (c.allFinite() && safety_internal::positive_definite(M)) {
     const NearestClearance nearest = nearest_clearance(map_.geometry(), clearance_, c);
@@ -202,9 +238,16 @@ bool DistanceFieldSafetyTest::posable(const Vec3& c, const Mat3& M) const {
 
 bool DistanceFieldSafetyTest::sweep_clear(const Vec3& a, const Mat3& M_a, const Vec3& b,
                                           const Mat3& M_b) const {
+  if (!has_cells(cell_half_extent_)) return raw_sweep_clear(a, M_a, b, M_b);
+  const auto [W_a, W_b] = widened_edge(M_a, M_b, cell_half_extent_);
+  return raw_sweep_clear(a, W_a, b, W_b);
+}
+
+bool DistanceFieldSafetyTest::raw_sweep_clear(const Vec3& a, const Mat3& M_a, const Vec3& b,
+                                              const Mat3& M_b) const {
   // No fast rejection here: the callers have usually checked both ends already, and an interior
   // hit that the field could prove is rare, so trying would cost more than it saves.
-  return certainly_sweep_clear(a, M_a, b, M_b) || exact_.sweep_clear(a, M_a, b, M_b);
+  return raw_certainly_sweep_clear(a, M_a, b, M_b) || exact_.sweep_clear(a, M_a, b, M_b);
 }
 
 bool DistanceFieldSafetyTest::traversable(const Vec3& a, const Mat3& M_a, const Vec3& b,

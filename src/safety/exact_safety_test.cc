@@ -143,10 +143,27 @@ class EndTangents {
 
 }  // namespace
 
-ExactSafetyTest::ExactSafetyTest(const OccupancyMap& map)
-    : map_(map), next_occupied_(safety_internal::next_occupied_index(map)) {}
+ExactSafetyTest::ExactSafetyTest(const OccupancyMap& map, bool widen_for_cells)
+    : map_(map),
+      cell_half_extent_(widen_for_cells ? map.occupied_cell_half_extent() : Vec3::Zero()),
+      next_occupied_(safety_internal::next_occupied_index(map)) {}
 
 bool ExactSafetyTest::posable(const Vec3& c, const Mat3& M) const {
+  if (!(cell_half_extent_.maxCoeff() > 0.0)) return raw_posable(c, M);
+  return raw_posable(
+      c, cell_widened_shape(M, cell_half_extent_, cell_trace_optimal_p(M, cell_half_extent_)));
+}
+
+bool ExactSafetyTest::sweep_clear(const Vec3& a, const Mat3& M_a, const Vec3& b,
+                                  const Mat3& M_b) const {
+  if (!(cell_half_extent_.maxCoeff() > 0.0)) return raw_sweep_clear(a, M_a, b, M_b);
+  // One p for both ends, so that the widening commutes with the interpolation (safety.h).
+  const double p = cell_trace_optimal_p(0.5 * (M_a + M_b), cell_half_extent_);
+  return raw_sweep_clear(a, cell_widened_shape(M_a, cell_half_extent_, p), b,
+                         cell_widened_shape(M_b, cell_half_extent_, p));
+}
+
+bool ExactSafetyTest::raw_posable(const Vec3& c, const Mat3& M) const {
   const QuadraticForm q(M);
   if (!q.valid() || !c.allFinite()) return false;
   const Vec3 r = half_extent(M);
@@ -155,8 +172,8 @@ bool ExactSafetyTest::posable(const Vec3& c, const Mat3& M) const {
                         [&](NodeId, const Vec3& x) { return q(x - c) <= 1.0; });
 }
 
-bool ExactSafetyTest::sweep_clear(const Vec3& a, const Mat3& M_a, const Vec3& b,
-                                  const Mat3& M_b) const {
+bool ExactSafetyTest::raw_sweep_clear(const Vec3& a, const Mat3& M_a, const Vec3& b,
+                                      const Mat3& M_b) const {
   if (!a.allFinite() || !b.allFinite() || !safety_internal::positive_definite(M_a) ||
       !safety_internal::positive_definite(M_b)) {
     return false;
@@ -199,8 +216,12 @@ bool ExactSafetyTest::traversable(const Vec3& a, const Mat3& M_a, const Vec3& b,
 }
 
 std::optional<PosabilityViolation> ExactSafetyTest::posability_violation(const Vec3& c,
-                                                                         const Mat3& M) const {
+                                                                         const Mat3& shape) const {
   const LatticeGeometry& g = map_.geometry();
+  const Mat3 M = cell_half_extent_.maxCoeff() > 0.0
+                     ? cell_widened_shape(shape, cell_half_extent_,
+                                          cell_trace_optimal_p(shape, cell_half_extent_))
+                     : shape;
   const QuadraticForm q(M);
   if (!q.valid() || !c.allFinite()) {
     const NodeIndex nearest =

@@ -23,6 +23,20 @@ Mat3 augmented_shape(const Mat3& E_X, const Mat3& S) {
 
 Mat3 safety_shape(const Vec3& safety_distance) { return safety_distance.cwiseAbs2().asDiagonal(); }
 
+Mat3 cell_widened_shape(const Mat3& M, const Vec3& cell_half_extent, double p) {
+  if (!(cell_half_extent.maxCoeff() > 0.0)) return M;
+  const Mat3 B = (3.0 * cell_half_extent.cwiseAbs2()).asDiagonal();
+  return (1.0 + 1.0 / p) * M + (1.0 + p) * B;
+}
+
+double cell_trace_optimal_p(const Mat3& M, const Vec3& cell_half_extent) {
+  const double trace_cell = 3.0 * cell_half_extent.squaredNorm();
+  const double trace_shape = M.trace();
+  // A degenerate shape (caught by the tests' own checks) still gets a finite, positive p.
+  if (!(trace_cell > 0.0) || !(trace_shape > 0.0) || !std::isfinite(trace_shape)) return 1.0;
+  return std::sqrt(trace_shape / trace_cell);
+}
+
 namespace {
 
 // Inverse of the Cholesky factor of a symmetric positive definite M (lower triangle read), or

@@ -110,6 +110,7 @@ inline Label voxel_label_at(const CityModel& model, const Vec3& p) {
   OccupancyMap map(g);
   VoxelizeOptions options;
   options.mark_terrain = false;
+  options.rule = VoxelRule::kCentre;  // compared with centre-in-solid tests
   const Result<VoxelizeReport> r = voxelize(model, map, options);
   EXPECT_TRUE(r.ok()) << (r.ok() ? "" : r.error().message);
   return map.label(NodeIndex{20, 20, 0});

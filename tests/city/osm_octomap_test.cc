@@ -114,6 +114,7 @@ TEST(OsmReader, VoxelsMatchFootprintsPointInPolygon) {
   OccupancyMap map(g);
   VoxelizeOptions options;
   options.default_ground_z = 0.0;
+  options.rule = VoxelRule::kCentre;  // compared with centre-in-solid tests
   ASSERT_TRUE(voxelize(*model, map, options));
   const std::map<std::string, Footprint> buildings = footprints(city_file("munich_small.osm"));
   ASSERT_EQ(buildings.size(), 32u);  // every building way with at least 4 node references

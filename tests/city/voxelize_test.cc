@@ -6,8 +6,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <functional>
 #include <set>
+#include <vector>
 
 #include "city_test_support.h"
 
@@ -49,6 +52,7 @@ Agreement compare(const CityModel& model, const Vec3& res, std::size_t stride,
   OccupancyMap map(g);
   VoxelizeOptions options;
   options.mark_terrain = false;
+  options.rule = VoxelRule::kCentre;  // compared with centre-in-solid tests
   const Result<VoxelizeReport> r = voxelize(model, map, options);
   EXPECT_TRUE(r.ok()) << (r.ok() ? "" : r.error().message);
   std::vector<const CityObject*> buildings;
@@ -270,7 +274,9 @@ TEST(Voxelize, TerrainFromTheData) {
   const CityModel m = load_local("delfshaven.city.json", kRotterdam);
   OccupancyMap map(lattice(Vec3(0.0, 0.0, 0.0), Vec3(2.0, 2.0, 3.0), {523, 326, 16}));
   const LatticeGeometry& g = map.geometry();
-  const Result<VoxelizeReport> r = voxelize(m, map);
+  VoxelizeOptions centre;
+  centre.rule = VoxelRule::kCentre;  // node ground when its centre is at or below the terrain
+  const Result<VoxelizeReport> r = voxelize(m, map, centre);
   ASSERT_TRUE(r.ok()) << r.error().message;
   EXPECT_EQ(r->columns_ground_surface, 0u);
   EXPECT_GT(r->columns_ground_building, 20000u);
@@ -289,7 +295,7 @@ TEST(Voxelize, TerrainFromTheData) {
   const CityModel d = load_local("delft.json", kDelft);
   OccupancyMap dm(lattice(Vec3(0.0, 0.0, -1.5), Vec3(2.0, 2.0, 1.0), {263, 165, 20}));
   const LatticeGeometry& gd = dm.geometry();
-  const Result<VoxelizeReport> rd = voxelize(d, dm);
+  const Result<VoxelizeReport> rd = voxelize(d, dm, centre);
   ASSERT_TRUE(rd.ok()) << rd.error().message;
   EXPECT_GT(rd->columns_ground_surface, 5000u);
   EXPECT_GT(rd->other_nodes, 0u);
@@ -330,6 +336,7 @@ TEST(Voxelize, EdgesAndVerticesThroughNodeCentresCountOnce) {
   OccupancyMap map(g);
   VoxelizeOptions options;
   options.mark_terrain = false;
+  options.rule = VoxelRule::kCentre;
   const Result<VoxelizeReport> r = voxelize(*m, map, options);
   ASSERT_TRUE(r.ok()) << r.error().message;
   EXPECT_EQ(r->open_columns, 0u);
@@ -378,6 +385,158 @@ TEST(Voxelize, FarAwayObjectsAtFineResolution) {
   // The far box (9e6 m wide, all around) covers every column from z 0 to 9e6: all building.
   EXPECT_EQ(r->building_nodes, g.node_count());
   EXPECT_EQ(r->objects_in_lattice, 2u);
+}
+
+// The cell rule: a building rotated by 30 degrees about z (a 10 x 6 m footprint, 7.3 m high),
+// against an exact, independent test of each node's cell: two convex polygons (the cell's square
+// and the footprint) meet unless one of their edge normals separates them (separating axes),
+// and the heights [z - dz/2, z + dz/2] and [0, 7.3] overlap.
+bool cell_meets_footprint(const std::vector<Vec2>& footprint, const Vec2& centre, double hx,
+                          double hy) {
+  const std::vector<Vec2> square = {centre + Vec2(-hx, -hy), centre + Vec2(hx, -hy),
+                                    centre + Vec2(hx, hy), centre + Vec2(-hx, hy)};
+  for (const std::vector<Vec2>* poly : {&footprint, &square}) {
+    for (std::size_t a = 0; a < poly->size(); ++a) {
+      const Vec2 e = (*poly)[(a + 1) % poly->size()] - (*poly)[a];
+      const Vec2 n(-e.y(), e.x());
+      double lo1 = 1e300, hi1 = -1e300, lo2 = 1e300, hi2 = -1e300;
+      for (const Vec2& p : footprint) {
+        lo1 = std::min(lo1, n.dot(p));
+        hi1 = std::max(hi1, n.dot(p));
+      }
+      for (const Vec2& p : square) {
+        lo2 = std::min(lo2, n.dot(p));
+        hi2 = std::max(hi2, n.dot(p));
+      }
+      if (hi1 < lo2 || hi2 < lo1) return false;
+    }
+  }
+  return true;
+}
+
+CityModel rotated_building(std::vector<Vec2>& footprint) {
+  const double c = std::cos(std::acos(-1.0) / 6.0), s = std::sin(std::acos(-1.0) / 6.0);
+  const Vec2 centre(20.17, 13.41);
+  footprint.clear();
+  for (const Vec2& q : {Vec2(-5, -3), Vec2(5, -3), Vec2(5, 3), Vec2(-5, 3)}) {
+    footprint.push_back(centre + Vec2(c * q.x() - s * q.y(), s * q.x() + c * q.y()));
+  }
+  const double top = 7.3;
+  CitySolid solid;
+  CitySurface floor, roof;
+  for (int a = 3; a >= 0; --a) floor.outer.emplace_back(footprint[a].x(), footprint[a].y(), 0.0);
+  for (int a = 0; a < 4; ++a) roof.outer.emplace_back(footprint[a].x(), footprint[a].y(), top);
+  solid.surfaces = {floor, roof};
+  for (int a = 0; a < 4; ++a) {
+    const Vec2& p = footprint[a];
+    const Vec2& q = footprint[(a + 1) % 4];
+    CitySurface wall;
+    wall.outer = {Vec3(p.x(), p.y(), 0.0), Vec3(q.x(), q.y(), 0.0), Vec3(q.x(), q.y(), top),
+                  Vec3(p.x(), p.y(), top)};
+    solid.surfaces.push_back(wall);
+  }
+  CityModel model;
+  CityObject o;
+  o.id = "rotated";
+  o.type = "Building";
+  o.solids = {solid};
+  model.objects = {o};
+  update_box(model);
+  return model;
+}
+
+TEST(Voxelize, CellRuleMatchesAnExactCellTestOnARotatedBuilding) {
+  std::vector<Vec2> footprint;
+  const CityModel model = rotated_building(footprint);
+  for (const Vec3& res : {Vec3(2.0, 2.0, 1.5), Vec3(8.0, 8.0, 3.0), Vec3(3.0, 1.0, 2.0)}) {
+    OccupancyMap cells(lattice(Vec3(0.0, 0.0, -1.0), res,
+                               {int(45 / res.x()), int(30 / res.y()), int(14 / res.z())}));
+    OccupancyMap centres(cells.geometry());
+    VoxelizeOptions options;
+    options.mark_terrain = false;
+    ASSERT_TRUE(voxelize(model, cells, options).ok());
+    options.rule = VoxelRule::kCentre;
+    ASSERT_TRUE(voxelize(model, centres, options).ok());
+    const LatticeGeometry& g = cells.geometry();
+    EXPECT_EQ(cells.occupied_cell_half_extent(), 0.5 * res);
+    EXPECT_EQ(centres.occupied_cell_half_extent(), Vec3::Zero());
+    std::size_t expected_nodes = 0, centre_nodes = 0;
+    for (NodeId id = 0; id < NodeId(g.node_count()); ++id) {
+      const Vec3 p = g.position(id);
+      const bool z_meets = p.z() - 0.5 * res.z() <= 7.3 && p.z() + 0.5 * res.z() >= 0.0;
+      const bool expected =
+          z_meets && cell_meets_footprint(footprint, p.head<2>(), 0.5 * res.x(), 0.5 * res.y());
+      expected_nodes += expected ? 1 : 0;
+      EXPECT_EQ(cells.label(id) == Label::kBuilding, expected)
+          << "node at " << p.transpose() << ", resolution " << res.transpose();
+      // The centre rule's nodes are a subset.
+      if (centres.label(id) == Label::kBuilding) {
+        ++centre_nodes;
+        EXPECT_EQ(cells.label(id), Label::kBuilding);
+      }
+    }
+    EXPECT_GT(expected_nodes, centre_nodes) << res.transpose();
+  }
+}
+
+// On a real LoD2 district: every node whose cell holds a point inside a building (a 3 x 3 x 3
+// grid of points over the closed cell: corners, edge and face centres, centre; ray parity) is
+// building under the cell rule. Buildings whose shells are open (a roof face missing: no inside
+// to speak of, filled by the centre rule's repair) are left out of the check. is building under the
+// cell rule, and every building node's cell meets a building's box (the rule adds nothing far from
+// the data).
+TEST(Voxelize, CellRuleCoversEveryPointOfTheSolidsOfDelfshaven) {
+  CityModel m = load_local("delfshaven.city.json", kRotterdam);
+  // A corner of the district (the first 25 closed buildings) at a coarse resolution.
+  const std::set<std::string> open(m.open_solid_objects.begin(), m.open_solid_objects.end());
+  std::erase_if(m.objects, [&](const CityObject& o) { return open.count(o.id) != 0; });
+  m.objects.resize(25);
+  update_box(m);
+  const Vec3 res(6.0, 6.0, 3.0);
+  LatticeGeometry g;
+  g.resolution = res;
+  g.origin = m.box.min - Vec3(6.0, 6.0, 3.0) + Vec3(0.1234, 0.0567, 0.0891);
+  const Vec3 extent = m.box.max - g.origin + Vec3(6.0, 6.0, 3.0);
+  g.size = {int(extent.x() / res.x()) + 1, int(extent.y() / res.y()) + 1,
+            int(extent.z() / res.z()) + 1};
+  OccupancyMap map(g);
+  VoxelizeOptions options;
+  options.mark_terrain = false;
+  const Result<VoxelizeReport> r = voxelize(m, map, options);
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  EXPECT_GT(r->cell_only_nodes, 0u);
+  std::size_t checked = 0, hit = 0;
+  for (NodeId id = 0; id < NodeId(g.node_count()); ++id) {
+    const Vec3 p = g.position(id);
+    bool inside = false;
+    bool near_box = false;
+    for (const CityObject& o : m.objects) {
+      const CityBox b = object_box(o);
+      const Vec3 lo = p - 0.5 * res, hi = p + 0.5 * res;
+      if ((hi.array() < b.min.array()).any() || (lo.array() > b.max.array()).any()) continue;
+      near_box = true;
+      for (int a = 0; a < 3 && !inside; ++a) {
+        for (int b2 = 0; b2 < 3 && !inside; ++b2) {
+          for (int c = 0; c < 3 && !inside; ++c) {
+            const Vec3 q = lo + Vec3(a * res.x(), b2 * res.y(), c * res.z()) / 2.0;
+            inside = test::inside_object(o, q);
+          }
+        }
+      }
+      if (inside) break;
+    }
+    if (map.label(id) == Label::kBuilding) {
+      EXPECT_TRUE(near_box) << p.transpose();
+    }
+    if (!near_box) continue;
+    ++checked;
+    hit += inside ? 1 : 0;
+    if (inside) {
+      EXPECT_EQ(map.label(id), Label::kBuilding) << "node at " << p.transpose();
+    }
+  }
+  EXPECT_GT(checked, 300u);
+  EXPECT_GT(hit, 100u);
 }
 
 }  // namespace

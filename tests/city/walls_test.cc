@@ -31,6 +31,7 @@ TEST(CityWalls, ObliqueFacadeBecomesAStaircaseOfFacesFacingFreeSpace) {
   OccupancyMap map(g);
   VoxelizeOptions options;
   options.mark_terrain = false;
+  options.rule = VoxelRule::kCentre;  // compared with centre-in-solid tests
   ASSERT_TRUE(voxelize(m, map, options).ok());
   AvailabilityParams params;
   params.wall_range = 15.0;

@@ -29,11 +29,7 @@ if(EXISTS ${PROJECT_SOURCE_DIR}/scenarios/delfshaven.yaml)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/export_cli_test.sh ExportCli.DelfshavenWaypointsOnStreets
             $<TARGET_FILE:corridor> ${PROJECT_SOURCE_DIR}
             ${CMAKE_CURRENT_BINARY_DIR}/ExportCli.DelfshavenWaypointsOnStreets)
-  # DISABLED, a known safety gap left open (closing note of session 4): at the 8 m horizontal
-  # resolution of scenarios/delfshaven.yaml, voxels labelled by their centre (issue 13's rule)
-  # lose up to half a cell diagonal of the real facades, and the plan's waypoints come 1.5 to
-  # 3.4 m from real walls against an 8 m safety distance. The test is right; the fix (a
-  # conservative voxelization, or the safety test checking the real facades) is still to come.
-  # Run it with `ctest -R DelfshavenWaypoints -C "" --output-on-failure` after removing DISABLED.
-  set_tests_properties(ExportCli.DelfshavenWaypointsOnStreets PROPERTIES TIMEOUT 300 DISABLED TRUE)
+  # The safety distance checked against the real facades of the CityJSON (check_facades.py);
+  # the voxelization is conservative by cells and the safety test keeps off the cells.
+  set_tests_properties(ExportCli.DelfshavenWaypointsOnStreets PROPERTIES TIMEOUT 300)
 endif()

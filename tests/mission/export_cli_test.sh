@@ -182,19 +182,19 @@ EOF
   [ ! -e swapped.plan ] || fail "a refused export wrote swapped.plan"
 }
 
-# A Delfshaven plan (RD New + NAP city scenario): its exported waypoints, converted back to RD
-# New by cs2cs, lie outside every building footprint of the CityJSON by the safety distance
-# (8 m horizontally, 6 m vertically) of the scenario's vehicle, less the voxelization's
-# tolerances at its 6 x 6 x 3 m resolution (check_streets.py: a node is building when its
-# centre is inside a solid, so a wall may be half a voxel diagonal nearer and a roof one voxel
-# higher than the building nodes the planner kept its distance from).
+# A Delfshaven plan (RD New + NAP city scenario) keeps the scenario's safety distance (the
+# ellipsoid of semi-axes 8, 8, 6 m) from the real buildings: every smoothed node, the smoothed
+# path every metre, and every exported waypoint converted back to RD New by cs2cs lie outside the
+# safety ellipsoid of every polygon of the CityJSON (check_facades.py, distances computed from
+# the file's surfaces, independent of the voxelizer). No tolerance: the voxelization is
+# conservative by cells and the safety test keeps the vehicle off the cells (docs/cities.md).
 ExportCli.DelfshavenWaypointsOnStreets() {
   command -v cs2cs >/dev/null || fail "cs2cs (Debian proj-bin) is not installed"
-  run 0 plan "$source_dir/scenarios/delfshaven.yaml" --modes TEST4 -o plan.json
+  run 0 plan "$source_dir/scenarios/delfshaven.yaml" --modes TEST1 -o plan.json
   run 0 export plan.json -o mission.plan --altitude amsl
-  python3 "$source_dir/tests/mission/check_streets.py" mission.plan \
-    "$source_dir/data/cities/delfshaven.city.json" --safety 8,6 --resolution 6,3 \
-    >out.txt 2>err.txt || fail "a Delfshaven waypoint is too close to a building"
+  python3 "$source_dir/tests/mission/check_facades.py" plan.json \
+    "$source_dir/data/cities/delfshaven.city.json" --safety 8,8,6 --mission mission.plan \
+    >out.txt 2>err.txt || fail "the Delfshaven plan comes inside the safety distance of a building"
   cat out.txt
   # The relative export of the same plan reads back strictly, positions from its own lat_lon.
   mkdir -p exports

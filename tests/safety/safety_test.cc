@@ -361,6 +361,76 @@ TEST(ExactSafetyTest, SweepCatchesAnObstacleBetweenPosableEnds) {
   EXPECT_TRUE(field.traversable(a, small, b, small));
 }
 
+// Occupied nodes standing for cells (OccupancyMap::occupied_cell_half_extent, conservative city
+// voxelization): a pose or an edge reported safe keeps its ellipsoid off every point of every
+// occupied cell. Checked against points sampled over the closed cells (11^3 each, boundary
+// included) with the quadratic form by an explicit inverse; and point maps keep today's answers.
+TEST(SafetyTests, CellsAreKeptOffEveryPointOfAnOccupiedCell) {
+  const LatticeGeometry g{Vec3::Zero(), Vec3(2.0, 2.0, 1.5), NodeIndex{15, 15, 15}};
+  OccupancyMap map(g);
+  const NodeIndex obstacle{7, 7, 7};
+  map.set_label(g.id(obstacle), Label::kBuilding);
+  OccupancyMap points = map;
+  const Vec3 h = 0.5 * g.resolution;
+  map.set_occupied_cell_half_extent(h);
+  const ExactSafetyTest exact(map);
+  const DistanceFieldSafetyTest field(map);
+  const ExactSafetyTest exact_points(points);
+  const Vec3 centre = g.position(obstacle);
+  std::vector<Vec3> cell_points;
+  for (int a = 0; a <= 10; ++a) {
+    for (int b = 0; b <= 10; ++b) {
+      for (int c = 0; c <= 10; ++c) {
+        cell_points.push_back(centre - h + Vec3(a, b, c).cwiseProduct(2.0 * h) / 10.0);
+      }
+    }
+  }
+  Rng rng(20261218);
+  int posable = 0, widened_only = 0, swept_clear = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    const Mat3 M = random_shape(rng, 0.5, 4.0);
+    const Vec3 c = centre + Vec3(uniform(rng, -8, 8), uniform(rng, -8, 8), uniform(rng, -8, 8));
+    const bool safe = exact.posable(c, M);
+    EXPECT_EQ(field.posable(c, M), safe) << "trial " << trial;
+    if (safe) {
+      ++posable;
+      for (const Vec3& x : cell_points) ASSERT_GT(quadratic(x - c, M), 1.0) << "trial " << trial;
+    }
+    // The point map accepts everything the cell map does, and more.
+    if (safe) {
+      EXPECT_TRUE(exact_points.posable(c, M));
+    }
+    if (!safe && exact_points.posable(c, M)) ++widened_only;
+    // Edges: sampled t in [0, 1] with M(t) interpolated, every cell point outside.
+    const Mat3 M_b = random_shape(rng, 0.5, 4.0);
+    const Vec3 d = c + Vec3(uniform(rng, -6, 6), uniform(rng, -6, 6), uniform(rng, -6, 6));
+    const bool sweep = exact.sweep_clear(c, M, d, M_b);
+    EXPECT_EQ(field.sweep_clear(c, M, d, M_b), sweep) << "trial " << trial;
+    if (sweep) {
+      ++swept_clear;
+      for (int s = 0; s <= 40; ++s) {
+        const double t = s / 40.0;
+        const Mat3 Mt = (1.0 - t) * M + t * M_b;
+        const Vec3 ct = (1.0 - t) * c + t * d;
+        for (const Vec3& x : cell_points) {
+          ASSERT_GT(quadratic(x - ct, Mt), 1.0) << "trial " << trial << " t " << t;
+        }
+      }
+    }
+  }
+  EXPECT_GT(posable, 500);
+  EXPECT_GT(widened_only, 50);  // the cells make a difference
+  EXPECT_GT(swept_clear, 300);
+  // A unit ball 2.2 m from the node along x: clear of the node, but it meets the cell (1 m
+  // half-width along x): not posable with cells, posable as points.
+  const Mat3 ball = Mat3::Identity();
+  EXPECT_TRUE(exact_points.posable(centre + Vec3(2.2, 0, 0), ball));
+  EXPECT_FALSE(exact.posable(centre + Vec3(1.9, 0, 0), ball));
+  EXPECT_FALSE(field.posable(centre + Vec3(1.9, 0, 0), ball));
+  // Zero half-extent is exactly the point test (cell_widened_shape returns M unchanged).
+  EXPECT_EQ(cell_widened_shape(ball, Vec3::Zero(), 1.0), ball);
+}
+
 TEST(DistanceFieldSafetyTest, FastAnswersAreTightButNeverWrong) {
   // One obstacle sqrt(5) m from the centre node; balls just smaller and just larger.
   OccupancyMap map(unit_geometry(21));

@@ -86,10 +86,19 @@ class OccupancyMap {
   std::size_t occupied_count() const;
   const std::vector<Label>& labels() const { return labels_; }
 
+  // What an occupied node stands for. Zero (the default, box worlds): the node's position
+  // itself, the paper's point obstacles. Positive (city maps voxelized conservatively, OctoMap
+  // resampling; docs/cities.md): the whole box of these half-extents about the node (half a
+  // resolution: the node's cell), so that the real obstacle lies inside the occupied cells and
+  // the safety tests keep the vehicle's ellipsoid off every cell, not only off its centre.
+  const Vec3& occupied_cell_half_extent() const { return cell_half_extent_; }
+  void set_occupied_cell_half_extent(const Vec3& half_extent) { cell_half_extent_ = half_extent; }
+
  private:
   LatticeGeometry geometry_;
   std::vector<Label> labels_;
   std::vector<double> terrain_;
+  Vec3 cell_half_extent_ = Vec3::Zero();
 };
 
 // An axis-aligned box obstacle: every node inside it or on its boundary takes `label`.

@@ -31,6 +31,17 @@ namespace corridor {
 Mat3 augmented_shape(const Mat3& E_X, const Mat3& S);
 Mat3 safety_shape(const Vec3& safety_distance);
 
+// Occupied nodes that stand for cells (OccupancyMap::occupied_cell_half_extent() = h > 0): the
+// cell [-h, h] lies in the ellipsoid B = diag(3 h^2) (its corners on B's surface), so an
+// ellipsoid M misses every point of an occupied cell when the cell's node lies outside
+//   M + B (p) = (1 + 1/p) M + (1 + p) B,   any p > 0,
+// which contains the Minkowski sum of M and B (support functions, as for augmented_shape).
+// For one fixed p the map M -> M + B (p) is affine, so an edge whose end shapes are widened with
+// the same p sweeps, at every t, a superset of the widened M(t): the swept test stays sound.
+// `cell_trace_optimal_p(M, h)` = sqrt(tr M / tr B) minimizes the widened trace. h = 0 returns M.
+Mat3 cell_widened_shape(const Mat3& M, const Vec3& cell_half_extent, double p);
+double cell_trace_optimal_p(const Mat3& M, const Vec3& cell_half_extent);
+
 // min over t in [0, 1] of (x - c(t))^T M(t)^-1 (x - c(t)), c and M interpolated linearly from
 // (a, M_a) to (b, M_b). The function of t is convex (matrix-fractional), so the minimum is found
 // to machine precision. A point is swept when this is <= 1. For many points of one edge use
@@ -94,6 +105,10 @@ class SafetyTest {
 };
 
 // Visits every occupied node of the bounding box of the set: the reference implementation.
+// When the map's occupied nodes stand for cells (occupied_cell_half_extent() > 0) every shape is
+// first widened by the cell (cell_widened_shape: a pose with its trace-optimal p, an edge's two
+// ends with one shared p), so "clear" means clear of every occupied cell; `widen_for_cells`
+// false skips that (for a caller that has widened the shapes itself).
 // Posable: the box has half-extent sqrt(M_ii) per axis. Swept: per axis
 // [min(a, b) - r, max(a, b) + r], r_i = sqrt(max(M_a,ii, M_b,ii)) (M(t)_ii is linear in t);
 // nodes farther from the segment than the largest semi-axis bound are skipped without changing
@@ -104,7 +119,7 @@ class SafetyTest {
 // the occupied nodes, not a byte test per node. The map must outlive the test and not change.
 class ExactSafetyTest final : public SafetyTest {
  public:
-  explicit ExactSafetyTest(const OccupancyMap& map);
+  explicit ExactSafetyTest(const OccupancyMap& map, bool widen_for_cells = true);
   bool posable(const Vec3& c, const Mat3& M) const override;
   bool traversable(const Vec3& a, const Mat3& M_a, const Vec3& b, const Mat3& M_b) const override;
   bool sweep_clear(const Vec3& a, const Mat3& M_a, const Vec3& b, const Mat3& M_b) const override;
@@ -116,7 +131,11 @@ class ExactSafetyTest final : public SafetyTest {
   std::optional<PosabilityViolation> posability_violation(const Vec3& c, const Mat3& M) const;
 
  private:
+  bool raw_posable(const Vec3& c, const Mat3& M) const;
+  bool raw_sweep_clear(const Vec3& a, const Mat3& M_a, const Vec3& b, const Mat3& M_b) const;
+
   const OccupancyMap& map_;
+  Vec3 cell_half_extent_ = Vec3::Zero();  // zero: occupied nodes are points
   // next_occupied_[id]: x index of the first occupied node at or after node id in its x row;
   // size.i when there is none.
   std::vector<std::uint32_t> next_occupied_;
@@ -129,7 +148,8 @@ class ExactSafetyTest final : public SafetyTest {
 //
 // The field is the exact Euclidean distance transform of the occupied node positions
 // (Felzenszwalb-Huttenlocher, separable, anisotropic resolution; O(nodes)), stored as float
-// rounded toward zero so that it never overstates a clearance.
+// rounded toward zero so that it never overstates a clearance. Cells (see ExactSafetyTest) are
+// handled by widening every shape, once, at the public entry points.
 class DistanceFieldSafetyTest final : public SafetyTest {
  public:
   explicit DistanceFieldSafetyTest(const OccupancyMap& map);
@@ -161,7 +181,13 @@ class DistanceFieldSafetyTest final : public SafetyTest {
   bool certainly_not_posable(const Vec3& c, const Mat3& M) const;
 
  private:
+  bool raw_posable(const Vec3& c, const Mat3& M) const;
+  bool raw_certainly_sweep_clear(const Vec3& a, const Mat3& M_a, const Vec3& b,
+                                 const Mat3& M_b) const;
+  bool raw_sweep_clear(const Vec3& a, const Mat3& M_a, const Vec3& b, const Mat3& M_b) const;
+
   const OccupancyMap& map_;
+  Vec3 cell_half_extent_ = Vec3::Zero();
   ExactSafetyTest exact_;
   std::vector<float> clearance_;
 };
