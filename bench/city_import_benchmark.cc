@@ -3,7 +3,9 @@
 // (524 x 326 x 21 nodes), with terrain. Target: read + voxelize under 2 s and 500 MB.
 //
 // BM_CityRead: parse + build the model (JSON DOM, vertices, surfaces, closure checks, ground).
-// BM_CityVoxelize: the voxelizer alone on the model read once.
+// BM_CityVoxelize/0: the voxelizer alone on the model read once, by cells (the default, every
+// surface clipped to the prisms of the columns it meets); /1: by centres alone (the old rule):
+// the difference is what the conservative rule costs.
 // BM_CityImport: both, as a scenario load does; counter peak_rss_mb is the process's peak
 // resident set (getrusage), which bounds the memory of one import.
 #include <benchmark/benchmark.h>
@@ -55,9 +57,11 @@ BENCHMARK(BM_CityRead)->Unit(benchmark::kMillisecond);
 void BM_CityVoxelize(benchmark::State& state) {
   const CityModel m = read_local();
   const LatticeGeometry g = delfshaven_lattice(m);
+  VoxelizeOptions options;
+  options.rule = state.range(0) == 0 ? VoxelRule::kCell : VoxelRule::kCentre;
   for (auto _ : state) {
     OccupancyMap map(g);
-    const Result<VoxelizeReport> r = voxelize(m, map);
+    const Result<VoxelizeReport> r = voxelize(m, map, options);
     if (!r) {
       state.SkipWithError(r.error().message.c_str());
       return;
@@ -66,7 +70,7 @@ void BM_CityVoxelize(benchmark::State& state) {
   }
   state.counters["nodes"] = double(g.node_count());
 }
-BENCHMARK(BM_CityVoxelize)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CityVoxelize)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 void BM_CityImport(benchmark::State& state) {
   std::size_t building_nodes = 0;

@@ -2,10 +2,12 @@
 # real roofs; data/cities/delfshaven.city.json, CC0, RD New + NAP heights, EPSG:7415 in the file).
 #
 # What it shows: the flight crosses the whole district corner to corner (1.1 km diagonal) under
-# a ceiling of 30 m above the ground, below the tallest roofs (41 m, 38 m, 30 m; median 14 m):
-# with the safety distance kept from the real facades it cannot climb over the blocks, so it
-# flies along the wider streets and the harbour at 12 to 18 m, where the street canyons and the
-# taller blocks cut the sky view below the GPS threshold (90 deg).
+# a ceiling of 30 m above the ground, below the tallest roofs (41 m, 38 m, 30 m; median 14 m).
+# With the 8 m safety distance kept from the real facades (not only from voxel centres) the
+# narrow street canyons are closed at this resolution, so the plans climb from 15 m to the
+# ceiling and cross over the lower roofs, around the tall blocks; GPS is shadowed only near the
+# ends (TEST2/TEST4 switch to optical flow there). A street-canyon flight needs a finer lattice
+# (4 m or less, several times the planning time).
 # The map: RD New's own grid axes, translated to the district's south-west corner on NAP 0 m
 # (the lowest ground), 6 x 6 x 3 m (175 x 109 x 11 nodes), voxelized by cells (docs/cities.md):
 # a node is building when its cell meets a solid, and the safety test keeps the vehicle's
@@ -18,7 +20,8 @@
 name: delfshaven
 description: >-
   Rotterdam Delfshaven (CityJSON LoD2, 853 buildings) crossed corner to corner under a 30 m
-  ceiling, below the tallest roofs: street flying where the blocks shadow GPS. Data: CityJSON
+  ceiling, below the tallest roofs, the 8 m safety distance kept from the real facades: over
+  the lower roofs and around the tall blocks. Data: CityJSON
   example dataset Rotterdam/Delfshaven (cityjson/specs), CC0 1.0.
 
 map:

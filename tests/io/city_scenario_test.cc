@@ -47,24 +47,26 @@ TEST(CityScenario, DelfshavenIsGeoreferencedInRdNew) {
   // printf "90409 435440\n" | cs2cs -d 10 EPSG:28992 EPSG:4326 -> 51.9037127366 4.4486271296
   EXPECT_NEAR(g.origin_lat_lon_h.x(), 51.9037127366, 1e-7);
   EXPECT_NEAR(g.origin_lat_lon_h.y(), 4.4486271296, 1e-7);
-  // 1045 m x 650 m x 24 m at 8 x 8 x 3 m.
-  EXPECT_EQ(s->lattice.size.i, 131);
-  EXPECT_EQ(s->lattice.size.j, 82);
-  EXPECT_EQ(s->lattice.size.k, 9);
+  // 1045 m x 650 m x 30 m at 6 x 6 x 3 m.
+  EXPECT_EQ(s->lattice.size.i, 175);
+  EXPECT_EQ(s->lattice.size.j, 109);
+  EXPECT_EQ(s->lattice.size.k, 11);
   EXPECT_EQ(s->lattice.origin, Vec3::Zero());
-  // The goal in RD New: exactly CRS - origin_crs; 12 m above the terrain of its column.
+  // Voxelized by cells (the default): occupied nodes stand for their 6 x 6 x 3 m cells.
+  EXPECT_EQ(s->city->map.occupied_cell_half_extent(), Vec3(3.0, 3.0, 1.5));
+  // The goal in RD New: exactly CRS - origin_crs; 15 m above the terrain of its column.
   EXPECT_DOUBLE_EQ(s->goal.x(), 991.0);
   EXPECT_DOUBLE_EQ(s->goal.y(), 610.0);
   const OccupancyMap& map = s->city->map;
   const NodeIndex goal = *map.geometry().nearest(s->goal);
-  EXPECT_DOUBLE_EQ(s->goal.z(), map.terrain_elevation(goal.i, goal.j) + 12.0);
+  EXPECT_DOUBLE_EQ(s->goal.z(), map.terrain_elevation(goal.i, goal.j) + 15.0);
   // The start in WGS84, 6 decimals (~0.1 m): cs2cs gives RD (90450, 435480) for it.
   //   printf "90450 435480\n" | cs2cs -d 6 EPSG:28992 EPSG:4326 -> 51.904077 4.449215
   EXPECT_NEAR(s->start.x(), 41.0, 0.1);
   EXPECT_NEAR(s->start.y(), 40.0, 0.1);
   EXPECT_TRUE(s->limits.ceiling);
   EXPECT_TRUE(s->limits.ceiling->above_ground);
-  EXPECT_EQ(s->limits.ceiling->z, 24.0);
+  EXPECT_EQ(s->limits.ceiling->z, 30.0);
   EXPECT_EQ(s->city->model.objects.size(), 853u);
 }
 

@@ -146,6 +146,15 @@ EOF
   python3 "$source_dir/tests/mission/check_exports.py" rd.json exports --georeferenced \
     >out.txt 2>err.txt || fail "check_exports.py refused the RD New exports"
   cat out.txt
+  # Home's absolute altitude is its NAP height (origin z -1.5 m + --home-z 0), in the .plan and
+  # in WPL item 0, also with relative waypoint altitudes: not a placeholder 0.
+  python3 - exports/out.plan exports/out.waypoints <<'EOF' || fail "home's NAP altitude is wrong"
+import json, sys
+home = json.load(open(sys.argv[1]))["mission"]["plannedHomePosition"]
+item0 = open(sys.argv[2]).read().split("\n")[1].split("\t")
+assert abs(home[2] + 1.5) < 1e-9, home
+assert item0[0] == "0" and abs(float(item0[10]) + 1.5) < 1e-3, item0
+EOF
   # --origin is refused for a georeferenced plan.
   run 1 export rd.json -o x.plan --origin "$origin"
   stderr_is_one_line_with "rd.json" "georeferenced" "EPSG:7415"
