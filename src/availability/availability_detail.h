@@ -23,6 +23,13 @@ int bearing_sector(double dx, double dy);
 double sky_view_from_tangents(const std::array<double, kSectorCount>& tangents);
 
 // Precomputed sky view over the whole lattice, evaluated one row of columns (fixed j) at a time.
+// Each node column visits the obstacle columns through a pyramid of the columns' top layers
+// (tiles of 2^L x 2^L columns, nearest first): a tile is skipped when the largest elevation
+// tangent any of its columns could give (its highest top at its nearest distance) does not exceed
+// the tangents already found in the sectors it spans, at every layer it could raise. The
+// columns that are visited update the tangents with the same arithmetic as visiting all of
+// them, and a skipped one could only have left a maximum unchanged, so the result is the same to
+// the bit as the all-pairs scan (which is O(columns^2) and took minutes at 1000 x 1000 columns).
 class SkyViewField {
  public:
   explicit SkyViewField(const OccupancyMap& map);
@@ -31,14 +38,16 @@ class SkyViewField {
   void compute_row(int j, std::vector<double>& sky) const;
 
  private:
-  struct ObstacleColumn {
-    int i = 0;
-    int j = 0;
-    int top_k = 0;  // layer of the column's top occupied non-ground node
-  };
+  // Narrows the layers [k_lo, k_hi) of node column (i, j) to those at which some column of tile
+  // (level, ti, tj) could raise a tangent of `tangents`; false when there are none.
+  bool narrow_to_raisable_layers(int level, int ti, int tj, int i, int j, int& k_lo, int& k_hi,
+                                 const std::vector<double>& tangents) const;
   const OccupancyMap& map_;
-  std::vector<ObstacleColumn> obstacles_;  // ordered by (j, i)
-  std::vector<int> top_non_ground_;        // per column, -1 when none
+  std::vector<int> top_non_ground_;  // per column, -1 when none
+  // pyramid_[L][tj * width_L + ti]: the highest top_non_ground_ of the tile of 2^L x 2^L
+  // columns at (ti, tj), -1 when it has none; level 0 is top_non_ground_ itself.
+  std::vector<std::vector<int>> pyramid_;
+  std::vector<int> pyramid_width_;
   // Per horizontal offset (di, dj), di fastest: bearing sector and 1 / horizontal distance.
   std::vector<std::uint8_t> offset_sector_;
   std::vector<double> offset_inverse_distance_;

@@ -1,6 +1,9 @@
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
+#include <utility>
 
 #include "availability_detail.h"
 #include "corridor/availability/availability_maps.h"
@@ -51,11 +54,33 @@ SkyViewField::SkyViewField(const OccupancyMap& map) : map_(map) {
   const LatticeGeometry& g = map.geometry();
   top_non_ground_.assign(g.column_count(), -1);
   for (int j = 0; j < g.size.j; ++j) {
-    for (int i = 0; i < g.size.i; ++i) {
-      const int top = top_non_ground_layer(map, i, j);
-      top_non_ground_[g.column(i, j)] = top;
-      if (top >= 0) obstacles_.push_back({i, j, top});
+    for (int i = 0; i < g.size.i; ++i)
+      top_non_ground_[g.column(i, j)] = top_non_ground_layer(map, i, j);
+  }
+  pyramid_.push_back(top_non_ground_);
+  pyramid_width_.push_back(g.size.i);
+  int width = g.size.i;
+  int height = g.size.j;
+  while (width > 1 || height > 1) {
+    const int w = (width + 1) / 2;
+    const int h = (height + 1) / 2;
+    const std::vector<int>& below = pyramid_.back();
+    std::vector<int> level(std::size_t(w) * std::size_t(h), -1);
+    for (int tj = 0; tj < h; ++tj) {
+      for (int ti = 0; ti < w; ++ti) {
+        int top = -1;
+        for (int cj = 2 * tj; cj < std::min(2 * tj + 2, height); ++cj) {
+          for (int ci = 2 * ti; ci < std::min(2 * ti + 2, width); ++ci) {
+            top = std::max(top, below[std::size_t(cj) * std::size_t(width) + std::size_t(ci)]);
+          }
+        }
+        level[std::size_t(tj) * std::size_t(w) + std::size_t(ti)] = top;
+      }
     }
+    pyramid_.push_back(std::move(level));
+    pyramid_width_.push_back(w);
+    width = w;
+    height = h;
   }
   const int wi = 2 * g.size.i - 1;
   const int wj = 2 * g.size.j - 1;
@@ -74,15 +99,86 @@ SkyViewField::SkyViewField(const OccupancyMap& map) : map_(map) {
   }
 }
 
+bool SkyViewField::narrow_to_raisable_layers(int level, int ti, int tj, int i, int j, int& k_lo,
+                                             int& k_hi, const std::vector<double>& tangents) const {
+  const LatticeGeometry& g = map_.geometry();
+  const int nk = g.size.k;
+  const int i0 = ti << level, i1 = std::min((ti + 1) << level, g.size.i) - 1;
+  const int j0 = tj << level, j1 = std::min((tj + 1) << level, g.size.j) - 1;
+  if (i0 <= i && i <= i1 && j0 <= j && j <= j1) return true;  // the tile holds the node column
+  const double gap_x = (i < i0 ? i0 - i : (i > i1 ? i - i1 : 0)) * g.resolution.x();
+  const double gap_y = (j < j0 ? j0 - j : (j > j1 ? j - j1 : 0)) * g.resolution.y();
+  // Every column of the tile is at least this far, and none is higher than its top: a tangent
+  // it gives at layer k is at most (top - k) dz / nearest. The margin covers the roundings of
+  // the exact tangents (a few ulps), so a tile is skipped only when it provably changes nothing.
+  const double nearest = std::sqrt(gap_x * gap_x + gap_y * gap_y);
+  const double step = g.resolution.z() / nearest * (1.0 + 1e-12);
+  // The bearings of the tile's columns lie between those of its corners (the tile does not hold
+  // the node column, so it spans less than a half turn), and bearing_sector keeps their order:
+  // the corners' sectors bound the sectors of every column of the tile.
+  const int wi = 2 * g.size.i - 1;
+  const auto corner_sector = [&](int ci, int cj) {
+    return int(offset_sector_[std::size_t(cj - j + g.size.j - 1) * std::size_t(wi) +
+                              std::size_t(ci - i + g.size.i - 1)]);
+  };
+  const int first = corner_sector(i0, j0);
+  int lo = 0, hi = 0;
+  for (const int sector : {corner_sector(i1, j0), corner_sector(i0, j1), corner_sector(i1, j1)}) {
+    int d = sector - first;
+    if (d > kPlaneCount) d -= kSectorCount;
+    if (d <= -kPlaneCount) d += kSectorCount;
+    lo = std::min(lo, d);
+    hi = std::max(hi, d);
+  }
+  const int s_lo = first + lo;
+  const int s_hi = first + hi;
+  const int top =
+      pyramid_[std::size_t(level)]
+              [std::size_t(tj) * std::size_t(pyramid_width_[std::size_t(level)]) + std::size_t(ti)];
+  // The union over sectors of the layers the tile could still raise: per sector only the
+  // layers outside the union found so far need a look (from the top down to its upper end,
+  // from the bottom up to its lower end).
+  int raisable_lo = k_hi, raisable_hi = k_lo;
+  for (int s = s_lo; s <= std::min(s_hi, s_lo + kSectorCount - 1); ++s) {
+    const int sector = ((s % kSectorCount) + kSectorCount) % kSectorCount;
+    const double* t = tangents.data() + std::size_t(sector) * std::size_t(nk);
+    for (int k = k_hi - 1; k >= std::max(raisable_hi, k_lo); --k) {
+      if (double(top - k) * step > t[k]) {
+        raisable_hi = k + 1;
+        raisable_lo = std::min(raisable_lo, k);
+        break;
+      }
+    }
+    for (int k = k_lo; k < raisable_lo; ++k) {
+      if (double(top - k) * step > t[k]) {
+        raisable_lo = k;
+        break;
+      }
+    }
+    if (raisable_lo == k_lo && raisable_hi == k_hi) break;
+  }
+  k_lo = raisable_lo;
+  k_hi = raisable_hi;
+  return k_lo < k_hi;
+}
+
 void SkyViewField::compute_row(int j, std::vector<double>& sky) const {
   const LatticeGeometry& g = map_.geometry();
   const int nk = g.size.k;
   const double dz = g.resolution.z();
   const int wi = 2 * g.size.i - 1;
+  const int top_level = int(pyramid_.size()) - 1;
   // tangents[s * nk + k]: layers contiguous, so that one obstacle column updates every layer of
   // a node column in a tight loop after a single look-up of its bearing and distance.
   std::vector<double> tangents(std::size_t(kSectorCount) * std::size_t(nk));
   std::array<double, kSectorCount> node_tangents;
+  // A tile to visit and the layers [k_lo, k_hi) its columns may still raise: a layer that a
+  // tile cannot raise its children cannot either (their bound is at most the tile's, and the
+  // tangents only grow).
+  struct Tile {
+    int level, ti, tj, k_lo, k_hi;
+  };
+  std::vector<Tile> stack;
   for (int i = 0; i < g.size.i; ++i) {
     // An obstacle straight overhead (horizontal distance 0) is at 90 deg in every bearing: no sky
     // at all. One below in the own column is below the horizon and does not count.
@@ -93,18 +189,56 @@ void SkyViewField::compute_row(int j, std::vector<double>& sky) const {
       continue;
     }
     std::fill(tangents.begin(), tangents.end(), 0.0);
-    for (const ObstacleColumn& o : obstacles_) {
-      // Only layers below the column's top see it above the horizon (elevation grows with
+    // Depth first, the nearest child on top: the tangents of the surroundings are found first,
+    // so that far tiles are skipped whole.
+    stack.assign(1, Tile{top_level, 0, 0, first_open, nk});
+    while (!stack.empty()) {
+      const Tile tile = stack.back();
+      stack.pop_back();
+      const int top =
+          pyramid_[std::size_t(tile.level)]
+                  [std::size_t(tile.tj) * std::size_t(pyramid_width_[std::size_t(tile.level)]) +
+                   std::size_t(tile.ti)];
+      // Only layers below a column's top see it above the horizon (elevation grows with
       // height, so the column's top node is its highest elevation at any distance).
-      const int k_end = std::min(o.top_k, nk);
-      if (k_end <= first_open) continue;
-      const std::size_t off = std::size_t(o.j - j + g.size.j - 1) * std::size_t(wi) +
-                              std::size_t(o.i - i + g.size.i - 1);
-      const double step = dz * offset_inverse_distance_[off];
-      double* t = tangents.data() + std::size_t(offset_sector_[off]) * std::size_t(nk);
-      for (int k = first_open; k < k_end; ++k) {
-        t[k] = std::max(t[k], double(o.top_k - k) * step);
+      int k_lo = tile.k_lo;
+      int k_hi = std::min(top, tile.k_hi);
+      if (k_hi <= k_lo) continue;
+      if (tile.level == 0) {
+        if (tile.ti == i && tile.tj == j) continue;  // the own column: at or below the horizon
+        const std::size_t off = std::size_t(tile.tj - j + g.size.j - 1) * std::size_t(wi) +
+                                std::size_t(tile.ti - i + g.size.i - 1);
+        const double step = dz * offset_inverse_distance_[off];
+        double* t = tangents.data() + std::size_t(offset_sector_[off]) * std::size_t(nk);
+        for (int k = k_lo; k < k_hi; ++k) t[k] = std::max(t[k], double(top - k) * step);
+        continue;
       }
+      if (!narrow_to_raisable_layers(tile.level, tile.ti, tile.tj, i, j, k_lo, k_hi, tangents)) {
+        continue;
+      }
+      const int level = tile.level - 1;
+      const int width = pyramid_width_[std::size_t(level)];
+      const int rows = int(pyramid_[std::size_t(level)].size()) / width;
+      std::array<std::pair<std::int64_t, Tile>, 4> children;
+      int count = 0;
+      for (int cj = 2 * tile.tj; cj < std::min(2 * tile.tj + 2, rows); ++cj) {
+        for (int ci = 2 * tile.ti; ci < std::min(2 * tile.ti + 2, width); ++ci) {
+          const std::int64_t ci0 = std::int64_t(ci) << level, cj0 = std::int64_t(cj) << level;
+          const std::int64_t ci1 = ci0 + (std::int64_t(1) << level) - 1;
+          const std::int64_t cj1 = cj0 + (std::int64_t(1) << level) - 1;
+          const std::int64_t gx = i < ci0 ? ci0 - i : (i > ci1 ? i - ci1 : 0);
+          const std::int64_t gy = j < cj0 ? cj0 - j : (j > cj1 ? j - cj1 : 0);
+          children[std::size_t(count++)] = {gx * gx + gy * gy, Tile{level, ci, cj, k_lo, k_hi}};
+        }
+      }
+      // Farthest first onto the stack (at most 4: an insertion sort by distance).
+      for (int c = 1; c < count; ++c) {
+        for (int d = c;
+             d > 0 && children[std::size_t(d - 1)].first < children[std::size_t(d)].first; --d) {
+          std::swap(children[std::size_t(d - 1)], children[std::size_t(d)]);
+        }
+      }
+      for (int c = 0; c < count; ++c) stack.push_back(children[std::size_t(c)].second);
     }
     for (int k = 0; k < nk; ++k) {
       const NodeId id = g.id({i, j, k});

@@ -267,6 +267,39 @@ TEST(SkyView, FastEqualsBruteForceOnRandomMaps) {
   }
 }
 
+// The field skips tiles of the column pyramid that cannot raise a tangent; on maps large and
+// sparse enough for whole tiles to be skipped (several pyramid levels, open gaps, a few tall
+// columns far away) it must still agree with the brute force at every node, including the
+// upper layers that only the far tall columns shadow and the sectors that stay clear.
+TEST(SkyView, PrunedFieldEqualsBruteForceOnLargeSparseMaps) {
+  for (std::uint32_t seed : {7u, 8u}) {
+    const LatticeGeometry g = make_geometry(Vec3(0, 0, 0), Vec3(2, 3, 3), {70, 45, 9});
+    OccupancyMap map(g);
+    apply_flat_terrain(map, 0.0);
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> uni(0.0, 1.0);
+    for (int j = 0; j < g.size.j; ++j) {
+      for (int i = 0; i < g.size.i; ++i) {
+        const double r = uni(rng);
+        // Dense low blocks in one corner, sparse tall columns elsewhere.
+        const int top = (i < 20 && j < 15 && r < 0.5) ? 1 + int(uni(rng) * 3)
+                        : r < 0.03                    ? 3 + int(uni(rng) * (g.size.k - 3))
+                                                      : 0;
+        for (int k = 1; k <= std::min(top, g.size.k - 1); ++k) set(map, i, j, k, Label::kBuilding);
+      }
+    }
+    const AvailabilityMaps maps = AvailabilityMaps::compute(map, {}, AvailabilityParams{});
+    int partial = 0;
+    for (NodeId id = 0; id < g.node_count(); id += 3) {
+      if (map.occupied(id)) continue;
+      const double expected = brute_force_sky_view(map, g.position(id));
+      ASSERT_NEAR(maps.sky_view_angle(id), expected, 1e-12) << "seed " << seed << " node " << id;
+      if (expected > 0.0 && expected < kPi) ++partial;
+    }
+    EXPECT_GT(partial, 1000);
+  }
+}
+
 // --- Optical flow ---------------------------------------------------------------------------
 
 OccupancyMap flat_ground(const LatticeGeometry& g) {
