@@ -18,3 +18,9 @@ target_compile_definitions(planner_benchmark PRIVATE
   CORRIDOR_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 corridor_add_benchmark(city_import_benchmark SOURCES city_import_benchmark.cc DEPENDS corridor::city)
 target_compile_definitions(city_import_benchmark PRIVATE CORRIDOR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The scaling figure of docs/performance.md (not a benchmark: draws what scripts/scaling.sh measured).
+if(CORRIDOR_BUILD_FIGURES)
+  add_executable(scaling_figure scaling_figure.cc)
+  target_compile_options(scaling_figure PRIVATE ${CORRIDOR_WARNINGS})
+  target_link_libraries(scaling_figure PRIVATE PkgConfig::CAIRO)
+endif()
