@@ -6,7 +6,7 @@
 // Output: a PNG of two log-log panels (time against nodes, memory against nodes), one point per
 // row with its label, the time split into set-up and total.
 //
-// usage: scaling_figure TABLE.tsv FIGURE.png
+// usage: scaling_figure TABLE.tsv FIGURE.png [CAPTION]   (the caption: the machine and its load)
 #include <cairo.h>
 
 #include <algorithm>
@@ -159,7 +159,13 @@ void draw_series(cairo_t* cr, const Panel& p, const std::vector<Row>& rows, doub
     cairo_fill(cr);
     if (labels) {
       const std::string t = row.label + (row.status == "found" ? "" : " (" + row.status + ")");
-      cairo_move_to(cr, p.px(row.nodes) + 6.0, p.py(row.*value) - 6.0);
+      cairo_text_extents_t e;
+      cairo_text_extents(cr, t.c_str(), &e);
+      // Labels near the right edge go to the left of their point.
+      const double x = p.px(row.nodes) + 6.0 + e.width > p.left + p.width
+                           ? p.px(row.nodes) - 6.0 - e.width
+                           : p.px(row.nodes) + 6.0;
+      cairo_move_to(cr, x, p.py(row.*value) - 6.0);
       cairo_show_text(cr, t.c_str());
     }
   }
@@ -179,8 +185,8 @@ void legend(cairo_t* cr, double x, double y, const std::string& text, double r, 
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 3) {
-    std::cerr << "usage: scaling_figure TABLE.tsv FIGURE.png\n";
+  if (argc != 3 && argc != 4) {
+    std::cerr << "usage: scaling_figure TABLE.tsv FIGURE.png [CAPTION]\n";
     return 1;
   }
   std::vector<Row> rows;
@@ -204,14 +210,14 @@ int main(int argc, char** argv) {
   decade_bounds(t_min, t_max, t0, t1);
   decade_bounds(m_min, m_max, m0, m1);
 
-  const int width = 1100, height = 480;
+  const int width = 1100, height = 500;
   cairo_surface_t* surface = cairo_image_surface_create(CAIRO_FORMAT_RGB24, width, height);
   cairo_t* cr = cairo_create(surface);
   cairo_set_source_rgb(cr, 1.0, 1.0, 1.0);
   cairo_paint(cr);
   const Panel time_panel{80.0, 50.0, 420.0, 340.0, n0, n1, t0, t1};
   const Panel memory_panel{640.0, 50.0, 420.0, 340.0, n0, n1, m0, m1};
-  draw_axes(cr, time_panel, "lattice nodes", "seconds", "Planning time, TEST4 joint");
+  draw_axes(cr, time_panel, "lattice nodes", "seconds (wall clock)", "Planning time, TEST4 joint");
   draw_axes(cr, memory_panel, "lattice nodes", "MiB", "Peak memory (RSS of the command)");
   draw_series(cr, time_panel, rows, &Row::setup_s, 0.55, 0.55, 0.55, false);
   draw_series(cr, time_panel, rows, &Row::total_s, 0.10, 0.35, 0.75, true);
@@ -219,6 +225,12 @@ int main(int argc, char** argv) {
   legend(cr, 90.0, 450.0, "total (set-up + search + smoothing)", 0.10, 0.35, 0.75);
   legend(cr, 360.0, 450.0, "set-up (maps, availability, cost-to-go)", 0.55, 0.55, 0.55);
   legend(cr, 650.0, 450.0, "maximum resident set size", 0.80, 0.30, 0.10);
+  if (argc == 4) {
+    cairo_set_font_size(cr, 11.0);
+    cairo_set_source_rgb(cr, 0.3, 0.3, 0.3);
+    cairo_move_to(cr, 90.0, 480.0);
+    cairo_show_text(cr, argv[3]);
+  }
   cairo_destroy(cr);
   const cairo_status_t status = cairo_surface_write_to_png(surface, argv[2]);
   cairo_surface_destroy(surface);

@@ -4,7 +4,9 @@
 # after the other on one thread, timed with /usr/bin/time (wall clock, maximum RSS) and the
 # plan's own search time (--record-time); then bench/scaling_figure draws scaling.png.
 #
-# usage: scripts/scaling.sh [-b BUILD_DIR] [-o OUT_DIR] [-t SEARCH_TIME_LIMIT_S] [SIZE ...]
+# usage: scripts/scaling.sh [-b BUILD_DIR] [-o OUT_DIR] [-t SEARCH_TIME_LIMIT_S] [-r] [SIZE ...]
+#   -r: do not plan again the sizes OUT_DIR already holds a run of (plan and timing files);
+#       tabulate them and draw the figure
 #   SIZE is NIxNJxNK (default: 101x101x14 221x221x17 500x500x20 1000x1000x30 2000x2000x40)
 # Writes OUT_DIR/scaling.tsv (label nodes setup_s search_s total_s peak_rss_mib status),
 # OUT_DIR/scaling.png and, per size, the scenario, the plan and the command's stderr.
@@ -15,12 +17,14 @@ set -euo pipefail
 build=build
 out=scaling
 time_limit=0
-while getopts "b:o:t:" opt; do
+reuse=0
+while getopts "b:o:t:r" opt; do
   case "$opt" in
     b) build=$OPTARG ;;
     o) out=$OPTARG ;;
     t) time_limit=$OPTARG ;;
-    *) echo "usage: $0 [-b BUILD_DIR] [-o OUT_DIR] [-t SEARCH_TIME_LIMIT_S] [SIZE ...]" >&2; exit 1 ;;
+    r) reuse=1 ;;
+    *) echo "usage: $0 [-b BUILD_DIR] [-o OUT_DIR] [-t SEARCH_TIME_LIMIT_S] [-r] [SIZE ...]" >&2; exit 1 ;;
   esac
 done
 shift $((OPTIND - 1))
@@ -35,25 +39,31 @@ for tool in "$corridor" "$figure" /usr/bin/time; do
 done
 mkdir -p "$out"
 table=$out/scaling.tsv
-[ -f "$table" ] || printf 'label\tnodes\tsetup_s\tsearch_s\ttotal_s\tpeak_rss_mib\tstatus\n' >"$table"
+printf 'label\tnodes\tsetup_s\tsearch_s\ttotal_s\tpeak_rss_mib\tstatus\n' >"$table"
 
 for size in "${sizes[@]}"; do
   IFS=x read -r ni nj nk <<<"$size"
   nodes=$((ni * nj * nk))
   scenario=$out/city-$size.yaml
-  python3 "$here/synthetic_city.py" "$ni" "$nj" "$nk" -o "$scenario"
-  echo "scaling.sh: $size ($nodes nodes)" >&2
-  set +e
-  /usr/bin/time -f '%e %M' -o "$out/time-$size.txt" "$corridor" plan "$scenario" --modes TEST4 \
-    --execution-model joint --threads 1 --record-time --time-limit "$time_limit" \
-    --max-nodes $((nodes + 1)) -q -o "$out/plan-$size.json" >"$out/stdout-$size.txt" 2>"$out/stderr-$size.txt"
-  code=$?
-  set -e
+  if [ "$reuse" = 1 ] && [ -s "$out/plan-$size.json" ] && [ -s "$out/time-$size.txt" ]; then
+    echo "scaling.sh: $size ($nodes nodes): the run in $out" >&2
+  else
+    python3 "$here/synthetic_city.py" "$ni" "$nj" "$nk" -o "$scenario"
+    echo "scaling.sh: $size ($nodes nodes)" >&2
+    set +e
+    /usr/bin/time -f '%e %M' -o "$out/time-$size.txt" "$corridor" plan "$scenario" --modes TEST4 \
+      --execution-model joint --threads 1 --record-time --time-limit "$time_limit" \
+      --max-nodes $((nodes + 1)) -q -o "$out/plan-$size.json" >"$out/stdout-$size.txt" 2>"$out/stderr-$size.txt"
+    code=$?
+    set -e
+  fi
   if [ ! -s "$out/plan-$size.json" ]; then
-    echo "scaling.sh: $size: no plan written (exit $code), see $out/stderr-$size.txt" >&2
+    echo "scaling.sh: $size: no plan written (exit ${code:-?}), see $out/stderr-$size.txt" >&2
     continue
   fi
-  read -r wall_s rss_kib <"$out/time-$size.txt"
+  # The last line: /usr/bin/time puts "Command exited with non-zero status N" before it when the
+  # plan ends with budget_exceeded (exit 3).
+  read -r wall_s rss_kib < <(tail -n 1 "$out/time-$size.txt")
   python3 - "$out/plan-$size.json" "$size" "$nodes" "$wall_s" "$rss_kib" >>"$table" <<'PY'
 import json, sys
 plan, label, nodes, wall_s, rss_kib = sys.argv[1:]
@@ -65,5 +75,6 @@ wall = float(wall_s)
 print(f"{label}\t{nodes}\t{max(wall - search_s, 0.0):.3f}\t{search_s:.3f}\t{wall:.3f}\t{int(rss_kib) / 1024:.1f}\t{d['status']}")
 PY
 done
-"$figure" "$table" "$out/scaling.png"
+caption="$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ *//'), $(nproc) cores; load average $(cut -d' ' -f1-3 /proc/loadavg) at the end; $(date -u +%Y-%m-%dT%H:%MZ)"
+"$figure" "$table" "$out/scaling.png" "$caption"
 echo "scaling.sh: wrote $table and $out/scaling.png" >&2
