@@ -5,7 +5,7 @@ JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 CORRIDOR := $(BUILD)/apps/corridor/corridor
 
-.PHONY: all deps configure build demo demo-viewer test test-sanitize fuzz lint clean
+.PHONY: all deps configure build demo demo-viewer test test-sanitize fuzz lint clean replan-check
 
 all: build
 
@@ -83,6 +83,14 @@ lint:
 	  -DCORRIDOR_BUILD_BENCHMARKS=OFF >/dev/null
 	@timeout $(LINT_SECONDS) run-clang-tidy-14 -p $(LINT_BUILD) -clang-tidy-binary clang-tidy-14 \
 	  -j $(JOBS) -quiet '$(CURDIR)/(src|apps)/.*\.cc$$'
+
+# Issue 18 (docs/replanning.md): GPS lost a quarter into the flight on the suite and Delfshaven,
+# flown blind, replanning, and as a contingency plan replanning; REPLAN_RUNS runs each (bounded:
+# about 10 minutes on 2 cores at 300 runs). Table in results/replan/replan-check.md.
+REPLAN_RUNS ?= 300
+replan-check: build
+	@timeout 3600 scripts/replan_check.py $(CORRIDOR) results/replan $(REPLAN_RUNS) $(SUITE) \
+	  scenarios/delfshaven.yaml
 
 clean:
 	rm -rf $(BUILD)

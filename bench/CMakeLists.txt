@@ -18,3 +18,6 @@ target_compile_definitions(planner_benchmark PRIVATE
   CORRIDOR_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 corridor_add_benchmark(city_import_benchmark SOURCES city_import_benchmark.cc DEPENDS corridor::city)
 target_compile_definitions(city_import_benchmark PRIVATE CORRIDOR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+corridor_add_benchmark(replan_benchmark SOURCES replan_benchmark.cc DEPENDS corridor::pipeline)
+target_compile_definitions(replan_benchmark PRIVATE
+  CORRIDOR_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")

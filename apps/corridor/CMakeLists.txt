@@ -1,7 +1,7 @@
 add_executable(corridor
   main.cc check_command.cc plan_command.cc bench_command.cc simulate_command.cc
   movingai_command.cc report_text.cc export_command.cc flags.cc
-  view_command.cc progress_display.cc)
+  view_command.cc progress_display.cc replan_command.cc)
 target_compile_options(corridor PRIVATE ${CORRIDOR_WARNINGS})
 target_link_libraries(corridor PRIVATE corridor::pipeline corridor::plan_io corridor::report corridor::baseline
   corridor::simulation_figures corridor::mission corridor::view CLI11::CLI11)

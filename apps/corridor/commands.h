@@ -40,5 +40,6 @@ void add_movingai_command(CLI::App& app);
 void add_simulate_command(CLI::App& app);
 void add_export_command(CLI::App& app);
 void add_view_command(CLI::App& app);
+void add_replan_command(CLI::App& app);
 
 }  // namespace corridor::app

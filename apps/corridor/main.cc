@@ -63,6 +63,7 @@ int main(int argc, char** argv) try {
   add_movingai_command(app);
   add_export_command(app);
   add_view_command(app);
+  add_replan_command(app);
   std::signal(SIGINT, on_sigint);
   // Beyond `ulimit -f` a write fails with EFBIG instead of killing the process: the atomic
   // writes (corridor/io/files.h) then leave the previous file in place and exit 4.

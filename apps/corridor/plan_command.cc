@@ -6,6 +6,7 @@
 #include "commands.h"
 #include "corridor/io/files.h"
 #include "corridor/io/plan_io.h"
+#include "corridor/pipeline/contingency.h"
 #include "corridor/pipeline/planning_session.h"
 #include "flags.h"
 #include "progress_display.h"
@@ -26,6 +27,8 @@ struct PlanFlags {
   bool no_smooth = false;
   bool record_time = false;
   bool quiet = false;
+  bool contingency = false;  // issue 18: prefer plans with an INS-only landing from every node
+  double contingency_tolerance = 0.10;
   int threads = default_map_threads();
   std::size_t max_nodes = default_max_nodes();
 };
@@ -104,7 +107,9 @@ int run_plan(const PlanFlags& flags) {
     // `display` ends, before the summary is printed).
     TerminalProgress display("corridor plan", flags.quiet, 1.0);
     options.progress = display.callback();
-    plan = session.plan(options);
+    plan = flags.contingency
+               ? plan_with_contingency(session, options, {flags.contingency_tolerance})
+               : session.plan(options);
   } catch (const std::bad_alloc&) {
     // The machine (or ulimit -v) ran out before --memory-limit did: still a budget, and still a
     // plan file that says so, without the path (the search's state is gone).
@@ -127,6 +132,12 @@ int run_plan(const PlanFlags& flags) {
         " MiB of maps, the rest for the search)" + plan.message.substr(search_limit.size());
   }
   print_plan_summary(plan, stdout);
+  if (plan.contingency) {
+    std::printf("contingency %.1f %% of the smoothed nodes keep a safe INS-only landing (best of "
+                "%zu plan(s) within %.0f %% of the cheapest)\n",
+                100.0 * plan.contingency->fallback_share, plan.contingency->candidates,
+                100.0 * plan.contingency->tolerance);
+  }
   if (!flags.output.empty()) {
     if (Status written = write_plan(plan, flags.output, {.record_time = flags.record_time});
         !written) {
@@ -185,6 +196,14 @@ void add_plan_command(CLI::App& app) {
       ->check(integer_in(0, kMaxMemoryMib))
       ->capture_default_str();
   cmd->add_flag("--no-smooth", flags->no_smooth, "Skip the Theta*-like smoothing");
+  cmd->add_flag("--contingency", flags->contingency,
+                "Prefer, among plans within --contingency-tolerance of the cheapest, the one whose "
+                "nodes keep a safe INS-only landing if GPS is lost there; print and record the "
+                "share (docs/replanning.md)");
+  cmd->add_option("--contingency-tolerance", flags->contingency_tolerance,
+                  "Relative extra cost a contingency plan may have")
+      ->check(number_in(0.0, 10.0))
+      ->capture_default_str();
   cmd->add_flag("-q,--quiet", flags->quiet,
                 "No progress line on stderr (shown only on a terminal, for searches over 1 s)");
   cmd->add_flag("--record-time", flags->record_time,

@@ -11,6 +11,7 @@
 #include "corridor/io/plan_io.h"
 #include "corridor/io/scenario.h"
 #include "corridor/pipeline/planning_session.h"
+#include "corridor/simulation/event_flight.h"
 #include "corridor/simulation/simulation_figure.h"
 #include "corridor/simulation/simulation_report.h"
 #include "flags.h"
@@ -35,6 +36,7 @@ struct SimulateFlags {
   std::string filter = "nominal";
   std::size_t max_nodes = default_max_nodes();
   double time_limit_s = 0.0;                                    // 0: no limit
+  std::string events;  // --events FILE: fly blind and replanning (docs/replanning.md)
   std::uint64_t memory_limit_mib = default_memory_limit_mib();  // 0: no limit
 };
 
@@ -76,8 +78,57 @@ void print_flight(const FlightReport& f, const ConsistencyExpectations& x, std::
       worst_paper, worst_localization);
 }
 
-int run_simulate(const SimulateFlags& flags) {
+// --events: the plan flown blind to the events and with replanning (docs/replanning.md).
+int run_with_events(const SimulateFlags& flags, const PlanningSession& session, const Plan& plan,
+                    const SimulationOptions& options) {
+  auto events = read_event_file(flags.events);
+  if (!events) {
+    std::fprintf(stderr, "%s\n", events.error().message.c_str());
+    return kExitBadInput;
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  Result<EventFlightReport> report = fly_with_events(session, plan, *events, options);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (!report) {
+    std::fprintf(stderr, "corridor simulate: %s\n", report.error().message.c_str());
+    if (interrupted().load()) return kExitInterrupted;
+    if (report.error().code == ErrorCode::kBudgetExceeded) return kExitBudget;
+    return report.error().code == ErrorCode::kInternal ? kExitInternal : kExitBadInput;
+  }
+  std::printf("simulated  %s with %zu event(s) of %s (%zu after the goal, ignored), %zu runs, "
+              "seed %llu, %.2f s\n",
+              flags.plan.c_str(), report->events.size(), flags.events.c_str(),
+              report->ignored_events, report->blind.runs,
+              static_cast<unsigned long long>(options.seed), seconds);
+  for (const ReplanStep& step : report->replans) {
+    std::printf("replan     at node %zu (t = %.1f s), %zu observation(s): %s, %.1f ms\n",
+                step.at_node, step.t_s, step.observations, step.outcome.c_str(), step.time_ms);
+  }
+  for (const FlownMission* m : {&report->blind, &report->replanned}) {
+    std::printf("%-10s %6.1f m, %5.1f s (%.1f s INS-only), cost %.6g m^3: %zu of %zu runs "
+                "touched an obstacle, %.2f %% [%.2f, %.2f] %%\n",
+                m->name.c_str(), m->flight.length_m(), m->flight.duration_s(),
+                m->flight.ins_only_time_s(), m->cost_m3, m->collisions, m->runs,
+                100.0 * m->collision_rate, 100.0 * m->collision_ci.low,
+                100.0 * m->collision_ci.high);
+  }
   if (!flags.output.empty()) {
+    const std::string path = flags.output.size() > 5 &&
+                                     flags.output.compare(flags.output.size() - 5, 5, ".json") == 0
+                                 ? flags.output
+                                 : flags.output + ".json";
+    if (Status s = write_file_atomically(path, event_flight_report_json(*report)); !s) {
+      std::fprintf(stderr, "%s\n", s.error().message.c_str());
+      return kExitIo;
+    }
+    std::printf("wrote      %s\n", path.c_str());
+  }
+  return kExitOk;
+}
+
+int run_simulate(const SimulateFlags& flags) {
+  if (!flags.output.empty() && flags.events.empty()) {
     const ReportFiles outputs = report_files(flags.output);
     for (const std::string& output : {outputs.json, outputs.markdown, outputs.figure}) {
       if (Status s = refuse_overwriting_inputs(output, {flags.plan, flags.scenario}, "-o"); !s) {
@@ -90,6 +141,18 @@ int run_simulate(const SimulateFlags& flags) {
   if (!plan) {
     std::fprintf(stderr, "%s\n", plan.error().message.c_str());
     return kExitBadInput;
+  }
+  if (!flags.events.empty()) {
+    if (Status s = refuse_overwriting_inputs(flags.output, {flags.plan, flags.scenario,
+                                                            flags.events}, "-o");
+        !s) {
+      std::fprintf(stderr, "%s\n", s.error().message.c_str());
+      return kExitBadInput;
+    }
+    if (auto events = read_event_file(flags.events); !events) {
+      std::fprintf(stderr, "%s\n", events.error().message.c_str());
+      return kExitBadInput;
+    }
   }
   auto scenario = load_scenario(flags.scenario, {flags.max_nodes});
   if (!scenario) {
@@ -141,6 +204,7 @@ int run_simulate(const SimulateFlags& flags) {
     std::fprintf(stderr, "%s\n", endpoints.error().message.c_str());
     return kExitBadInput;
   }
+  if (!flags.events.empty()) return run_with_events(flags, session, *plan, options.simulation);
   const auto t0 = std::chrono::steady_clock::now();
   std::optional<Result<SimulationReport>> flown;
   {
@@ -237,6 +301,10 @@ void add_simulate_command(CLI::App& app) {
                 "Do not feed the nominal turn forward at the nodes (turns become transients)");
   cmd->add_flag("--exact-truth", flags->exact_truth,
                 "Integrate the true motion exactly (zero-order hold) instead of by Euler steps");
+  cmd->add_option("--events", flags->events,
+                  "Event file (corridor-events/1, docs/replanning.md): fly the plan blind to the "
+                  "events and replanning when they happen; -o then writes one JSON report "
+                  "(corridor-events-sim/1)");
   cmd->add_option("--max-nodes", flags->max_nodes,
                   "Refuse maps with more nodes than this (default: what half this machine's "
                   "memory holds)")

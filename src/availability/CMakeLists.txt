@@ -1,3 +1,4 @@
 corridor_add_library(availability
   SOURCES availability_maps.cc sky_view.cc optical_flow.cc landmark.cc walls.cc
+    availability_events.cc
   DEPENDS corridor::map Threads::Threads)

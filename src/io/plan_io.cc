@@ -437,6 +437,53 @@ class Reader {
     return p;
   }
 
+  ReplanOrigin replan_origin(const Json& j) {
+    ReplanOrigin o;
+    if (!j.is_object()) {
+      fail("replan", "an object");
+      return o;
+    }
+    only_keys(j, "replan", {"from_node", "from_t_s", "observations", "C", "kept"});
+    o.from_node = std::size_t(count(member(j, "replan", "from_node"), "replan.from_node"));
+    o.from_t_s = number(member(j, "replan", "from_t_s"), "replan.from_t_s");
+    if (!failed() && o.from_t_s < 0.0) fail("replan.from_t_s", "a time >= 0 s");
+    if (const Json* list = member(j, "replan", "observations")) {
+      if (!list->is_array()) {
+        fail("replan.observations", "a list of event texts");
+      } else {
+        for (std::size_t i = 0; i < list->size() && !failed(); ++i) {
+          o.observations.push_back(
+              text(&(*list)[i], "replan.observations[" + std::to_string(i) + "]"));
+        }
+      }
+    }
+    o.C = matrix(member(j, "replan", "C"), "replan.C");
+    o.kept = text(member(j, "replan", "kept"), "replan.kept");
+    if (!failed() && o.kept != "kept" && o.kept != "replanned") {
+      fail("replan.kept", "\"kept\" or \"replanned\", got '" + escaped_excerpt(o.kept, 40) + "'");
+    }
+    return o;
+  }
+
+  ContingencySummary contingency(const Json& j) {
+    ContingencySummary c;
+    if (!j.is_object()) {
+      fail("contingency", "an object");
+      return c;
+    }
+    only_keys(j, "contingency", {"fallback_share", "tolerance", "candidates"});
+    c.fallback_share =
+        number(member(j, "contingency", "fallback_share"), "contingency.fallback_share");
+    if (!failed() && !(c.fallback_share >= 0.0 && c.fallback_share <= 1.0)) {
+      fail("contingency.fallback_share", "a share in [0, 1]");
+    }
+    c.tolerance = number(member(j, "contingency", "tolerance"), "contingency.tolerance");
+    if (!failed() && !(c.tolerance >= 0.0)) fail("contingency.tolerance", "a tolerance >= 0");
+    c.candidates =
+        std::size_t(count(member(j, "contingency", "candidates"), "contingency.candidates"));
+    return c;
+  }
+
   static std::string join(const std::string& where, const std::string& key) {
     return where.empty() ? key : where + "." + key;
   }
@@ -468,6 +515,19 @@ std::string plan_to_json(const Plan& plan, const PlanWriteOptions& options) {
                 {"peak_bytes", plan.stats.peak_bytes}};
   // Only a bounded-suboptimal search states its bound: exact plans keep their bytes.
   if (plan.stats.suboptimality != 1.0) j["stats"]["suboptimality"] = plan.stats.suboptimality;
+  // Issue 18's blocks, only on plans that have them: every other plan keeps its bytes.
+  if (plan.replan) {
+    j["replan"] = {{"from_node", plan.replan->from_node},
+                   {"from_t_s", plan.replan->from_t_s},
+                   {"observations", plan.replan->observations},
+                   {"C", matrix_json(plan.replan->C)},
+                   {"kept", plan.replan->kept}};
+  }
+  if (plan.contingency) {
+    j["contingency"] = {{"fallback_share", plan.contingency->fallback_share},
+                        {"tolerance", plan.contingency->tolerance},
+                        {"candidates", plan.contingency->candidates}};
+  }
   return j.dump(2) + "\n";
 }
 
@@ -534,7 +594,8 @@ Result<Plan> parse_plan(const std::string& json_text, const std::string& source)
   }
   r.only_keys(j, "",
               {"format", "scenario", "modes", "execution_model", "georeference", "status",
-               "message", "cost_m3", "length_m", "raw", "smoothed", "stats"});
+               "message", "cost_m3", "length_m", "raw", "smoothed", "stats", "replan",
+               "contingency"});
   Plan plan;
   const std::string format = r.text(r.member(j, "", "format"), "format");
   if (!r.failed() && format != kPlanFormat) {
@@ -576,6 +637,12 @@ Result<Plan> parse_plan(const std::string& json_text, const std::string& source)
         plan.stats.suboptimality = r.number(w, "stats.suboptimality");
       }
     }
+  }
+  if (const Json* replan = r.member(j, "", "replan", false); replan != nullptr && !r.failed()) {
+    plan.replan = r.replan_origin(*replan);
+  }
+  if (const Json* c = r.member(j, "", "contingency", false); c != nullptr && !r.failed()) {
+    plan.contingency = r.contingency(*c);
   }
   if (r.failed()) return make_error(ErrorCode::kInvalidInput, r.error());
   return plan;

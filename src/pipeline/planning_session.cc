@@ -53,13 +53,18 @@ PlanningSession::PlanningSession(Scenario scenario, const SessionOptions& option
 }
 
 Plan PlanningSession::plan(const PlannerOptions& options) const {
+  return plan_in_context(context_, options);
+}
+
+Plan plan_in_context(const PlanningContext& context, const PlannerOptions& options) {
+  const Scenario& scenario = context.scenario;
   Plan plan;
-  plan.scenario = scenario_.name;
+  plan.scenario = scenario.name;
   plan.modes = options.modes.name;
   plan.execution_model = std::string(to_string(options.execution_model));
-  if (scenario_.georeference) plan.georeference = scenario_.georeference;
+  if (scenario.georeference) plan.georeference = scenario.georeference;
 
-  const SearchResult search = StrategyPlanner(context_).solve(options);
+  const SearchResult search = StrategyPlanner(context).solve(options);
   plan.status = search.status;
   plan.message = search.message;
   plan.stats = search.stats;
@@ -68,7 +73,7 @@ Plan PlanningSession::plan(const PlannerOptions& options) const {
   // The plan's numbers come from re-evaluating the path, not from the search's labels: the
   // evaluator is the witness that every edge passes every check.
   const auto t0 = now_ms();
-  PathEvaluation raw = evaluate_path(context_, search.path, options.execution_model);
+  PathEvaluation raw = evaluate_path(context, search.path, options.execution_model);
   if (!raw.valid) {
     plan.status = PlanStatus::kNoPath;
     plan.message = "internal error: the searched path fails re-evaluation: " + raw.problem;
@@ -78,13 +83,13 @@ Plan PlanningSession::plan(const PlannerOptions& options) const {
   if (plan.status == PlanStatus::kFound) {
     if (options.smooth) {
       SmoothingResult smoothed =
-          smooth_path(context_, search.path, search.modes, options.execution_model);
+          smooth_path(context, search.path, search.modes, options.execution_model);
       plan.smoothed = std::move(smoothed.evaluation.path);
     } else {
       plan.smoothed = plan.raw;
     }
   }
-  georeference_plan(scenario_, plan);
+  georeference_plan(scenario, plan);
   plan.stats.time_ms += now_ms() - t0;
   return plan;
 }

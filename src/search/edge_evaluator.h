@@ -15,6 +15,7 @@
 #include "corridor/safety/safety.h"
 #include "corridor/search/path_evaluation.h"
 #include "corridor/search/planning_context.h"
+#include "corridor/search/start_state.h"
 
 namespace corridor::internal {
 
@@ -76,8 +77,10 @@ class EdgeEvaluator {
   }
 
   Belief<N> initial_belief() const {
-    return propagator_.initial_belief(context_.scenario.vehicle.initial_position_std,
-                                      context_.scenario.vehicle.initial_velocity_std);
+    Belief<N> belief = propagator_.initial_belief(context_.scenario.vehicle.initial_position_std,
+                                                  context_.scenario.vehicle.initial_velocity_std);
+    if (context_.start != nullptr) start_belief(*context_.start, belief);
+    return belief;
   }
 
   // Augmented ellipsoid of a belief (MODEL.md section 6).
@@ -165,6 +168,18 @@ class EdgeEvaluator {
   std::size_t cache_bytes() const { return wall_runs_.bytes(); }
 
  private:
+  // The context's start belief over the scenario's initial one (search/start_state.h).
+  void start_belief(const StartState& start, Belief<N>& belief) const {
+    const Eigen::Index n = std::min<Eigen::Index>(start.P.rows(), N);
+    belief.P.topLeftCorner(n, n) = start.P.topLeftCorner(n, n);
+    belief.E = start.E;
+    if (start.C.rows() == 6 && start.C.cols() == N) {
+      belief.C = start.C;
+    } else if (propagator_.kind() == ExecutionModelKind::kJoint) {
+      belief.C = -belief.P.template topRows<6>();
+    }
+  }
+
   const PlanningContext& context_;
   EdgePropagator<N> propagator_;
   Mat3 safety_shape_;

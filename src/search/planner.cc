@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "corridor/search/cost_to_go.h"
+#include "corridor/search/start_state.h"
 #include "search/edge_evaluator.h"
 #include "search/format.h"
 #include "search/moves.h"
@@ -538,7 +539,11 @@ template <int N>
 void solve_with(const PlanningContext& context, const PlannerOptions& options,
                 SearchResult& result) {
   const LatticeGeometry& g = context.geometry();
-  const auto start_index = g.nearest(context.scenario.start);
+  // A replan starts at its own node (search/start_state.h).
+  const auto start_index = context.start == nullptr ? g.nearest(context.scenario.start)
+                           : g.contains(context.start->node)
+                               ? std::optional<NodeIndex>(context.start->node)
+                               : std::nullopt;
   const auto goal_index = g.nearest(context.scenario.goal);
   if (!start_index || !goal_index) {
     result.message = std::string(!start_index ? "start" : "goal") + " lies outside the map";

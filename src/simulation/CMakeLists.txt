@@ -8,6 +8,7 @@ corridor_add_library(simulation
     simulator.cc
     shortest_safe_path.cc
     simulation_report.cc
+    event_flight.cc
   DEPENDS corridor::pipeline corridor::plan_io Threads::Threads nlohmann_json::nlohmann_json)
 
 # Its figures and the report writer (JSON, Markdown and PNG): apart, so that corridor::report may

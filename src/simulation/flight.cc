@@ -21,8 +21,10 @@ std::vector<Vec3> visible_landmarks(const PlanningSession& session, const NodeIn
   return out;
 }
 
-// Fills the nodes and the corridor of `flight` from its legs with both execution models.
-void predict(const PlanningSession& session, std::span<const PathStep> steps, Flight& flight) {
+// Fills the nodes and the corridor of `flight` from its legs with both execution models, from
+// `start` (a replan's belief; both models start from its P and E) or P_start.
+void predict(const PlanningSession& session, std::span<const NodeIndex> steps, Flight& flight,
+             const StartState* start) {
   const Scenario& scenario = session.scenario();
   const EdgePropagator<6> paper(scenario.navigation, scenario.guidance, ExecutionModelKind::kPaper);
   const EdgePropagator<6> joint(scenario.navigation, scenario.guidance, ExecutionModelKind::kJoint);
@@ -30,17 +32,25 @@ void predict(const PlanningSession& session, std::span<const PathStep> steps, Fl
   const Vec3& velocity_std = scenario.vehicle.initial_velocity_std;
   Belief<6> paper_belief = paper.initial_belief(position_std, velocity_std);
   Belief<6> joint_belief = joint.initial_belief(position_std, velocity_std);
+  if (start != nullptr) {
+    paper_belief.P = start->P.topLeftCorner<6, 6>();
+    paper_belief.E = start->E;
+    joint_belief.P = paper_belief.P;
+    joint_belief.E = start->E;
+    joint_belief.C = start->C.rows() == 6 && start->C.cols() == 6 ? Mat6(start->C)
+                                                                   : Mat6(-joint_belief.P);
+  }
   flight.initial_covariance = joint_belief.P;
   flight.speed = scenario.vehicle.speed;
 
-  const auto node_prediction = [&](const PathStep& step, double t, bool first) {
+  const auto node_prediction = [&](const NodeIndex& index, double t, const FlightLeg* into) {
     NodePrediction node;
-    node.index = step.node;
-    node.position = session.map().geometry().position(step.node);
+    node.index = index;
+    node.position = session.map().geometry().position(index);
     node.t_s = t;
-    if (!first) {
-      node.navigation = step.navigation;
-      node.guidance = step.guidance;
+    if (into != nullptr) {
+      node.navigation = into->navigation;
+      node.guidance = into->guidance;
     }
     node.P = joint_belief.P;
     node.E_paper = paper_belief.E;
@@ -51,7 +61,7 @@ void predict(const PlanningSession& session, std::span<const PathStep> steps, Fl
 
   flight.nodes.clear();
   flight.corridor.clear();
-  flight.nodes.push_back(node_prediction(steps.front(), 0.0, true));
+  flight.nodes.push_back(node_prediction(steps.front(), 0.0, nullptr));
   const Vec3 first_direction =
       flight.legs.empty() ? Vec3::UnitX() : (flight.legs[0].to - flight.legs[0].from).normalized();
   flight.corridor.push_back({flight.nodes[0].position, first_direction,
@@ -85,8 +95,15 @@ void predict(const PlanningSession& session, std::span<const PathStep> steps, Fl
                                  joint_trace[i].E.topLeftCorner<3, 3>()});
     }
     t += delta.norm() / flight.speed;
-    flight.nodes.push_back(node_prediction(steps[l + 1], t, false));
+    flight.nodes.push_back(node_prediction(steps[l + 1], t, &leg));
   }
+}
+
+std::vector<NodeIndex> indices_of(std::span<const PathStep> steps) {
+  std::vector<NodeIndex> out;
+  out.reserve(steps.size());
+  for (const PathStep& step : steps) out.push_back(step.node);
+  return out;
 }
 
 Status check_supported(const Scenario& scenario) {
@@ -151,16 +168,19 @@ Result<Flight> flight_from_steps(const PlanningSession& session, std::span<const
     }
     flight.legs.push_back(std::move(leg));
   }
-  predict(session, steps, flight);
+  predict(session, indices_of(steps), flight, nullptr);
   return flight;
 }
 
 Result<Flight> flight_from_plan(const PlanningSession& session, const PlanPath& path,
-                                ExecutionModelKind plan_model, std::string name) {
+                                ExecutionModelKind plan_model, std::string name,
+                                const StartState* start) {
   if (Status supported = check_supported(session.scenario()); !supported) return supported.error();
   if (path.nodes.empty()) return make_error(ErrorCode::kInvalidInput, "the plan path is empty");
   const std::vector<PathStep> steps = steps_of(path);
-  const PathEvaluation evaluation = evaluate_path(session.context(), steps, plan_model);
+  PlanningContext context = session.context();
+  context.start = start;
+  const PathEvaluation evaluation = evaluate_path(context, steps, plan_model);
   if (!evaluation.valid) {
     return make_error(ErrorCode::kInvalidInput,
                       "the plan does not fly in this scenario (re-evaluated with the " +
@@ -174,8 +194,14 @@ Result<Flight> flight_from_plan(const PlanningSession& session, const PlanPath& 
       flight->legs[s - 1].wall = path.nodes[s].wall;
     }
   }
-  predict(session, steps, *flight);
+  predict(session, indices_of(steps), *flight, start);
   return flight;
+}
+
+void repredict(const PlanningSession& session, Flight& flight, const StartState* start) {
+  std::vector<NodeIndex> indices;
+  for (const NodePrediction& node : flight.nodes) indices.push_back(node.index);
+  predict(session, indices, flight, start);
 }
 
 }  // namespace corridor

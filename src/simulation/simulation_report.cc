@@ -10,6 +10,8 @@
 #include <utility>
 
 #include "corridor/io/files.h"
+#include "corridor/pipeline/replan.h"
+#include "corridor/simulation/event_flight.h"
 #include "corridor/simulation/shortest_safe_path.h"
 
 namespace corridor {
@@ -316,8 +318,19 @@ Result<SimulationReport> simulate_plan(const PlanningSession& session, const Pla
   }
   const auto started = std::chrono::steady_clock::now();
   const PlanPath& path = plan.smoothed.empty() ? plan.raw : plan.smoothed;
-  Result<Flight> flight = flight_from_plan(session, path, *plan_model, "plan");
+  // A plan made in flight starts from its own belief, in the world its observations describe.
+  const std::optional<StartState> start = start_state_of(plan);
+  Result<Flight> flight =
+      flight_from_plan(session, path, *plan_model, "plan", start ? &*start : nullptr);
   if (!flight) return flight.error();
+  if (plan.replan) {
+    Result<std::vector<Observation>> seen = ReplanSession::observations_of(plan);
+    if (!seen) return seen.error();
+    if (Status applied = apply_to_flight(session, *seen, *flight, start ? &*start : nullptr);
+        !applied) {
+      return applied.error();
+    }
+  }
 
   SimulationReport report;
   std::optional<Flight> baseline;

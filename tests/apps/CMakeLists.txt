@@ -35,3 +35,11 @@ foreach(case IN LISTS CLI_CASES)
   set_tests_properties(${case} PROPERTIES TIMEOUT 120)
 endforeach()
 
+
+# Issue 18: `corridor replan` and `corridor simulate --events` (tests/apps/replan_cli_test.sh).
+foreach(case CliReplan.BadInputsOneMessage CliReplan.NewPlanIsAcceptedEverywhere)
+  add_test(NAME ${case}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/replan_cli_test.sh ${case} $<TARGET_FILE:corridor>
+            ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/${case})
+  set_tests_properties(${case} PROPERTIES TIMEOUT 120)
+endforeach()

@@ -77,6 +77,18 @@ class AvailabilityMaps {
   // Whether some edge direction at `node` can follow a wall (any face in range).
   bool wall_in_range(NodeId node) const;
 
+  // In-flight observations (issue 18, pipeline/replan.h): the vehicle found a mode missing where
+  // the maps said it was. Each only removes availability, never adds any.
+  void remove_navigation(NodeId node, NavigationMode mode);
+  // Landmark `landmark` (index into the scenario's list) is seen from no node any more; nodes
+  // left with no visible landmark lose landmark navigation.
+  void remove_landmark(std::uint32_t landmark);
+  // No edge arriving at `node` can follow a wall.
+  void remove_walls(NodeId node);
+  // No mode at all at `node`, INS included: the planner cannot use it (contingency planning
+  // keeps plans off nodes without a fallback).
+  void block(NodeId node) { navigation_mask_[node] = 0; }
+
   const AvailabilityParams& params() const { return params_; }
   const LatticeGeometry& geometry() const { return geometry_; }
 

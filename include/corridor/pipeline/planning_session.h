@@ -24,6 +24,11 @@ struct SessionOptions {
   int threads = 1;  // for the availability maps
 };
 
+// The pipeline's steps (search, re-evaluation, smoothing, georeference) over any context: the
+// session's own, or one a replan derives from it (pipeline/replan.h: edited availability maps, a
+// start in flight).
+Plan plan_in_context(const PlanningContext& context, const PlannerOptions& options);
+
 class PlanningSession {
  public:
   explicit PlanningSession(Scenario scenario, const SessionOptions& options = {});

@@ -59,6 +59,26 @@ struct PlanStats {
   double suboptimality = 1.0;
 };
 
+// Where a replanned plan starts (issue 18, docs/replanning.md): the node of the plan it replaces,
+// the mission time there, the observations it respects (all of them, older replans' included, in
+// the command line's spelling) and the joint model's Cov(e, x~) at its first node, which with that
+// node's P and E is the whole belief the re-evaluation of the plan starts from.
+struct ReplanOrigin {
+  std::size_t from_node = 0;  // smoothed node K of the plan replaced
+  double from_t_s = 0.0;      // its nominal time; the new plan's times continue from it
+  std::vector<std::string> observations;
+  Mat6 C = Mat6::Zero();  // 6-state filter; zero under the paper model
+  std::string kept;       // "kept" (the rest of the plan still flies) or "replanned"
+};
+
+// The contingency summary of a plan made with PlannerOptions-level contingency (issue 18): the
+// share of its smoothed nodes from which an INS-only descent to a landing spot is safe.
+struct ContingencySummary {
+  double fallback_share = 0.0;  // in [0, 1]
+  double tolerance = 0.0;       // the cost tolerance the choice allowed, relative
+  std::size_t candidates = 1;   // plans compared
+};
+
 struct Plan {
   std::string scenario;
   std::string modes;            // mode-set name, e.g. "TEST4"
@@ -69,6 +89,8 @@ struct Plan {
   PlanPath smoothed;
   PlanStats stats;
   std::optional<Georeference> georeference;  // where the local frame is; none for box worlds
+  std::optional<ReplanOrigin> replan;        // only for a plan made in flight
+  std::optional<ContingencySummary> contingency;
 };
 
 }  // namespace corridor

@@ -14,6 +14,7 @@
 namespace corridor {
 
 class CostToGo;
+struct StartState;
 
 struct PlanningContext {
   const Scenario& scenario;
@@ -24,6 +25,9 @@ struct PlanningContext {
   // Precomputed cost-to-go heuristic for the scenario's goal; the planner computes its own when
   // this is null (search/cost_to_go.h).
   const CostToGo* cost_to_go = nullptr;
+  // Where every search, evaluation and smoothing starts; null: the scenario's start with P_start
+  // (search/start_state.h, a replan in flight).
+  const StartState* start = nullptr;
 
   const LatticeGeometry& geometry() const { return map.geometry(); }
 };

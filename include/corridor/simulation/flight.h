@@ -21,6 +21,7 @@
 #include "corridor/pipeline/planning_session.h"
 #include "corridor/search/path_evaluation.h"
 #include "corridor/search/plan.h"
+#include "corridor/search/start_state.h"
 
 namespace corridor {
 
@@ -74,8 +75,17 @@ struct Flight {
 // Refuses a path that fails `evaluate_path` under the plan's own execution model (the plan does not
 // belong to this scenario, or is broken) and a scenario with the bias state (the simulation flies
 // the 6-state filter only).
+// `start`: the belief at the path's first node of a plan made in flight (its replan block,
+// pipeline/replan.h: start_state_of), which the re-evaluation and the predictions start from;
+// null: P_start at the scenario's start.
 Result<Flight> flight_from_plan(const PlanningSession& session, const PlanPath& path,
-                                ExecutionModelKind plan_model, std::string name);
+                                ExecutionModelKind plan_model, std::string name,
+                                const StartState* start = nullptr);
+
+// Recomputes the predictions (nodes, corridor) of `flight` from its legs, after they were
+// edited (the replanning simulation degrades the modes a vehicle blind to an event loses), from
+// `start` or P_start. The node indices are kept.
+void repredict(const PlanningSession& session, Flight& flight, const StartState* start = nullptr);
 
 // The flight of arbitrary steps (tests, the baseline): walls and landmarks from the availability
 // maps. No safety or availability check other than a wall being found under wall following.

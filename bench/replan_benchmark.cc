@@ -1,0 +1,112 @@
+// Replanning in flight (issue 18, docs/replanning.md): a replan against the same replan planned
+// from scratch, on the suite's scenarios. The plan is TEST4 under the joint model; the replan
+// starts at the smoothed node a third of the way along it.
+//   Replan/<scenario>/<event>: ReplanSession::replan on the session of the first plan (maps,
+//     distance field, cost-to-go, run-transfer tables kept; availability maps copied and edited).
+//   Scratch/<scenario>/<event>: the same replan by a planner that has nothing: a new session
+//     (map, availability maps, distance field, cost-to-go), then the replan.
+// Events: `none` (the rest of the plan still flies: kept, no search) and `gps-lost` (GPS lost
+// everywhere from the node on: a search). Medians of repetitions are what docs/replanning.md
+// reports.
+#include <benchmark/benchmark.h>
+
+#include <filesystem>
+#include <map>
+#include <memory>
+
+#include "corridor/io/scenario.h"
+#include "corridor/pipeline/replan.h"
+
+namespace corridor {
+namespace {
+
+std::filesystem::path scenario_dir() { return CORRIDOR_SCENARIO_DIR; }
+
+struct Prepared {
+  Scenario scenario;
+  std::unique_ptr<PlanningSession> session;
+  Plan plan;
+};
+
+// One session and plan per scenario, made once per binary run.
+const Prepared* prepared(const std::string& name) {
+  static std::map<std::string, std::unique_ptr<Prepared>> cache;
+  auto& slot = cache[name];
+  if (!slot) {
+    auto scenario = load_scenario((scenario_dir() / (name + ".yaml")).string());
+    if (!scenario) return nullptr;
+    slot = std::make_unique<Prepared>();
+    slot->scenario = *scenario;
+    slot->session = std::make_unique<PlanningSession>(std::move(*scenario));
+    PlannerOptions options;
+    options.modes = *parse_mode_set("TEST4");
+    slot->plan = slot->session->plan(options);
+  }
+  return slot.get();
+}
+
+ReplanRequest request_for(const Plan& plan, const std::string& event) {
+  ReplanRequest request;
+  request.at_node = plan.smoothed.nodes.size() / 3;
+  if (event != "none") request.observations = *parse_observations(event);
+  return request;
+}
+
+void BM_Replan(benchmark::State& state, const std::string& name, const std::string& event) {
+  const Prepared* p = prepared(name);
+  if (p == nullptr || p->plan.status != PlanStatus::kFound) {
+    state.SkipWithError("no plan");
+    return;
+  }
+  const ReplanSession replanner(*p->session);
+  const ReplanRequest request = request_for(p->plan, event);
+  bool kept = false;
+  for (auto _ : state) {
+    Result<ReplanResult> result = replanner.replan(p->plan, request);
+    if (!result) {
+      state.SkipWithError(result.error().message.c_str());
+      return;
+    }
+    kept = result->kept;
+    benchmark::DoNotOptimize(result->plan.smoothed.cost_m3);
+  }
+  state.counters["kept"] = kept ? 1 : 0;
+}
+
+void BM_Scratch(benchmark::State& state, const std::string& name, const std::string& event) {
+  const Prepared* p = prepared(name);
+  if (p == nullptr || p->plan.status != PlanStatus::kFound) {
+    state.SkipWithError("no plan");
+    return;
+  }
+  const ReplanRequest request = request_for(p->plan, event);
+  for (auto _ : state) {
+    const PlanningSession session(p->scenario);
+    Result<ReplanResult> result = ReplanSession(session).replan(p->plan, request);
+    if (!result) {
+      state.SkipWithError(result.error().message.c_str());
+      return;
+    }
+    benchmark::DoNotOptimize(result->plan.smoothed.cost_m3);
+  }
+}
+
+const bool registered = [] {
+  for (const char* scenario : {"wall", "gap", "canyon", "field", "downtown"}) {
+    const std::string name = scenario;
+    const bool large = name == "downtown";
+    for (const char* event : {"none", "gps-lost"}) {
+      for (const bool scratch : {false, true}) {
+        auto* b = benchmark::RegisterBenchmark(
+            ((scratch ? "Scratch/" : "Replan/") + name + "/" + event).c_str(),
+            scratch ? BM_Scratch : BM_Replan, name, std::string(event));
+        b->Unit(benchmark::kMillisecond)->Repetitions(large ? 3 : 5)->ReportAggregatesOnly(true);
+        if (large) b->Iterations(1);
+      }
+    }
+  }
+  return true;
+}();
+
+}  // namespace
+}  // namespace corridor

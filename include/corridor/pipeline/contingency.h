@@ -1,0 +1,40 @@
+// Contingency-aware plans (issue 18, docs/replanning.md): among plans of nearly equal cost, prefer
+// the one from whose every node the vehicle still has a safe way out if GPS (or any aiding) is
+// lost there.
+//
+// The fallback of a node: land INS-only. From the node, with the plan's full belief there, the
+// vehicle descends straight down the lattice column, INS navigation and waypoint tracking, to the
+// lowest free node above the first occupied one (ground or a roof), and its augmented ellipsoid
+// must stay posable and swept clear all the way down (the planner's own checks, path_evaluation.h).
+// A node already on its landing spot has the fallback when it is posable.
+//
+// The choice: the plan of the session (candidate 0, cost c0); then, for a few rounds, the nodes of
+// the last candidate without a fallback and their 26 neighbours are blocked (no mode there) and
+// the search runs again. Among the candidates whose cost is at most (1 + tolerance) c0 the one with
+// the largest share of nodes with a fallback wins (ties: the cheaper). With tolerance 0 the plan is
+// the session's plan, with its share reported.
+#pragma once
+
+#include <vector>
+
+#include "corridor/pipeline/planning_session.h"
+
+namespace corridor {
+
+struct ContingencyOptions {
+  double tolerance = 0.10;  // relative cost a fallback may buy
+  int rounds = 3;           // re-searches at most
+};
+
+// Per smoothed node of `path`: whether its INS-only landing is safe (see above).
+std::vector<bool> fallback_nodes(const PlanningContext& context, const PlanPath& path,
+                                 ExecutionModelKind execution_model);
+
+// The share of true entries (0 for none).
+double fallback_share(const std::vector<bool>& fallback);
+
+// The plan chosen as above, with Plan::contingency filled in.
+Plan plan_with_contingency(const PlanningSession& session, const PlannerOptions& options,
+                           const ContingencyOptions& contingency = {});
+
+}  // namespace corridor

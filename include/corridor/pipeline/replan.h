@@ -1,0 +1,81 @@
+// Replanning in flight (issue 18, docs/replanning.md): from a plan being flown, a node K of its
+// smoothed path, the belief there and what the vehicle observed (pipeline/observation.h), plan
+// again from K to the goal with the availability maps updated.
+//
+// A `ReplanSession` keeps what the first plan's session computed and a replan cannot change:
+// the labelled map, the distance field of the safety test, the cost objective and the goal's
+// cost-to-go table (observations only remove availability, never free space or add
+// obstacles, so the table, computed with the safety ellipsoid alone and no modes, stays an
+// admissible and consistent heuristic). Per replan it copies the availability maps, applies the
+// observations and then:
+//  1. repairs: when the rest of the plan (K to the goal, same nodes, same modes) still flies
+//     under the updated maps from the belief at K, it is kept (re-evaluated: the numbers are the
+//     original plan's from K on) and no search runs: the search tree of the first plan is reused
+//     wholesale where the change does not touch it;
+//  2. otherwise searches from K with the belief at K (search/start_state.h) and smooths, like
+//     `PlanningSession::plan`.
+// The new plan's first smoothed node is node K with that belief; its times continue the mission
+// clock from K's; its `replan` block (search/plan.h, docs/formats.md) records K, the
+// observations and the cross-covariance C, so that it re-evaluates exactly.
+//
+// Thread safety: `replan` is const and may run concurrently.
+#pragma once
+
+#include <optional>
+#include <vector>
+
+#include "corridor/pipeline/observation.h"
+#include "corridor/pipeline/planning_session.h"
+#include "corridor/search/start_state.h"
+
+namespace corridor {
+
+struct ReplanRequest {
+  std::size_t at_node = 0;  // K, counting the smoothed nodes of the plan from 0
+  // The belief the vehicle reports at K (P, E, optionally C; its node is ignored). None: the
+  // plan's own, re-propagated along its path (P and E then equal the plan file's node K).
+  std::optional<StartState> belief;
+  std::vector<Observation> observations;  // new ones; a replanned plan's older ones still apply
+  // Keep the rest of the plan when it still flies (step 1 above); false always searches.
+  bool keep_valid_remainder = true;
+  PlannerOptions search;  // budget, cancel, suboptimality; modes and model come from the plan
+};
+
+struct ReplanResult {
+  Plan plan;
+  bool kept = false;        // the rest of the original plan was kept (no search)
+  double maps_ms = 0.0;     // copying the availability maps and applying the observations
+  double search_ms = 0.0;   // repair check, search, evaluation and smoothing
+  double total_ms = 0.0;
+};
+
+class ReplanSession {
+ public:
+  explicit ReplanSession(const PlanningSession& session) : session_(session) {}
+
+  // Errors (kInvalidInput): a plan without a found path, a node K outside it or at the goal, a
+  // plan whose beliefs do not re-evaluate in this scenario, an observation the scenario cannot
+  // have. A replan that finds no path is a result, with status no_path and the reason.
+  Result<ReplanResult> replan(const Plan& plan, const ReplanRequest& request) const;
+
+  // The full belief at smoothed node K of `plan`, re-propagated from the plan's own start; checked
+  // against the file's P and E (relative 1e-6).
+  Result<StartState> belief_at(const Plan& plan, std::size_t node) const;
+
+  // The observations a plan already respects (its replan block), parsed back.
+  static Result<std::vector<Observation>> observations_of(const Plan& plan);
+
+  const PlanningSession& session() const { return session_; }
+
+ private:
+  const PlanningSession& session_;
+};
+
+// The start state a replanned plan was made from (its first node and replan block), for
+// re-evaluating it: none for a plan that starts at the scenario's start.
+std::optional<StartState> start_state_of(const Plan& plan);
+
+// The plan's execution model and mode set, parsed back from its names.
+Result<PlannerOptions> planner_options_of(const Plan& plan);
+
+}  // namespace corridor

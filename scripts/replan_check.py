@@ -1,0 +1,69 @@
+#!/usr/bin/env python3
+"""The replanning comparison of docs/replanning.md (issue 18): on every suite scenario and one
+real city, GPS is lost everywhere a quarter of the way into the flight; the Monte Carlo flies
+(a) the TEST4 plan blind to the loss, (b) the same plan replanning when it happens, and (c) the
+contingency plan (corridor plan --contingency) replanning when it happens. Prints and writes the
+Markdown table (results/replan-check.md by default).
+
+    scripts/replan_check.py CORRIDOR OUT_DIR RUNS SCENARIO...
+"""
+import json
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+
+def run(args):
+    done = subprocess.run(args, capture_output=True, text=True)
+    if done.returncode != 0:
+        sys.exit(f"{' '.join(map(str, args))}: exit {done.returncode}\n{done.stderr}")
+    return done.stdout
+
+
+def rate(m):
+    lo, hi = m["collision_ci"]
+    return f"{100 * m['collision_rate']:.1f} % [{100 * lo:.1f}, {100 * hi:.1f}]"
+
+
+def main():
+    corridor, out, runs, scenarios = sys.argv[1], Path(sys.argv[2]), sys.argv[3], sys.argv[4:]
+    out.mkdir(parents=True, exist_ok=True)
+    rows = []
+    started = time.time()
+    for scenario in scenarios:
+        name = Path(scenario).stem
+        plan, contingency = out / f"{name}-plan.json", out / f"{name}-contingency.json"
+        run([corridor, "plan", scenario, "--modes", "TEST4", "-q", "-o", plan])
+        run([corridor, "plan", scenario, "--modes", "TEST4", "-q", "--contingency",
+                    "-o", contingency])
+        share = json.load(open(contingency))["contingency"]["fallback_share"]
+        duration = json.load(open(plan))["smoothed"]["nodes"][-1]["t_s"]
+        events = out / f"{name}-events.json"
+        events.write_text(json.dumps({"format": "corridor-events/1", "events": [
+            {"t_s": round(0.25 * duration, 1), "event": "gps-lost"}]}))
+        reports = {}
+        for label, p in (("plan", plan), ("contingency", contingency)):
+            report = out / f"{name}-{label}-events.json"
+            run([corridor, "simulate", p, "--scenario", scenario, "--events", events,
+                 "--runs", runs, "--threads", "2", "-o", report])
+            reports[label] = json.load(open(report))
+        a, b = reports["plan"]["blind"], reports["plan"]["replanned"]
+        c = reports["contingency"]["replanned"]
+        outcome = ", ".join(r["outcome"] for r in reports["plan"]["replans"]) or "none"
+        rows.append(f"| {name} | {round(0.25 * duration, 1)} s | {rate(a)} | {a['cost_m3']:.0f} | "
+                    f"{rate(b)} | {b['cost_m3']:.0f} | {outcome} | {rate(c)} | {c['cost_m3']:.0f} | "
+                    f"{100 * share:.0f} % |")
+        print(rows[-1], flush=True)
+    table = ["| scenario | GPS lost at | (a) blind: collisions | (a) cost m^3 | "
+             "(b) replanned: collisions | (b) cost m^3 | replan | (c) contingency + replan: "
+             "collisions | (c) cost m^3 | (c) nodes with a fallback |",
+             "|---|---|---|---|---|---|---|---|---|---|"] + rows
+    text = (f"{runs} Monte Carlo runs per flight, seed 1; {time.time() - started:.0f} s.\n\n" +
+            "\n".join(table) + "\n")
+    (out / "replan-check.md").write_text(text)
+    print(text)
+
+
+if __name__ == "__main__":
+    main()
