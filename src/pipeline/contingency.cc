@@ -2,20 +2,28 @@
 
 #include <algorithm>
 
+#include "corridor/safety/safety.h"
 #include "corridor/search/start_state.h"
 
 namespace corridor {
 namespace {
 
-// The column below `top` down to the landing spot: the lowest free node above the first
-// occupied one (empty when `top` itself is occupied; `top` alone when the node below it is
-// occupied or outside the lattice).
-std::vector<PathStep> descent(const OccupancyMap& map, const NodeIndex& top) {
+// An INS-only descent this long is a fallback even when it cannot reach the approach height: the
+// time an autopilot's failsafe needs to take over (hold on barometer and rangefinder, land).
+constexpr double kFallbackDescentS = 3.0;
+
+// The column below `top` down to the landing approach: the lowest node above which the safety
+// ellipsoid S alone still clears everything below (empty when `top` is occupied; `top` alone
+// when the node below it is already too low).
+std::vector<PathStep> descent(const PlanningContext& context, const NodeIndex& top) {
   std::vector<PathStep> steps;
-  const LatticeGeometry& g = map.geometry();
-  if (!g.contains(top) || map.occupied(g.id(top))) return steps;
+  const LatticeGeometry& g = context.geometry();
+  if (!g.contains(top) || context.map.occupied(g.id(top))) return steps;
+  const Mat3 S = safety_shape(context.scenario.vehicle.safety_distance);
   steps.push_back({top, NavigationMode::kIns, GuidanceMode::kWaypoint});
-  for (NodeIndex n{top.i, top.j, top.k - 1}; n.k >= 0 && !map.occupied(g.id(n)); --n.k) {
+  for (NodeIndex n{top.i, top.j, top.k - 1};
+       n.k >= 0 && !context.map.occupied(g.id(n)) && context.safety.posable(g.position(n), S);
+       --n.k) {
     steps.push_back({n, NavigationMode::kIns, GuidanceMode::kWaypoint});
   }
   return steps;
@@ -29,11 +37,17 @@ std::vector<bool> fallback_nodes(const PlanningContext& context, const PlanPath&
   const std::vector<PathStep> steps = steps_of(path);
   const std::vector<StartState> beliefs = beliefs_along(context, steps, execution_model);
   for (std::size_t i = 0; i < beliefs.size(); ++i) {
-    const std::vector<PathStep> down = descent(context.map, beliefs[i].node);
+    const std::vector<PathStep> down = descent(context, beliefs[i].node);
     if (down.empty()) continue;
     PlanningContext at = context;
     at.start = &beliefs[i];
-    out[i] = evaluate_path(at, down, execution_model).valid;
+    const PathEvaluation flown = evaluate_path(at, down, execution_model);
+    // Clear edges before the first that is not (all of them when valid).
+    const std::size_t clear = flown.valid ? down.size() - 1 : flown.failed_edge;
+    const double clear_s =
+        double(clear) * context.geometry().resolution.z() / context.scenario.vehicle.speed;
+    const bool reached = flown.valid;
+    out[i] = reached || (clear > 0 && clear_s >= kFallbackDescentS);
   }
   return out;
 }

@@ -239,8 +239,14 @@ TEST(Replan, EventFlightReplansWhereTheBlindVehicleDegrades) {
   ASSERT_TRUE(planned);
   EXPECT_GT(r->blind.flight.ins_only_time_s(), planned->ins_only_time_s());
   EXPECT_EQ(r->blind.flight.legs.size(), planned->legs.size());
-  for (const FlightLeg& leg : r->replanned.flight.legs) {
-    EXPECT_NE(leg.navigation, NavigationMode::kGps);
+  // From the node where the loss took effect on, no GPS leg; before it, the plan's own.
+  const std::size_t k = r->replans[0].at_node;
+  for (std::size_t l = 0; l < r->replanned.flight.legs.size(); ++l) {
+    if (l < k) {
+      EXPECT_EQ(r->replanned.flight.legs[l].navigation, plan.smoothed.nodes[l + 1].navigation);
+    } else {
+      EXPECT_NE(r->replanned.flight.legs[l].navigation, NavigationMode::kGps);
+    }
   }
   EXPECT_LE(r->replanned.collisions, r->blind.collisions);
   EXPECT_EQ(r->replanned.runs, 60u);
@@ -254,8 +260,22 @@ TEST(Contingency, FallbackShareAndChoiceWithinTolerance) {
   const std::vector<bool> fallback =
       fallback_nodes(canyon().context(), plan.smoothed, ExecutionModelKind::kJoint);
   ASSERT_EQ(fallback.size(), plan.smoothed.nodes.size());
-  // The start, in the open at 12 m with the initial covariance, can land straight down.
-  EXPECT_TRUE(fallback.front());
+  // In the open at 30 m, a vehicle that knows where it is (1 cm) can descend INS-only; one
+  // whose E is 10 m (std) in every axis cannot.
+  const LatticeGeometry& g = canyon().map().geometry();
+  PlanPath open;
+  open.nodes.emplace_back().index = *g.nearest(Vec3(0, -30, 30));
+  for (const double variance : {1e-4, 100.0}) {
+    StartState known;
+    known.node = open.nodes[0].index;
+    known.P = Eigen::MatrixXd::Identity(6, 6) * variance;
+    known.E = Mat6::Identity() * variance;
+    PlanningContext at = canyon().context();
+    at.start = &known;
+    const std::vector<bool> down = fallback_nodes(at, open, ExecutionModelKind::kJoint);
+    ASSERT_EQ(down.size(), 1u);
+    EXPECT_EQ(down[0], variance < 1.0) << "variance " << variance;
+  }
   const Plan zero = plan_with_contingency(canyon(), options, {0.0, 3});
   ASSERT_TRUE(zero.contingency);
   EXPECT_EQ(plan_to_json(Plan{zero.scenario, zero.modes, zero.execution_model, zero.status,

@@ -2,11 +2,15 @@
 // the one from whose every node the vehicle still has a safe way out if GPS (or any aiding) is
 // lost there.
 //
-// The fallback of a node: land INS-only. From the node, with the plan's full belief there, the
-// vehicle descends straight down the lattice column, INS navigation and waypoint tracking, to the
-// lowest free node above the first occupied one (ground or a roof), and its augmented ellipsoid
-// must stay posable and swept clear all the way down (the planner's own checks, path_evaluation.h).
-// A node already on its landing spot has the fallback when it is posable.
+// The fallback of a node: descend INS-only to land. From the node, with the plan's full belief
+// there, the vehicle descends straight down the lattice column, INS navigation and waypoint
+// tracking, to its landing approach: the lowest node of the column where the safety ellipsoid S
+// alone still clears the ground or roof below (the final touch-down is inside S by definition).
+// Its augmented ellipsoid must stay posable and swept clear all the way down (the planner's own
+// checks, path_evaluation.h). With the benchmark's accelerometer noise INS alone doubles a 2 m
+// error in about two seconds, so a descent that stays clear for at least 3 s (the time an
+// autopilot's failsafe needs to take over on barometer and rangefinder) also counts. A node
+// already at its approach height has the fallback when it is posable with its belief.
 //
 // The choice: the plan of the session (candidate 0, cost c0); then, for a few rounds, the nodes of
 // the last candidate without a fallback and their 26 neighbours are blocked (no mode there) and
