@@ -36,6 +36,7 @@ struct BenchFlags {
   bool quiet = false;
   int repeat = 5;
   std::size_t max_nodes = default_max_nodes();
+  SearchFlags search;
 };
 
 Status write_text(const std::filesystem::path& path, const std::string& text) {
@@ -85,6 +86,7 @@ void set_budgets(const BenchFlags& flags, PlannerOptions& planner) {
   planner.suboptimality = flags.suboptimality;
   planner.memory_limit_bytes = flags.memory_limit_mib << 20;
   planner.cancel = &interrupted();
+  apply_search_flags(flags.search, planner);
 }
 
 int run_timing_bench(const BenchFlags& flags) {
@@ -234,6 +236,7 @@ void add_bench_command(CLI::App& app) {
   cmd->add_option("--max-expansions", flags->max_expansions, "Per run, 0: no limit")
       ->check(integer_in(0, std::numeric_limits<std::uint64_t>::max()))
       ->capture_default_str();
+  add_search_flags(*cmd, flags->search);
   cmd->add_option("--suboptimality", flags->suboptimality,
                   "Weighted A*: the plan costs at most this factor times the exact search's "
                   "(1: exact)")

@@ -69,4 +69,30 @@ std::string one_line(const std::string& message) {
   return out;
 }
 
+void add_search_flags(CLI::App& command, SearchFlags& flags) {
+  command
+      .add_option("--search", flags.search,
+                  "single: the paper's one label per state; pareto: every non-dominated label "
+                  "(exact under the model, docs/model.md)")
+      ->check(CLI::IsMember({"single", "pareto"}))
+      ->capture_default_str();
+  command
+      .add_option("--pareto-epsilon", flags.pareto_epsilon,
+                  "Pareto search: also drop labels within this relative cost of one with no "
+                  "larger covariance (bounds labels per state; 0: exact)")
+      ->check(number_in(0.0, 1e6))
+      ->capture_default_str();
+  command
+      .add_option("--risk", flags.risk,
+                  "Bound the probability that a flight touches an obstacle by R, 0 < R < 1 "
+                  "(on top of the 2-sigma test; docs/risk.md)")
+      ->check(number_in(1e-12, 0.999999));
+}
+
+void apply_search_flags(const SearchFlags& flags, PlannerOptions& options) {
+  options.search = parse_search_kind(flags.search).value_or(SearchKind::kSingle);
+  options.pareto_epsilon = flags.pareto_epsilon;
+  if (flags.risk > 0.0) options.risk = flags.risk;
+}
+
 }  // namespace corridor::app

@@ -7,6 +7,9 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdint>
+#include <string>
+
+#include "corridor/search/planner.h"
 
 namespace corridor::app {
 
@@ -22,6 +25,16 @@ inline constexpr std::uint64_t kMaxNodesLimit = 4294967295;             // NodeI
 // --simulate of bench and --runs of simulate: each run keeps ~100 bytes per plan node, and the
 // memory limit caps what fits; beyond ten million runs the confidence intervals no longer move.
 inline constexpr std::uint64_t kMaxRuns = 10'000'000;
+
+// --search, --pareto-epsilon and --risk of plan and bench (issue 17, docs/risk.md).
+struct SearchFlags {
+  std::string search = "single";
+  double pareto_epsilon = 0.0;
+  double risk = 0.0;  // 0: not given (the paper's 2-sigma test alone)
+};
+void add_search_flags(CLI::App& command, SearchFlags& flags);
+// Copies them into the planner's options (the strings were validated by CLI11).
+void apply_search_flags(const SearchFlags& flags, PlannerOptions& options);
 
 // The one-line message for a CLI11 parse error (flag errors never take two lines).
 std::string one_line(const std::string& message);

@@ -28,6 +28,7 @@ struct PlanFlags {
   bool quiet = false;
   int threads = default_map_threads();
   std::size_t max_nodes = default_max_nodes();
+  SearchFlags search;
 };
 
 int run_plan(const PlanFlags& flags) {
@@ -61,6 +62,7 @@ int run_plan(const PlanFlags& flags) {
   options.time_limit_s = flags.time_limit_s;
   options.suboptimality = flags.suboptimality;
   options.smooth = !flags.no_smooth;
+  apply_search_flags(flags.search, options);
   options.cancel = &interrupted();
 
   // --memory-limit bounds the whole run: the maps the session builds (estimated per node, see
@@ -184,6 +186,7 @@ void add_plan_command(CLI::App& app) {
                   "more than this many MiB, with budget_exceeded (0: no limit)")
       ->check(integer_in(0, kMaxMemoryMib))
       ->capture_default_str();
+  add_search_flags(*cmd, flags->search);
   cmd->add_flag("--no-smooth", flags->no_smooth, "Skip the Theta*-like smoothing");
   cmd->add_flag("-q,--quiet", flags->quiet,
                 "No progress line on stderr (shown only on a terminal, for searches over 1 s)");

@@ -91,6 +91,19 @@ void print_plan_summary(const Plan& plan, std::FILE* out) {
                static_cast<unsigned long long>(plan.stats.generated),
                static_cast<unsigned long long>(plan.stats.edges_evaluated), plan.stats.time_ms,
                double(plan.stats.peak_bytes) / (1024.0 * 1024.0));
+  if (plan.stats.search != "single") {
+    std::fprintf(out, "labels     %llu stored (%s search), at most %llu at one state\n",
+                 static_cast<unsigned long long>(plan.stats.labels), plan.stats.search.c_str(),
+                 static_cast<unsigned long long>(plan.stats.max_labels_per_state));
+  }
+  if (plan.stats.risk_limit) {
+    if (plan.stats.risk_bound) {
+      std::fprintf(out, "risk       collision probability <= %.3g (limit %.3g, docs/risk.md)\n",
+                   *plan.stats.risk_bound, *plan.stats.risk_limit);
+    } else {
+      std::fprintf(out, "risk       limit %.3g\n", *plan.stats.risk_limit);
+    }
+  }
 }
 
 }  // namespace corridor::app

@@ -468,6 +468,17 @@ std::string plan_to_json(const Plan& plan, const PlanWriteOptions& options) {
                 {"peak_bytes", plan.stats.peak_bytes}};
   // Only a bounded-suboptimal search states its bound: exact plans keep their bytes.
   if (plan.stats.suboptimality != 1.0) j["stats"]["suboptimality"] = plan.stats.suboptimality;
+  // Likewise the multi-label search (issue 17) and the chance constraint: additive keys, written
+  // only by the runs that use them.
+  if (plan.stats.search != "single") {
+    j["stats"]["search"] = plan.stats.search;
+    j["stats"]["labels"] = plan.stats.labels;
+    j["stats"]["max_labels_per_state"] = plan.stats.max_labels_per_state;
+  }
+  if (plan.stats.risk_limit) {
+    j["stats"]["risk_limit"] = *plan.stats.risk_limit;
+    if (plan.stats.risk_bound) j["stats"]["risk_bound"] = *plan.stats.risk_bound;
+  }
   return j.dump(2) + "\n";
 }
 
@@ -565,7 +576,8 @@ Result<Plan> parse_plan(const std::string& json_text, const std::string& source)
     } else {
       r.only_keys(
           *stats, "stats",
-          {"expanded", "generated", "edges_evaluated", "time_ms", "peak_bytes", "suboptimality"});
+          {"expanded", "generated", "edges_evaluated", "time_ms", "peak_bytes", "suboptimality",
+           "search", "labels", "max_labels_per_state", "risk_limit", "risk_bound"});
       plan.stats.expanded = r.count(r.member(*stats, "stats", "expanded"), "stats.expanded");
       plan.stats.generated = r.count(r.member(*stats, "stats", "generated"), "stats.generated");
       plan.stats.edges_evaluated =
@@ -574,6 +586,24 @@ Result<Plan> parse_plan(const std::string& json_text, const std::string& source)
       plan.stats.peak_bytes = r.count(r.member(*stats, "stats", "peak_bytes"), "stats.peak_bytes");
       if (const Json* w = r.member(*stats, "stats", "suboptimality", false)) {
         plan.stats.suboptimality = r.number(w, "stats.suboptimality");
+      }
+      if (const Json* kind = r.member(*stats, "stats", "search", false)) {
+        plan.stats.search = r.text(kind, "stats.search");
+        if (plan.stats.search != "single" && plan.stats.search != "pareto") {
+          r.fail("stats.search", "single or pareto, got '" + plan.stats.search + "'");
+        }
+      }
+      if (const Json* n = r.member(*stats, "stats", "labels", false)) {
+        plan.stats.labels = r.count(n, "stats.labels");
+      }
+      if (const Json* n = r.member(*stats, "stats", "max_labels_per_state", false)) {
+        plan.stats.max_labels_per_state = r.count(n, "stats.max_labels_per_state");
+      }
+      if (const Json* x = r.member(*stats, "stats", "risk_limit", false)) {
+        plan.stats.risk_limit = r.number(x, "stats.risk_limit");
+      }
+      if (const Json* x = r.member(*stats, "stats", "risk_bound", false)) {
+        plan.stats.risk_bound = r.number(x, "stats.risk_bound");
       }
     }
   }

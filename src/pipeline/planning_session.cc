@@ -3,6 +3,7 @@
 #include <chrono>
 
 #include "corridor/io/city_map.h"
+#include "corridor/search/risk.h"
 #include "corridor/smoothing/smoother.h"
 
 namespace corridor {
@@ -33,6 +34,23 @@ void georeference_plan(const Scenario& s, Plan& plan) {
         node.lat_lon = *ll;
     }
   }
+}
+
+// The multi-label and risk-bounded searches promise what their raw path achieves (docs/model.md
+// section 8a): the smoothed path replaces it only when it costs no more and, under a risk limit,
+// its own collision bound stays within the limit. The single-label search keeps the smoother's
+// 1 % allowance (its plans keep their bytes).
+void keep_raw_unless_smoothing_pays(const PlanningContext& context, const PlannerOptions& options,
+                                    std::span<const PathStep> raw_steps,
+                                    std::span<const PathStep> smoothed_steps, Plan& plan) {
+  if (options.search != SearchKind::kPareto && !options.risk) return;
+  bool keep_raw = plan.smoothed.empty() || plan.smoothed.cost_m3 > plan.raw.cost_m3;
+  if (!keep_raw && options.risk) {
+    const PathRisk smoothed = path_risk_bound(context, smoothed_steps, options.execution_model);
+    const PathRisk raw = path_risk_bound(context, raw_steps, options.execution_model);
+    keep_raw = !smoothed.ok() || (smoothed.bound > *options.risk && smoothed.bound > raw.bound);
+  }
+  if (keep_raw) plan.smoothed = plan.raw;
 }
 
 }  // namespace
@@ -80,8 +98,14 @@ Plan PlanningSession::plan(const PlannerOptions& options) const {
       SmoothingResult smoothed =
           smooth_path(context_, search.path, search.modes, options.execution_model);
       plan.smoothed = std::move(smoothed.evaluation.path);
+      keep_raw_unless_smoothing_pays(context_, options, search.path, smoothed.steps, plan);
     } else {
       plan.smoothed = plan.raw;
+    }
+    if (options.risk) {
+      const PathRisk flown =
+          path_risk_bound(context_, steps_of(plan.smoothed), options.execution_model);
+      plan.stats.risk_bound = flown.ok() ? flown.bound : 1.0;
     }
   }
   georeference_plan(scenario_, plan);

@@ -89,15 +89,18 @@ class EdgeEvaluator {
   // Propagates `belief` along the straight segment from node a to node b with the given modes.
   // The wall (under wall following) and the landmarks are those seen from b with the segment's
   // direction. Returns false, leaving `belief` untouched, when wall following has no wall at b.
+  // With `trace`, the belief after every sub-step is appended to it (the chance constraint's
+  // samples, search/risk.h).
   bool propagate(NodeId a, NodeId b, NavigationMode navigation, GuidanceMode guidance,
-                 Belief<N>& belief, std::optional<Wall>* wall_out = nullptr) {
+                 Belief<N>& belief, std::optional<Wall>* wall_out = nullptr,
+                 std::vector<Belief<N>>* trace = nullptr) {
     std::optional<Wall> wall;
     if (guidance == GuidanceMode::kWallFollowing) {
       const LatticeGeometry& g = context_.geometry();
       wall = context_.availability.wall_for_edge(b, (g.position(b) - g.position(a)).normalized());
       if (!wall) return false;
     }
-    propagate_along(a, b, navigation, guidance, wall, belief);
+    propagate_along(a, b, navigation, guidance, wall, belief, trace);
     if (wall_out != nullptr) *wall_out = wall;
     return true;
   }
@@ -105,7 +108,8 @@ class EdgeEvaluator {
   // The same with the wall already looked up (the planner does it once per move, not once per
   // mode pair). Precondition: `wall` is set under wall following.
   void propagate_along(NodeId a, NodeId b, NavigationMode navigation, GuidanceMode guidance,
-                       const std::optional<Wall>& wall, Belief<N>& belief) {
+                       const std::optional<Wall>& wall, Belief<N>& belief,
+                       std::vector<Belief<N>>* trace = nullptr) {
     const LatticeGeometry& g = context_.geometry();
     EdgeSpec edge;
     edge.from = g.position(a);
@@ -121,7 +125,7 @@ class EdgeEvaluator {
       }
       edge.landmarks = landmarks_;
     }
-    propagator_.propagate(edge, context_.map, belief, measurements_, nullptr, &wall_runs_);
+    propagator_.propagate(edge, context_.map, belief, measurements_, trace, &wall_runs_);
   }
 
   // Every check of one segment of a path (availability along it, propagation, traversability

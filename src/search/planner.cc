@@ -15,6 +15,7 @@
 #include "corridor/search/cost_to_go.h"
 #include "search/edge_evaluator.h"
 #include "search/format.h"
+#include "search/label_search.h"
 #include "search/moves.h"
 #include "search/open_list.h"
 #include "search/paged_storage.h"
@@ -566,11 +567,35 @@ void solve_with(const PlanningContext& context, const PlannerOptions& options,
     own_table = CostToGo::compute(context, goal);
     table = &*own_table;
   }
+  if (options.search == SearchKind::kPareto || options.risk) {
+    if (options.risk && !(*options.risk > 0.0 && *options.risk < 1.0)) {
+      result.message = "the risk limit must lie strictly between 0 and 1, got " +
+                       format_number(*options.risk);
+      return;
+    }
+    if (!(options.pareto_epsilon >= 0.0) || !std::isfinite(options.pareto_epsilon)) {
+      result.message = "pareto epsilon must be a finite number of at least 0, got " +
+                       format_number(options.pareto_epsilon);
+      return;
+    }
+    internal::run_label_search<N>(context, options, result.modes, *table, start, goal, result);
+    return;
+  }
   Search<N> search(context, options, result.modes, *table);
   search.run(start, goal, result);
 }
 
 }  // namespace
+
+std::string_view to_string(SearchKind kind) {
+  return kind == SearchKind::kPareto ? "pareto" : "single";
+}
+
+std::optional<SearchKind> parse_search_kind(std::string_view name) {
+  if (name == "single") return SearchKind::kSingle;
+  if (name == "pareto") return SearchKind::kPareto;
+  return std::nullopt;
+}
 
 SearchResult StrategyPlanner::solve(const PlannerOptions& options) const {
   SearchResult result;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 namespace corridor {
 namespace {
@@ -106,6 +107,45 @@ Interval wilson_interval(std::size_t successes, std::size_t trials, double confi
   // At 0 or R successes one end is exactly 0 or 1; clamp the rounding.
   return {successes == 0 ? 0.0 : std::max(0.0, centre - half),
           successes == trials ? 1.0 : std::min(1.0, centre + half)};
+}
+
+double binomial_cdf(std::size_t k, std::size_t n, double p) {
+  if (k >= n || p <= 0.0) return 1.0;
+  if (p >= 1.0) return 0.0;
+  const double log_p = std::log(p), log_q = std::log1p(-p);
+  const double nn = double(n);
+  // Terms in log space, summed from the largest down so that nothing underflows early.
+  double largest = -std::numeric_limits<double>::infinity();
+  std::vector<double> terms(k + 1);
+  for (std::size_t i = 0; i <= k; ++i) {
+    const double ii = double(i);
+    terms[i] = std::lgamma(nn + 1.0) - std::lgamma(ii + 1.0) - std::lgamma(nn - ii + 1.0) +
+               ii * log_p + (nn - ii) * log_q;
+    largest = std::max(largest, terms[i]);
+  }
+  double sum = 0.0;
+  for (const double t : terms) sum += std::exp(t - largest);
+  return std::min(1.0, std::exp(largest) * sum);
+}
+
+Interval clopper_pearson_interval(std::size_t successes, std::size_t trials, double confidence) {
+  if (trials == 0) return {0.0, 1.0};
+  const double tail = 0.5 * (1.0 - confidence);
+  const std::size_t k = std::min(successes, trials);
+  // P(Bin <= k) falls as p grows: bisection for the p where it crosses the tail.
+  const auto solve = [&](std::size_t at_most, double target) {
+    double lo = 0.0, hi = 1.0;
+    for (int it = 0; it < 200 && hi - lo > 1e-15; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      (binomial_cdf(at_most, trials, mid) > target ? lo : hi) = mid;
+    }
+    return 0.5 * (lo + hi);
+  };
+  Interval interval;
+  interval.high = k == trials ? 1.0 : solve(k, tail);
+  // P(Bin >= k) = tail  <=>  P(Bin <= k - 1) = 1 - tail.
+  interval.low = k == 0 ? 0.0 : solve(k - 1, 1.0 - tail);
+  return interval;
 }
 
 double two_sigma_probability() {

@@ -57,6 +57,15 @@ struct PlanStats {
   // The search's stated bound on its cost over the exact search's: the heuristic weight w of
   // PlannerOptions::suboptimality (1: exact). Written to the plan file only when above 1.
   double suboptimality = 1.0;
+  // Multi-label search (PlannerOptions::search): the kind searched, the labels stored and the
+  // most any one state held. Written to the plan file only for the Pareto search.
+  std::string search = "single";
+  std::uint64_t labels = 0;
+  std::uint64_t max_labels_per_state = 0;
+  // Chance-constrained search (PlannerOptions::risk): the limit R and the bound of the flown
+  // (smoothed) path's collision probability (docs/model.md); written only when R was given.
+  std::optional<double> risk_limit;
+  std::optional<double> risk_bound;
 };
 
 struct Plan {

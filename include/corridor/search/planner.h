@@ -17,6 +17,8 @@
 
 #include <atomic>
 #include <cstdint>
+#include <optional>
+#include <string_view>
 
 #include "corridor/core/modes.h"
 #include "corridor/core/progress.h"
@@ -26,6 +28,20 @@
 #include "corridor/search/planning_context.h"
 
 namespace corridor {
+
+// How many labels a state keeps (MODEL.md section 8, docs/model.md "Multi-label search").
+//  - kSingle: the paper's search, the cheapest label per state (the default).
+//  - kPareto: every label no other label at its state dominates: cost no higher, accumulated
+//    risk no higher, and the joint covariance [P C^T; C E] no larger in the positive
+//    semidefinite order (RRBT's partial order); optimal under the model's monotonicity.
+enum class SearchKind { kSingle, kPareto };
+std::string_view to_string(SearchKind kind);  // "single", "pareto"
+std::optional<SearchKind> parse_search_kind(std::string_view name);
+
+// The tolerance of the semidefinite order: B - A counts as positive semidefinite when
+// B - A + kDominanceTolerance * max|B_ij| I has a Cholesky factor, so rounding in two equal
+// beliefs reached along different paths cannot keep both.
+inline constexpr double kDominanceTolerance = 1e-9;
 
 struct PlannerOptions {
   ModeSet modes = ModeSet::all();  // intersected with the vehicle's modes of the scenario
@@ -39,6 +55,16 @@ struct PlannerOptions {
   // default) finds on the same graph, for far fewer expansions on large maps. w >= 1; the plan
   // records it (PlanStats::suboptimality).
   double suboptimality = 1.0;
+  SearchKind search = SearchKind::kSingle;
+  // Pareto search only: a label is also dropped when another at its state has a covariance no
+  // larger and a cost at most (1 + epsilon) times its own (epsilon-dominance). 0: exact. The
+  // plan then costs at most (1 + epsilon)^k times the exact optimum, k the edges of the optimal
+  // path (docs/model.md); it bounds the labels per state on large maps.
+  double pareto_epsilon = 0.0;
+  // Chance constraint (docs/risk.md): when set (0 < R < 1), a label is kept only while the
+  // bound of docs/model.md on the probability that the flight so far touches an obstacle is at
+  // most R. The paper's 2-sigma traversability test still applies. nullopt: the paper's test only.
+  std::optional<double> risk;
   const std::atomic<bool>* cancel = nullptr;  // set to true to stop (treated as a budget)
   // Called every 4096 expansions with stage "search" (core/progress.h); changes nothing.
   ProgressCallback progress;

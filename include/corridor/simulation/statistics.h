@@ -46,6 +46,17 @@ Interval mean_nees_bounds(int dimension, std::size_t runs, double confidence = 0
 // The Wilson score interval of a share `successes / trials` at `confidence`; [0, 1] for 0 trials.
 Interval wilson_interval(std::size_t successes, std::size_t trials, double confidence = 0.95);
 
+// The Clopper-Pearson ("exact") interval of a binomial share at `confidence` (two-sided: each
+// end leaves (1 - confidence) / 2 outside): the high end p solves P(Bin(n, p) <= k) =
+// (1 - confidence) / 2, the low end P(Bin(n, p) >= k) = the same; 0 and 1 at k = 0 and k = n.
+// Never narrower than the true coverage asks (unlike Wilson's): the bound a chance constraint
+// is checked against (docs/risk.md). The binomial sums are formed in log space; bisection to
+// 1e-15 absolute.
+Interval clopper_pearson_interval(std::size_t successes, std::size_t trials,
+                                  double confidence = 0.95);
+// P(Bin(n, p) <= k).
+double binomial_cdf(std::size_t k, std::size_t n, double p);
+
 // "Inside the 2-sigma ellipsoid": a 3-D position error e_X with e_X^T E_X^-1 e_X <= 4, the set
 // that MODEL.md section 6 inflates by the safety ellipsoid. Its probability under a consistent
 // Gaussian is P(chi2_3 <= 4) = 0.7385.

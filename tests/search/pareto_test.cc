@@ -1,0 +1,135 @@
+// The multi-label (Pareto) search of issue 17 (docs/model.md section 8a): the mode sets nest
+// (TEST1 >= TEST2 and TEST3 >= TEST4 in raw-path cost) on every suite scenario and on seeded
+// random maps, the Pareto search never costs more than the single-label search with the same
+// modes, smoothing never raises its cost, and the plan file states the search only when it is
+// the Pareto one.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "../support/scenarios.h"
+#include "corridor/io/plan_io.h"
+#include "corridor/io/scenario.h"
+#include "corridor/pipeline/planning_session.h"
+
+namespace corridor {
+namespace {
+
+std::string scenario_file(const std::string& name) {
+  return std::string(CORRIDOR_SOURCE_DIR) + "/scenarios/" + name + ".yaml";
+}
+
+PlannerOptions options_for(const char* modes, SearchKind search, bool smooth = false) {
+  PlannerOptions o;
+  o.modes = *parse_mode_set(modes);
+  o.smooth = smooth;
+  o.search = search;
+  return o;
+}
+
+// Relative slack for re-evaluation rounding: the costs are sums of the same edge costs.
+constexpr double kRounding = 1e-9;
+
+struct Costs {
+  double test[5] = {0, 0, 0, 0, 0};  // raw cost per mode set, index 1..4
+};
+
+void expect_nesting(const PlanningSession& session, const std::string& where) {
+  Costs pareto;
+  for (int t = 1; t <= 4; ++t) {
+    const std::string modes = "TEST" + std::to_string(t);
+    const Plan p = session.plan(options_for(modes.c_str(), SearchKind::kPareto));
+    const Plan s = session.plan(options_for(modes.c_str(), SearchKind::kSingle));
+    ASSERT_EQ(p.status, s.status) << where << " " << modes << ": " << p.message;
+    if (s.status != PlanStatus::kFound) {
+      pareto.test[t] = std::numeric_limits<double>::infinity();
+      continue;
+    }
+    pareto.test[t] = p.raw.cost_m3;
+    EXPECT_EQ(p.stats.search, "pareto");
+    EXPECT_GE(p.stats.max_labels_per_state, 1u);
+    // Exact search: never above the paper's single label (whose path is feasible here).
+    EXPECT_LE(p.raw.cost_m3, s.raw.cost_m3 * (1 + kRounding)) << where << " " << modes;
+    RecordProperty(where + "_" + modes, std::to_string(s.raw.cost_m3) + " single, " +
+                                            std::to_string(p.raw.cost_m3) + " pareto, " +
+                                            std::to_string(p.stats.max_labels_per_state) +
+                                            " labels per state at most");
+  }
+  EXPECT_LE(pareto.test[2], pareto.test[1] * (1 + kRounding)) << where;
+  EXPECT_LE(pareto.test[3], pareto.test[1] * (1 + kRounding)) << where;
+  EXPECT_LE(pareto.test[4], pareto.test[2] * (1 + kRounding)) << where;
+  EXPECT_LE(pareto.test[4], pareto.test[3] * (1 + kRounding)) << where;
+}
+
+class ParetoSuite : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(ParetoSuite, ModeSetsNest) {
+  auto scenario = load_scenario(scenario_file(GetParam()));
+  ASSERT_TRUE(scenario.ok()) << scenario.error().message;
+  const PlanningSession session(std::move(*scenario));
+  expect_nesting(session, GetParam());
+}
+
+INSTANTIATE_TEST_SUITE_P(Suite, ParetoSuite, ::testing::Values("wall", "gap", "canyon", "field"));
+
+// Random city blocks (buildings: walls to follow, GPS shadows) between a start and a goal.
+Scenario random_blocks(unsigned seed) {
+  Scenario s = testing::empty_scenario({31, 41, 8}, Vec3(2, 2, 3));
+  s.name = "random-" + std::to_string(seed);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> x(4.0, 56.0), y(12.0, 68.0), w(4.0, 14.0), h(9.0, 21.0);
+  for (int b = 0; b < 6; ++b) {
+    const double cx = x(rng), cy = y(rng), hx = 0.5 * w(rng), hy = 0.5 * w(rng);
+    s.boxes.push_back(
+        {Vec3(cx - hx, cy - hy, 0.0), Vec3(cx + hx, cy + hy, h(rng)), Label::kBuilding});
+  }
+  s.start = Vec3(30, 2, 9);
+  s.goal = Vec3(30, 78, 9);
+  return s;
+}
+
+TEST(ParetoRandom, ModeSetsNestOnSeededRandomMaps) {
+  for (unsigned seed = 1; seed <= 6; ++seed) {
+    const PlanningSession session(random_blocks(seed));
+    expect_nesting(session, "random-" + std::to_string(seed));
+  }
+}
+
+TEST(Pareto, SmoothingNeverRaisesTheCostAndTheFileStatesTheSearch) {
+  auto scenario = load_scenario(scenario_file("wall"));
+  ASSERT_TRUE(scenario.ok()) << scenario.error().message;
+  const PlanningSession session(std::move(*scenario));
+  const Plan p = session.plan(options_for("TEST4", SearchKind::kPareto, /*smooth=*/true));
+  ASSERT_EQ(p.status, PlanStatus::kFound) << p.message;
+  EXPECT_LE(p.smoothed.cost_m3, p.raw.cost_m3);
+  const std::string text = plan_to_json(p);
+  EXPECT_NE(text.find("\"search\": \"pareto\""), std::string::npos);
+  const auto read = parse_plan(text, "pareto.json");
+  ASSERT_TRUE(read.ok()) << read.error().message;
+  EXPECT_EQ(read->stats.search, "pareto");
+  EXPECT_EQ(read->stats.max_labels_per_state, p.stats.max_labels_per_state);
+  const Plan s = session.plan(options_for("TEST4", SearchKind::kSingle, /*smooth=*/true));
+  EXPECT_EQ(plan_to_json(s).find("\"search\""), std::string::npos);
+}
+
+// Epsilon-dominance keeps no more labels than the exact search and stays within its bound.
+TEST(Pareto, EpsilonDominanceBoundsTheLabels) {
+  auto scenario = load_scenario(scenario_file("gap"));
+  ASSERT_TRUE(scenario.ok()) << scenario.error().message;
+  const PlanningSession session(std::move(*scenario));
+  const Plan exact = session.plan(options_for("TEST4", SearchKind::kPareto));
+  PlannerOptions loose = options_for("TEST4", SearchKind::kPareto);
+  loose.pareto_epsilon = 0.01;
+  const Plan approx = session.plan(loose);
+  ASSERT_EQ(exact.status, PlanStatus::kFound);
+  ASSERT_EQ(approx.status, PlanStatus::kFound);
+  EXPECT_LE(approx.stats.labels, exact.stats.labels);
+  EXPECT_GE(approx.raw.cost_m3, exact.raw.cost_m3 * (1 - kRounding));
+  const double k = double(approx.raw.nodes.size());
+  EXPECT_LE(approx.raw.cost_m3, std::pow(1.01, k) * exact.raw.cost_m3);
+}
+
+}  // namespace
+}  // namespace corridor
