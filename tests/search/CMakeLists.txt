@@ -16,3 +16,6 @@ corridor_add_test(search_suboptimality_test
 corridor_add_test(search_limits_test
   SOURCES limits_test.cc
   DEPENDS corridor::pipeline corridor::io)
+corridor_add_test(search_pareto_test
+  SOURCES pareto_test.cc
+  DEPENDS corridor::pipeline corridor::plan_io corridor::io)
