@@ -22,6 +22,7 @@ option(CORRIDOR_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanit
 # CORRIDOR_BUILD_PYTHON (the pybind11 module) is decided below, once pybind11 has been looked for.
 
 include(cmake/CorridorPackage.cmake)  # corridor_find_dependency, corridor_pkg_dependency, install
+include(cmake/CorridorModes.cmake)  # corridor_add_mode_sources: the registered navigation modes
 
 # Dependencies of the installed libraries: one line each, repeated by corridorConfig.cmake.
 corridor_find_dependency(Eigen3 3.3 NO_MODULE)

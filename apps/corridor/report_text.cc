@@ -1,5 +1,7 @@
 #include "report_text.h"
 
+#include <algorithm>
+
 namespace corridor::app {
 
 std::string describe_modes(const ModeSet& modes) {
@@ -24,24 +26,42 @@ void print_availability_table(const PlanningSession& session, std::FILE* out) {
   const OccupancyMap& map = session.map();
   const AvailabilityMaps& av = session.availability();
   const LatticeGeometry& g = map.geometry();
+  // A column per paper mode and per extension the vehicle has, as wide as its heading.
+  struct Column {
+    NavigationMode mode;
+    std::string heading;
+    int width;
+  };
+  std::vector<Column> columns;
+  for (int m = 0; m < kNavigationModeCount; ++m) {
+    const auto mode = NavigationMode(m);
+    if (m >= kPaperNavigationModeCount && !session.scenario().modes.has(mode)) continue;
+    std::string heading(mode == NavigationMode::kOpticalFlow ? "oflow" : to_string(mode));
+    const int width = std::max(6, int(heading.size()));
+    columns.push_back({mode, std::move(heading), width});
+  }
   std::fprintf(out, "availability per layer (%% of free nodes)\n");
-  std::fprintf(out, "  %3s %7s %8s %6s %6s %6s %8s %6s\n", "k", "z m", "free", "ins", "gps",
-               "oflow", "landmark", "wall");
+  std::fprintf(out, "  %3s %7s %8s", "k", "z m", "free");
+  for (const Column& c : columns) std::fprintf(out, " %*s", c.width, c.heading.c_str());
+  std::fprintf(out, " %6s\n", "wall");
   for (int k = 0; k < g.size.k; ++k) {
     std::size_t free = 0;
     for (int j = 0; j < g.size.j; ++j) {
       for (int i = 0; i < g.size.i; ++i) free += map.occupied(NodeIndex{i, j, k}) ? 0 : 1;
     }
     std::fprintf(out, "  %3d %7.1f %8zu", k, g.origin.z() + k * g.resolution.z(), free);
+    for (const Column& c : columns) {
+      if (free == 0) {
+        std::fprintf(out, " %*s", c.width, "-");
+      } else {
+        std::fprintf(out, " %*.1f", c.width, 100.0 * av.layer_share(k, c.mode, map));
+      }
+    }
     if (free == 0) {
-      std::fprintf(out, "      -      -      -        -      -\n");
-      continue;
+      std::fprintf(out, " %6s\n", "-");
+    } else {
+      std::fprintf(out, " %6.1f\n", 100.0 * av.layer_share_wall(k, map));
     }
-    for (int m = 0; m < kNavigationModeCount; ++m) {
-      std::fprintf(out, m == 3 ? " %8.1f" : " %6.1f",
-                   100.0 * av.layer_share(k, NavigationMode(m), map));
-    }
-    std::fprintf(out, " %6.1f\n", 100.0 * av.layer_share_wall(k, map));
   }
 }
 

@@ -1,3 +1,4 @@
 corridor_add_library(availability
   SOURCES availability_maps.cc sky_view.cc optical_flow.cc landmark.cc walls.cc
   DEPENDS corridor::map Threads::Threads)
+corridor_add_mode_sources(corridor_availability availability)

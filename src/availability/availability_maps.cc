@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cmath>
 #include <functional>
+#include <memory>
 #include <numbers>
 #include <thread>
 
@@ -11,7 +12,32 @@
 
 namespace corridor {
 
+// Each registered navigation mode defines its rule in src/modes/<name>/availability.cc.
+#define CORRIDOR_MODE_DECLARE(id, name)                                                        \
+  namespace modes::name {                                                                      \
+  std::unique_ptr<AvailabilityRule> make_availability_rule(const OccupancyMap& map,            \
+                                                           const AvailabilityParams& params); \
+  }
+CORRIDOR_NAVIGATION_MODES(CORRIDOR_MODE_DECLARE)
+#undef CORRIDOR_MODE_DECLARE
+
 namespace {
+
+// The rule of every registered mode, by mode id.
+std::array<std::unique_ptr<AvailabilityRule>, kNavigationModeCount> make_rules(
+    const OccupancyMap& map, const AvailabilityParams& params) {
+  using Factory = std::unique_ptr<AvailabilityRule> (*)(const OccupancyMap&,
+                                                        const AvailabilityParams&);
+#define CORRIDOR_MODE_ENTRY(id, name) &modes::name::make_availability_rule,
+  static constexpr std::array<Factory, kNavigationModeCount> kFactories = {
+      CORRIDOR_NAVIGATION_MODES(CORRIDOR_MODE_ENTRY)};
+#undef CORRIDOR_MODE_ENTRY
+  std::array<std::unique_ptr<AvailabilityRule>, kNavigationModeCount> rules;
+  for (std::size_t m = 0; m < rules.size(); ++m) {
+    if ((params.computed_modes & bit(NavigationMode(m))) != 0) rules[m] = kFactories[m](map, params);
+  }
+  return rules;
+}
 
 // Runs `task(t)` for t in [0, tasks) on `threads` threads. Tasks are handed out one at a time
 // (the low layers, among the buildings, cost more than the open sky above), and each task writes
@@ -51,7 +77,7 @@ AvailabilityMaps AvailabilityMaps::compute(const OccupancyMap& map, std::span<co
   const OpticalFlowField optical_flow(map, params.camera_fov_deg,
                                       params.optical_flow_max_elevation_variance);
   const LandmarkCamera camera(params.camera_fov_deg);
-  const double gps_threshold = params.gps_sky_view_deg * std::numbers::pi / 180.0;
+  const auto rules = make_rules(map, params);
   const std::size_t layer_nodes = std::size_t(g.size.i) * std::size_t(g.size.j);
   // Visible landmarks per layer, concatenated in node order afterwards.
   std::vector<std::vector<std::uint32_t>> layer_counts(std::size_t(g.size.k));
@@ -73,9 +99,6 @@ AvailabilityMaps AvailabilityMaps::compute(const OccupancyMap& map, std::span<co
         const NodeIndex n{i, j, k};
         const NodeId id = g.id(n);
         if (map.occupied(id)) continue;
-        std::uint8_t mask = bit(NavigationMode::kIns);
-        if (out.sky_view_[id] > gps_threshold) mask |= bit(NavigationMode::kGps);
-        if (optical_flow.available(n)) mask |= bit(NavigationMode::kOpticalFlow);
         const Vec3 p = g.position(n);
         std::uint32_t visible = 0;
         for (std::size_t l = 0; l < landmarks.size(); ++l) {
@@ -85,7 +108,12 @@ AvailabilityMaps AvailabilityMaps::compute(const OccupancyMap& map, std::span<co
           }
         }
         counts[id - layer_nodes * std::size_t(k)] = visible;
-        if (visible > 0) mask |= bit(NavigationMode::kLandmark);
+        const AvailabilityProbe probe{n, id, p, out.sky_view_[id], optical_flow.available(n),
+                                      visible};
+        std::uint8_t mask = 0;
+        for (std::size_t m = 0; m < rules.size(); ++m) {
+          if (rules[m] && rules[m]->available(probe)) mask |= bit(NavigationMode(m));
+        }
         out.navigation_mask_[id] = mask;
         if (!faces.empty()) {
           const std::array<FaceChoice, 4> nearest = faces.nearest(n, params.wall_range);

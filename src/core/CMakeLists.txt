@@ -1,3 +1,5 @@
 corridor_add_library(core
   SOURCES modes.cc text.cc
   DEPENDS Eigen3::Eigen)
+target_sources(corridor_core PRIVATE mode_descriptor.cc)
+corridor_add_mode_sources(corridor_core descriptor)

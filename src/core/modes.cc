@@ -6,10 +6,12 @@
 namespace corridor {
 namespace {
 
+#define CORRIDOR_MODE_NAME(id, name) #name,
 constexpr std::array<std::string_view, kNavigationModeCount> kNavigationNames = {
-    "ins", "gps", "optical_flow", "landmark"};
-constexpr std::array<std::string_view, kGuidanceModeCount> kGuidanceNames = {"waypoint",
-                                                                             "wall_following"};
+    CORRIDOR_NAVIGATION_MODES(CORRIDOR_MODE_NAME)};
+constexpr std::array<std::string_view, kGuidanceModeCount> kGuidanceNames = {
+    CORRIDOR_GUIDANCE_MODES(CORRIDOR_MODE_NAME)};
+#undef CORRIDOR_MODE_NAME
 
 std::string_view trim(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
@@ -60,7 +62,8 @@ ModeSet ModeSet::intersect(const ModeSet& other) const {
           name};
 }
 
-ModeSet ModeSet::all() { return {0x0f, 0x03, "all"}; }
+ModeSet ModeSet::all() { return {kAllNavigationModes, kAllGuidanceModes, "all"}; }
+ModeSet ModeSet::paper() { return {kPaperNavigationModes, kAllGuidanceModes, "TEST4"}; }
 
 Result<ModeSet> parse_mode_set(std::string_view text) {
   using enum NavigationMode;
@@ -71,7 +74,8 @@ Result<ModeSet> parse_mode_set(std::string_view text) {
   if (text == "TEST1") return ModeSet{ins_gps, waypoint, "TEST1"};
   if (text == "TEST2") return ModeSet{std::uint8_t(ins_gps | bit(kOpticalFlow)), waypoint, "TEST2"};
   if (text == "TEST3") return ModeSet{ins_gps, both_guidance, "TEST3"};
-  if (text == "TEST4") return ModeSet{0x0f, both_guidance, "TEST4"};
+  if (text == "TEST4") return ModeSet{kPaperNavigationModes, both_guidance, "TEST4"};
+  if (text == "TEST5") return ModeSet{kAllNavigationModes, both_guidance, "TEST5"};
   if (text == "all") return ModeSet::all();
 
   ModeSet set = ModeSet::all();
@@ -116,7 +120,7 @@ Result<ModeSet> parse_mode_set(std::string_view text) {
   if (!any) {
     return make_error(ErrorCode::kInvalidInput,
                       "unknown mode set '" + std::string(text) +
-                          "': expected TEST1..TEST4, all, or nav=ins,gps;guid=waypoint");
+                          "': expected TEST1..TEST5, all, or nav=ins,gps;guid=waypoint");
   }
   return set;
 }

@@ -134,6 +134,9 @@ template <int N>
 EdgePropagator<N>::EdgePropagator(const NavigationParams& navigation,
                                   const GuidanceParams& guidance, ExecutionModelKind kind)
     : filter_(navigation), guidance_(guidance), kind_(kind) {
+  for (int m = 0; m < kNavigationModeCount; ++m) {
+    reads_height_[std::size_t(m)] = descriptor(NavigationMode(m)).reads_height_above_terrain;
+  }
   for (int g = 0; g < kGuidanceModeCount; ++g) {
     guidance_models_[std::size_t(g)] =
         make_guidance_model(GuidanceMode(g), guidance_, navigation.optical_flow_std);
@@ -194,7 +197,7 @@ void EdgePropagator<N>::propagate(const EdgeSpec& edge, const OccupancyMap& terr
       guidance_models_[std::size_t(edge.guidance)]->closed_loop(guidance_edge);
   const Mat6 drift = loop.transition - Mat6::Identity();  // h A~
 
-  const bool needs_height = edge.navigation == NavigationMode::kOpticalFlow;
+  const bool needs_height = reads_height_[std::size_t(edge.navigation)];
   for (int i = 1; i <= n; ++i) {
     s.index = i;
     s.position = edge.from + (double(i) / double(n)) * delta;
@@ -524,7 +527,7 @@ void EdgePropagator<N>::propagate_with_runs(const EdgeSpec& edge, const Occupanc
   s.h = h;
   s.velocity = nominal_velocity(edge);
   s.landmarks = edge.landmarks;
-  const bool needs_height = edge.navigation == NavigationMode::kOpticalFlow;
+  const bool needs_height = reads_height_[std::size_t(edge.navigation)];
   const MeasurementModel& model = filter_.model(edge.navigation);
   int run = 0;
   for (int i = 1; i <= n; ++i) {

@@ -484,7 +484,10 @@ class ScenarioParser {
       set.navigation = read_mode_list<NavigationMode>(modes, "navigation", parse_navigation_mode,
                                                       kNavigationModeCount, navigation);
     } else {
-      navigation += "ins,gps,optical_flow,landmark";
+      // No list: the paper's modes (ModeSet::paper()); an extension must be listed.
+      for (int m = 0; m < kPaperNavigationModeCount; ++m) {
+        navigation += (m ? "," : "") + std::string(to_string(NavigationMode(m)));
+      }
     }
     if (modes.has("guidance")) {
       set.guidance = read_mode_list<GuidanceMode>(modes, "guidance", parse_guidance_mode,
@@ -496,24 +499,54 @@ class ScenarioParser {
     set.name = navigation + ";" + guidance;
   }
 
+  // The keys of `section` with the registered modes' own keys appended (core/mode_descriptor.h).
+  static std::vector<std::string_view> with_mode_keys(std::initializer_list<std::string_view> keys,
+                                                      ModeParameter::Section section) {
+    std::vector<std::string_view> out(keys);
+    for (int m = 0; m < kNavigationModeCount; ++m) {
+      for (const ModeParameter* p : section_parameters(NavigationMode(m), section)) {
+        out.push_back(p->key);
+      }
+    }
+    return out;
+  }
+
+  // The registered modes' own numbers of `section`, each with the range its descriptor declares.
+  void read_mode_parameters(const Fields& fields, ModeParameter::Section section,
+                            ModeParameterValues& values) {
+    for (int m = 0; m < kNavigationModeCount; ++m) {
+      const auto parameters = section_parameters(NavigationMode(m), section);
+      for (std::size_t i = 0; i < parameters.size(); ++i) {
+        const ModeParameter& p = *parameters[i];
+        const Bound bound{p.min, p.max, p.min_open, p.max_open, p.range_text.data()};
+        double value = values.value(NavigationMode(m), i);
+        reader_.number(fields, p.key, bound, value);
+        values.set(NavigationMode(m), i, value);
+      }
+    }
+  }
+
   void read_availability(const Fields& top, AvailabilityParams& a) {
-    const Fields availability =
-        reader_.map(top, "availability",
-                    {"gps_sky_view_deg", "camera_fov_deg", "optical_flow_max_elevation_variance",
-                     "wall_range", "wall_angle_deg"});
+    const std::vector<std::string_view> keys =
+        with_mode_keys({"gps_sky_view_deg", "camera_fov_deg", "optical_flow_max_elevation_variance",
+                        "wall_range", "wall_angle_deg"},
+                       ModeParameter::Section::kAvailability);
+    const Fields availability = reader_.map(top, "availability", keys);
     reader_.number(availability, "gps_sky_view_deg", kAngleUpTo180, a.gps_sky_view_deg);
     reader_.numbers(availability, "camera_fov_deg", kFieldOfView, a.camera_fov_deg);
     reader_.number(availability, "optical_flow_max_elevation_variance", kElevationVariance,
                    a.optical_flow_max_elevation_variance);
     reader_.number(availability, "wall_range", kWallRange, a.wall_range);
     reader_.number(availability, "wall_angle_deg", kWallAngle, a.wall_angle_deg);
+    read_mode_parameters(availability, ModeParameter::Section::kAvailability, a.mode_parameters);
   }
 
   void read_noise(const Fields& top, Scenario& s) {
     // Measurement standard deviations must be > 0 so that every R is positive definite.
-    const Fields noise = reader_.map(
-        top, "noise",
-        {"accel_std", "gps_std", "optical_flow_std", "landmark_std", "range_std", "bias_walk_std"});
+    const std::vector<std::string_view> keys = with_mode_keys(
+        {"accel_std", "gps_std", "optical_flow_std", "landmark_std", "range_std", "bias_walk_std"},
+        ModeParameter::Section::kNoise);
+    const Fields noise = reader_.map(top, "noise", keys);
     NavigationParams& n = s.navigation;
     reader_.number(noise, "accel_std", kAccelStd, n.accel_std);
     reader_.numbers(noise, "gps_std", kMeasurementStd, n.gps_std);
@@ -521,6 +554,7 @@ class ScenarioParser {
     reader_.number(noise, "landmark_std", kMeasurementStd, n.landmark_std);
     reader_.number(noise, "range_std", kMeasurementStd, s.guidance.range_std);
     reader_.number(noise, "bias_walk_std", kProcessStd, n.bias_walk_std);
+    read_mode_parameters(noise, ModeParameter::Section::kNoise, n.mode_parameters);
   }
 
   // Returns the section, for the checks that span sections.

@@ -74,7 +74,7 @@ std::string integer_words(long long lo, long long hi) {
   return "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
 }
 
-std::string join(std::initializer_list<std::string_view> words) {
+std::string join(std::span<const std::string_view> words) {
   std::string out;
   for (const std::string_view w : words) {
     if (!out.empty()) out += ", ";
@@ -340,6 +340,16 @@ void Reader::fail(const YAML::Node& at, const std::string& path, const std::stri
 
 Fields Reader::map(const YAML::Node& node, const std::string& path,
                    std::initializer_list<std::string_view> allowed) {
+  return map(node, path, std::span<const std::string_view>(allowed.begin(), allowed.size()));
+}
+
+Fields Reader::map(const Fields& parent, std::string_view key,
+                   std::initializer_list<std::string_view> allowed) {
+  return map(parent, key, std::span<const std::string_view>(allowed.begin(), allowed.size()));
+}
+
+Fields Reader::map(const YAML::Node& node, const std::string& path,
+                   std::span<const std::string_view> allowed) {
   Fields fields(node, path);
   if (failed()) return fields;
   if (!node.IsMap()) {
@@ -369,7 +379,7 @@ Fields Reader::map(const YAML::Node& node, const std::string& path,
 }
 
 Fields Reader::map(const Fields& parent, std::string_view key,
-                   std::initializer_list<std::string_view> allowed) {
+                   std::span<const std::string_view> allowed) {
   const YAML::Node* value = value_of(parent, key);
   if (value == nullptr) return Fields(YAML::Node(), parent.path_of(key));
   if (value->IsNull()) {

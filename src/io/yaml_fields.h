@@ -15,6 +15,7 @@
 #include <cstddef>
 #include <initializer_list>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -111,6 +112,11 @@ class Reader {
   // The map under `key` of `parent` (an empty Fields when absent).
   Fields map(const Fields& parent, std::string_view key,
              std::initializer_list<std::string_view> allowed);
+  // The same with a list built at run time (the registered modes' keys).
+  Fields map(const YAML::Node& node, const std::string& path,
+             std::span<const std::string_view> allowed);
+  Fields map(const Fields& parent, std::string_view key,
+             std::span<const std::string_view> allowed);
 
   void require(const Fields& fields, std::string_view key);
 

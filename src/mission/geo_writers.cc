@@ -5,8 +5,10 @@
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
+#include <string_view>
 #include <vector>
 
+#include "corridor/core/mode_descriptor.h"
 #include "corridor/core/text.h"
 #include "corridor/mission/exports.h"
 
@@ -103,20 +105,8 @@ Json datum_properties(const GeoFrame& frame, Json properties) {
   return properties;
 }
 
-// KML colours are aabbggrr: one per navigation mode, as in corridor's figures.
-const char* kml_colour(NavigationMode mode) {
-  switch (mode) {
-    case NavigationMode::kIns:
-      return "ff2828d6";  // red
-    case NavigationMode::kGps:
-      return "ff2ca02c";  // green
-    case NavigationMode::kOpticalFlow:
-      return "ffb4771f";  // blue
-    case NavigationMode::kLandmark:
-      return "ff0e7fff";  // orange
-  }
-  return "ffffffff";
-}
+// KML colours are aabbggrr: one per navigation mode, from its descriptor.
+std::string_view kml_colour(NavigationMode mode) { return descriptor(mode).kml_colour; }
 
 }  // namespace
 
@@ -228,11 +218,18 @@ Result<std::string> kml_text(const Plan& plan, const GeoFrame& frame, const Miss
                      frame.mean_sea_level_datum() + "). Colour: navigation mode (ins red, gps " +
                      "green, optical_flow blue, landmark orange); wide lines: wall following.") +
           "</description>\n";
+  // A style per mode pair: the paper's modes always, an extension when the plan flies it.
+  const auto flown = [&](NavigationMode mode) {
+    return std::any_of(nodes.begin(), nodes.end(),
+                       [&](const PlanNode& n) { return n.navigation == mode; });
+  };
   for (int nav = 0; nav < kNavigationModeCount; ++nav) {
+    if (nav >= kPaperNavigationModeCount && !flown(NavigationMode(nav))) continue;
     for (int guid = 0; guid < kGuidanceModeCount; ++guid) {
       const bool wall = GuidanceMode(guid) == GuidanceMode::kWallFollowing;
       text += "<Style id=\"" + style_id(NavigationMode(nav), GuidanceMode(guid)) +
-              "\"><LineStyle><color>" + kml_colour(NavigationMode(nav)) + "</color><width>" +
+              "\"><LineStyle><color>" + std::string(kml_colour(NavigationMode(nav))) +
+              "</color><width>" +
               (wall ? "7" : "3") + "</width></LineStyle></Style>\n";
     }
   }

@@ -63,6 +63,8 @@ std::string qgc_plan_text(const Plan& plan, const GeoFrame& frame, const Mission
   Json sets = Json::object();
   for (int mode = 0; mode < kNavigationModeCount; ++mode) {
     const auto set = options.source_sets.source_set[std::size_t(mode)];
+    // A registered extension is listed once it is given a set (the paper's modes always are).
+    if (mode >= kPaperNavigationModeCount && !set) continue;
     sets[std::string(to_string(NavigationMode(mode)))] = set ? Json(*set) : Json("keep");
   }
   Json segments = Json::array();

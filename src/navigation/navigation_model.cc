@@ -16,115 +16,23 @@
 // millions of times per plan.
 
 namespace corridor {
-namespace {
 
-// INS-only: the INS runs open loop.
-class InsOnlyModel final : public MeasurementModel {
- public:
-  void append_measurements(const SubStep&, std::vector<ScalarMeasurement>&) const override {}
-};
-
-// GPS/INS: position and velocity, every `gps_period_substeps` sub-steps of an edge.
-class GpsModel final : public MeasurementModel {
- public:
-  explicit GpsModel(const NavigationParams& params)
-      // A period below one would never divide the index; read it as "every sub-step".
-      : period_(params.gps_period_substeps < 1 ? 1 : params.gps_period_substeps) {
-    for (std::size_t k = 0; k < 6; ++k) variance_[k] = params.gps_std[k] * params.gps_std[k];
+// Each registered navigation mode defines its model in src/modes/<name>/measurement.cc.
+#define CORRIDOR_MODE_DECLARE(id, name)                                                    \
+  namespace modes::name {                                                                  \
+  std::unique_ptr<MeasurementModel> make_measurement_model(const NavigationParams& params); \
   }
-
-  void append_measurements(const SubStep& s, std::vector<ScalarMeasurement>& out) const override {
-    if (s.index % period_ != 0) return;
-    for (int k = 0; k < 6; ++k) {
-      ScalarMeasurement m;
-      m.h(k) = 1.0;
-      m.variance = variance_[std::size_t(k)];
-      out.push_back(m);
-    }
-  }
-
- private:
-  int period_;
-  std::array<double, 6> variance_{};
-};
-
-// Optical flow/INS: the downward camera measures V / h_g (1/s), h_g the height above terrain.
-// d(V/h_g)/dZ = -V/h_g^2 (h_g grows with Z), d(V/h_g)/dV = I/h_g.
-class OpticalFlowModel final : public MeasurementModel {
- public:
-  explicit OpticalFlowModel(const NavigationParams& params) {
-    for (std::size_t k = 0; k < 3; ++k) {
-      variance_[k] = params.optical_flow_std[k] * params.optical_flow_std[k];
-    }
-  }
-
-  void append_measurements(const SubStep& s, std::vector<ScalarMeasurement>& out) const override {
-    const double height = s.height_above_terrain;
-    // At or below the terrain the flow is undefined (the model divides by h_g): no measurement.
-    if (!(height > 0.0) || !std::isfinite(height)) return;
-    const double inverse_height = 1.0 / height;
-    for (int k = 0; k < 3; ++k) {
-      ScalarMeasurement m;
-      m.h(2) = -s.velocity(k) * inverse_height * inverse_height;
-      m.h(3 + k) = inverse_height;
-      m.variance = variance_[std::size_t(k)];
-      out.push_back(m);
-    }
-  }
-
- private:
-  std::array<double, 3> variance_{};
-};
-
-// Landmark/INS: normalized image coordinates of each landmark seen by the downward camera.
-class LandmarkModel final : public MeasurementModel {
- public:
-  explicit LandmarkModel(const NavigationParams& params)
-      : variance_(params.landmark_std * params.landmark_std) {}
-
-  void append_measurements(const SubStep& s, std::vector<ScalarMeasurement>& out) const override {
-    for (const Vec3& landmark : s.landmarks) {
-      const Vec3 relative = landmark - s.position;
-      // Camera frame of a nadir camera: x along world x, y along -y, z (optical axis) down.
-      const Vec3 camera(relative.x(), -relative.y(), -relative.z());
-      // A landmark at or above the camera plane has no projection: skip it.
-      if (!(camera.z() > 0.0)) continue;
-      const double inverse_depth = 1.0 / camera.z();
-      const double px = camera.x() * inverse_depth;
-      const double py = camera.y() * inverse_depth;
-      // -(1/c_z) [1 0 -p_x; 0 1 -p_y] diag(1, -1, -1), written out.
-      ScalarMeasurement u;
-      u.h(0) = -inverse_depth;
-      u.h(2) = -inverse_depth * px;
-      u.variance = variance_;
-      out.push_back(u);
-      ScalarMeasurement v;
-      v.h(1) = inverse_depth;
-      v.h(2) = -inverse_depth * py;
-      v.variance = variance_;
-      out.push_back(v);
-    }
-  }
-
- private:
-  double variance_;
-};
-
-}  // namespace
+CORRIDOR_NAVIGATION_MODES(CORRIDOR_MODE_DECLARE)
+#undef CORRIDOR_MODE_DECLARE
 
 std::unique_ptr<MeasurementModel> make_measurement_model(NavigationMode mode,
                                                          const NavigationParams& params) {
-  switch (mode) {
-    case NavigationMode::kIns:
-      return std::make_unique<InsOnlyModel>();
-    case NavigationMode::kGps:
-      return std::make_unique<GpsModel>(params);
-    case NavigationMode::kOpticalFlow:
-      return std::make_unique<OpticalFlowModel>(params);
-    case NavigationMode::kLandmark:
-      return std::make_unique<LandmarkModel>(params);
-  }
-  return std::make_unique<InsOnlyModel>();
+  using Factory = std::unique_ptr<MeasurementModel> (*)(const NavigationParams&);
+#define CORRIDOR_MODE_ENTRY(id, name) &modes::name::make_measurement_model,
+  static constexpr std::array<Factory, kNavigationModeCount> kFactories = {
+      CORRIDOR_NAVIGATION_MODES(CORRIDOR_MODE_ENTRY)};
+#undef CORRIDOR_MODE_ENTRY
+  return kFactories[std::size_t(mode)](params);
 }
 
 namespace {

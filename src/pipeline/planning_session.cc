@@ -16,10 +16,13 @@ double now_ms() {
 
 // Operating limits are airspace, not matter: the availability maps (GPS sky view, optical flow,
 // landmarks, walls) see the map without them.
+// An extension mode the vehicle does not have is not computed (its rule may cost set-up time).
 AvailabilityMaps compute_availability(const Scenario& s, const OccupancyMap& map, int threads) {
-  if (s.limits.empty()) return AvailabilityMaps::compute(map, s.landmarks, s.availability, threads);
+  AvailabilityParams params = s.availability;
+  params.computed_modes = std::uint8_t(params.computed_modes & (kPaperNavigationModes | s.modes.navigation));
+  if (s.limits.empty()) return AvailabilityMaps::compute(map, s.landmarks, params, threads);
   const OccupancyMap physical = build_occupancy_map(s, /*with_limits=*/false);
-  return AvailabilityMaps::compute(physical, s.landmarks, s.availability, threads);
+  return AvailabilityMaps::compute(physical, s.landmarks, params, threads);
 }
 
 // A georeferenced scenario's plan records its frame and every node's WGS84 position.

@@ -8,6 +8,7 @@
 #include <string_view>
 #include <utility>
 
+#include "corridor/core/mode_descriptor.h"
 #include "corridor/safety/safety.h"
 #include "report/drawing.h"
 
@@ -666,12 +667,12 @@ std::vector<LegendItem> plan_legend(const PlanningSession& session, int layer) {
   const auto fill = [&](Swatch kind, Rgb colour, std::string label, double alpha = 1.0) {
     items.push_back({kind, colour, std::move(label), 0.0, false, alpha});
   };
-  line(navigation_colour(NavigationMode::kIns), "navigation: INS only", kThickLinePx, false);
-  line(navigation_colour(NavigationMode::kGps), "navigation: GPS/INS", kThickLinePx, false);
-  line(navigation_colour(NavigationMode::kOpticalFlow), "navigation: optical flow/INS",
-       kThickLinePx, false);
-  line(navigation_colour(NavigationMode::kLandmark), "navigation: landmark/INS", kThickLinePx,
-       false);
+  for (int m = 0; m < kNavigationModeCount; ++m) {
+    const auto mode = NavigationMode(m);
+    if (m >= kPaperNavigationModeCount && !session.scenario().modes.has(mode)) continue;
+    line(navigation_colour(mode), "navigation: " + std::string(descriptor(mode).label),
+         kThickLinePx, false);
+  }
   line(kInk, "solid: waypoint tracking guidance", kThickLinePx, false);
   line(kInk, "dashed: wall-following guidance", kThickLinePx, true);
   line(grey, "thick: smoothed path (flight plan)", kThickLinePx, false);
@@ -781,49 +782,33 @@ Status render_plan_figure_unchecked(const PlanningSession& session,
 // ---------------------------------------------------------------------------------------------
 // Availability.
 
-constexpr std::array<std::string_view, 4> kAvailabilityNames = {"GPS", "optical flow", "landmark",
-                                                                "wall following"};
-
-bool panel_available(const PlanningSession& session, int panel, NodeId node) {
+bool panel_available(const PlanningSession& session, const AvailabilityPanel& panel,
+                     NodeId node) {
   const AvailabilityMaps& maps = session.availability();
-  switch (panel) {
-    case 0:
-      return maps.available(node, NavigationMode::kGps);
-    case 1:
-      return maps.available(node, NavigationMode::kOpticalFlow);
-    case 2:
-      return maps.available(node, NavigationMode::kLandmark);
-    default:
-      return maps.wall_in_range(node);
-  }
+  return panel.navigation ? maps.available(node, *panel.navigation) : maps.wall_in_range(node);
 }
 
-std::string availability_rule(const PlanningSession& session, int panel) {
-  const AvailabilityParams& p = session.availability().params();
-  switch (panel) {
-    case 0:
-      return "sky-view angle above " + report_detail::format_tick(p.gps_sky_view_deg) + "\u00b0";
-    case 1:
-      return "flat ground in the camera's view";
-    case 2:
-      return "a landmark in the camera's view, in line of sight";
-    default:
-      return "a building face within " + report_detail::format_tick(p.wall_range) + " m";
-  }
+std::string availability_title(const AvailabilityPanel& panel) {
+  if (!panel.navigation) return "wall following";
+  return std::string(descriptor(*panel.navigation).availability_title);
 }
 
-double availability_share(const PlanningSession& session, int panel, int k) {
-  const AvailabilityMaps& maps = session.availability();
-  switch (panel) {
-    case 0:
-      return maps.layer_share(k, NavigationMode::kGps, session.map());
-    case 1:
-      return maps.layer_share(k, NavigationMode::kOpticalFlow, session.map());
-    case 2:
-      return maps.layer_share(k, NavigationMode::kLandmark, session.map());
-    default:
-      return maps.layer_share_wall(k, session.map());
+std::string availability_rule(const PlanningSession& session, const AvailabilityPanel& panel) {
+  if (!panel.navigation) {
+    return "a building face within " +
+           report_detail::format_tick(session.availability().params().wall_range) + " m";
   }
+  if (*panel.navigation == NavigationMode::kGps) {  // the threshold is worth reading off the figure
+    return "sky-view angle above " +
+           report_detail::format_tick(session.availability().params().gps_sky_view_deg) + "\u00b0";
+  }
+  return std::string(descriptor(*panel.navigation).availability_rule);
+}
+
+double availability_share(const PlanningSession& session, const AvailabilityPanel& panel, int k) {
+  const AvailabilityMaps& maps = session.availability();
+  return panel.navigation ? maps.layer_share(k, *panel.navigation, session.map())
+                          : maps.layer_share_wall(k, session.map());
 }
 
 Status render_availability_figure_unchecked(const PlanningSession& session, int layer_k,
@@ -845,8 +830,9 @@ Status render_availability_figure_unchecked(const PlanningSession& session, int 
   }
   draw_header(cr, header, layout.width_px);
 
-  for (int panel = 0; panel < 4; ++panel) {
-    const ViewBox& box = layout.panels[std::size_t(panel)];
+  for (std::size_t p = 0; p < layout.panels.size(); ++p) {
+    const AvailabilityPanel& panel = layout.kinds[p];
+    const ViewBox& box = layout.panels[p];
     const Rgb available = availability_colour(panel);
     Raster raster(g.size.i, g.size.j);
     for (int j = 0; j < g.size.j; ++j) {
@@ -876,8 +862,7 @@ Status render_availability_figure_unchecked(const PlanningSession& session, int 
     cairo_set_line_width(cr, 0.8);
     cairo_stroke(cr);
     set_colour(cr, kInk);
-    const std::string name(kAvailabilityNames[std::size_t(panel)]);
-    const std::string title = name + ": " + availability_rule(session, panel);
+    const std::string title = availability_title(panel) + ": " + availability_rule(session, panel);
     const double title_width = kPanelWidthPx - kPlotLeftPx - 34.0 - 8.0;
     draw_text(cr, box.left_px + 34.0, title_y, title,
               report_detail::fitted_size(cr, title, 16.0, title_width, true), Align::kLeft, true);
@@ -885,13 +870,17 @@ Status render_availability_figure_unchecked(const PlanningSession& session, int 
     std::string share = "available at " +
                         format_fixed(100.0 * availability_share(session, panel, layer_k), 1) +
                         " % of the layer's free nodes";
-    if (panel == 2 && scenario.landmarks.empty()) share += " (the scenario has no landmarks)";
+    if (panel.navigation && descriptor(*panel.navigation).reads_landmarks &&
+        scenario.landmarks.empty()) {
+      share += " (the scenario has no landmarks)";
+    }
     draw_text(cr, box.left_px + 34.0, title_y + 20.0, share, 13.0);
   }
 
   std::vector<LegendItem> legend;
   legend.push_back(
-      {Swatch::kFill, availability_colour(0), "mode available (panel's colour)", 0.0, false, 1.0});
+      {Swatch::kFill, availability_colour(layout.kinds.front()), "mode available (panel's colour)",
+       0.0, false, 1.0});
   legend.push_back({Swatch::kFill, palette::kUnavailable, "free, mode not available", 0.0});
   legend.push_back({Swatch::kFill, palette::kOccupied, "occupied at this layer", 0.0});
   legend.push_back({Swatch::kLandmark, kInk, "landmark (projected)", 0.0});
@@ -910,17 +899,8 @@ Status render_availability_figure_unchecked(const PlanningSession& session, int 
 // ---------------------------------------------------------------------------------------------
 
 Rgb navigation_colour(NavigationMode mode) {
-  switch (mode) {
-    case NavigationMode::kIns:
-      return {214, 39, 40};
-    case NavigationMode::kGps:
-      return {31, 119, 180};
-    case NavigationMode::kOpticalFlow:
-      return {44, 160, 44};
-    case NavigationMode::kLandmark:
-      return {148, 103, 189};
-  }
-  return {0, 0, 0};
+  const std::array<std::uint8_t, 3>& rgb = descriptor(mode).colour;
+  return {rgb[0], rgb[1], rgb[2]};
 }
 
 Rgb obstacle_top_colour(double fraction) {
@@ -929,20 +909,21 @@ Rgb obstacle_top_colour(double fraction) {
   return {grey, grey, grey};
 }
 
-Rgb availability_colour(int panel) {
-  switch (panel) {
-    case 0:
-      return report_detail::mix(navigation_colour(NavigationMode::kGps), palette::kBackground,
-                                0.45);
-    case 1:
-      return report_detail::mix(navigation_colour(NavigationMode::kOpticalFlow),
-                                palette::kBackground, 0.45);
-    case 2:
-      return report_detail::mix(navigation_colour(NavigationMode::kLandmark), palette::kBackground,
-                                0.45);
-    default:
-      return report_detail::mix(palette::kWallFollowing, palette::kBackground, 0.45);
+std::vector<AvailabilityPanel> availability_panels(const Scenario& scenario) {
+  std::vector<AvailabilityPanel> panels;
+  for (int m = 0; m < kNavigationModeCount; ++m) {
+    const auto mode = NavigationMode(m);
+    if (descriptor(mode).availability_title.empty()) continue;
+    if (m >= kPaperNavigationModeCount && !scenario.modes.has(mode)) continue;
+    panels.push_back({mode});
   }
+  panels.push_back({std::nullopt});
+  return panels;
+}
+
+Rgb availability_colour(const AvailabilityPanel& panel) {
+  const Rgb base = panel.navigation ? navigation_colour(*panel.navigation) : palette::kWallFollowing;
+  return report_detail::mix(base, palette::kBackground, 0.45);
 }
 
 PlanFigureLayout plan_figure_layout(const PlanningSession& session, std::size_t panel_count) {
@@ -998,11 +979,13 @@ AvailabilityFigureLayout availability_figure_layout(const PlanningSession& sessi
   const double height = y_span * scale;
   constexpr double kTitlePx = 62.0;
   AvailabilityFigureLayout layout;
-  for (int panel = 0; panel < 4; ++panel) {
-    const int column = panel % 2;
-    const int row = panel / 2;
+  layout.kinds = availability_panels(session.scenario());
+  layout.panels.resize(layout.kinds.size());
+  for (std::size_t panel = 0; panel < layout.kinds.size(); ++panel) {
+    const double column = double(panel % 2);
+    const double row = double(panel / 2);
     const double top = kFigureHeaderPx + kTitlePx + row * (kTitlePx + height + kAxisMarginPx);
-    layout.panels[std::size_t(panel)] = {column * kPanelWidthPx + kPlotLeftPx,
+    layout.panels[panel] = {column * kPanelWidthPx + kPlotLeftPx,
                                          top,
                                          x_span * scale,
                                          height,
@@ -1012,7 +995,7 @@ AvailabilityFigureLayout availability_figure_layout(const PlanningSession& sessi
                                          span.y_hi};
   }
   const double width = 2.0 * kPanelWidthPx;
-  const double bottom = layout.panels[3].top_px + height + kAxisMarginPx;
+  const double bottom = layout.panels.back().top_px + height + kAxisMarginPx;
   layout.width_px = int(width);
   layout.height_px =
       int(std::ceil(bottom + 2.0 * kLegendPaddingPx + legend_rows(6, width) * kLegendRowPx));

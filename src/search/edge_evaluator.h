@@ -7,6 +7,7 @@
 #pragma once
 
 #include <Eigen/Eigenvalues>
+#include <array>
 #include <cmath>
 #include <optional>
 #include <vector>
@@ -73,6 +74,9 @@ class EdgeEvaluator {
       }
     }
     propagator_.precompute_runs(durations);
+    for (int m = 0; m < kNavigationModeCount; ++m) {
+      reads_landmarks_[std::size_t(m)] = descriptor(NavigationMode(m)).reads_landmarks;
+    }
   }
 
   Belief<N> initial_belief() const {
@@ -114,7 +118,7 @@ class EdgeEvaluator {
     edge.navigation = navigation;
     edge.guidance = guidance;
     if (guidance == GuidanceMode::kWallFollowing) edge.wall = wall;
-    if (navigation == NavigationMode::kLandmark) {
+    if (reads_landmarks_[std::size_t(navigation)]) {
       landmarks_.clear();
       for (std::uint32_t l : context_.availability.visible_landmarks(b)) {
         landmarks_.push_back(context_.scenario.landmarks[l]);
@@ -168,6 +172,9 @@ class EdgeEvaluator {
   const PlanningContext& context_;
   EdgePropagator<N> propagator_;
   Mat3 safety_shape_;
+  // Whether mode m's model reads the landmarks seen from the edge's end (its descriptor's
+  // reads_landmarks), resolved once.
+  std::array<bool, kNavigationModeCount> reads_landmarks_{};
   std::vector<Vec3> landmarks_;
   std::vector<ScalarMeasurement> measurements_;
   WallRunCache<N> wall_runs_;

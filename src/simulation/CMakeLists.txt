@@ -9,6 +9,7 @@ corridor_add_library(simulation
     shortest_safe_path.cc
     simulation_report.cc
   DEPENDS corridor::pipeline corridor::plan_io Threads::Threads nlohmann_json::nlohmann_json)
+corridor_add_mode_sources(corridor_simulation sensor)
 
 # Its figures and the report writer (JSON, Markdown and PNG): apart, so that corridor::report may
 # depend on corridor::simulation without a cycle.

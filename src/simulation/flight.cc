@@ -1,5 +1,6 @@
 #include "corridor/simulation/flight.h"
 
+#include <array>
 #include <cmath>
 #include <utility>
 
@@ -122,6 +123,10 @@ Result<Flight> flight_from_steps(const PlanningSession& session, std::span<const
   const LatticeGeometry& g = session.map().geometry();
   Flight flight;
   flight.name = std::move(name);
+  std::array<bool, kNavigationModeCount> reads_landmarks{};
+  for (int m = 0; m < kNavigationModeCount; ++m) {
+    reads_landmarks[std::size_t(m)] = descriptor(NavigationMode(m)).reads_landmarks;
+  }
   for (std::size_t s = 0; s < steps.size(); ++s) {
     if (!g.contains(steps[s].node)) {
       return make_error(ErrorCode::kInvalidInput,
@@ -146,7 +151,7 @@ Result<Flight> flight_from_steps(const PlanningSession& session, std::span<const
                           "no wall to follow on the leg into node " + index_text(steps[s].node));
       }
     }
-    if (leg.navigation == NavigationMode::kLandmark) {
+    if (reads_landmarks[std::size_t(leg.navigation)]) {
       leg.landmarks = visible_landmarks(session, steps[s].node);
     }
     flight.legs.push_back(std::move(leg));

@@ -2,19 +2,40 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <span>
 #include <thread>
 
 #include "corridor/guidance/execution_model.h"
 #include "corridor/safety/safety.h"
 #include "corridor/simulation/random.h"
+#include "corridor/simulation/sensor.h"
 
 // The closed loop of one vehicle, written from MODEL.md's definitions of the sensors, the filter
 // and the guidance laws, not from the covariance models (see the header for the step order).
 
 namespace corridor {
+
+// Each registered navigation mode defines its sensor in src/modes/<name>/sensor.cc.
+#define CORRIDOR_MODE_DECLARE(id, name)                                                 \
+  namespace modes::name {                                                               \
+  std::unique_ptr<SimulatedSensor> make_sensor(const NavigationParams& params);        \
+  }
+CORRIDOR_NAVIGATION_MODES(CORRIDOR_MODE_DECLARE)
+#undef CORRIDOR_MODE_DECLARE
+
+std::unique_ptr<SimulatedSensor> make_sensor(NavigationMode mode, const NavigationParams& params) {
+  using Factory = std::unique_ptr<SimulatedSensor> (*)(const NavigationParams&);
+#define CORRIDOR_MODE_ENTRY(id, name) &modes::name::make_sensor,
+  static constexpr std::array<Factory, kNavigationModeCount> kFactories = {
+      CORRIDOR_NAVIGATION_MODES(CORRIDOR_MODE_ENTRY)};
+#undef CORRIDOR_MODE_ENTRY
+  return kFactories[std::size_t(mode)](params);
+}
+
 namespace {
 
 constexpr double kMinimumWallDistance = 1.0;  // m
@@ -66,12 +87,12 @@ class ClosedLoop {
         range_std_(context.scenario.guidance.range_std),
         process_std_(context.scenario.guidance.process_std),
         accel_std_(context.scenario.navigation.accel_std),
-        gps_period_(std::max(1, context.scenario.navigation.gps_period_substeps)),
-        gps_std_(context.scenario.navigation.gps_std),
         flow_std_(context.scenario.navigation.optical_flow_std),
-        landmark_std_(context.scenario.navigation.landmark_std),
         safety_shape_(safety_shape(context.scenario.vehicle.safety_distance)),
         initial_factor_(covariance_factor(flight.initial_covariance)) {
+    for (int m = 0; m < kNavigationModeCount; ++m) {
+      sensors_[std::size_t(m)] = make_sensor(NavigationMode(m), context.scenario.navigation);
+    }
     double t = 0.0;
     for (const FlightLeg& leg : flight.legs) {
       LegSetup setup;
@@ -221,71 +242,28 @@ class ClosedLoop {
       prior << leg.from + (double(substep) / double(leg.substeps)) * leg.delta,
           leg.reference_velocity;
     }
-    switch (leg.navigation) {
-      case NavigationMode::kIns:
-        return;
-      case NavigationMode::kGps: {
-        if (substep % gps_period_ != 0) return;
-        for (int k = 0; k < 6; ++k) {
-          const double std = gps_std_[std::size_t(k)];
-          const double reading = truth(k) + std * random.normal();
-          RowVec6 H = RowVec6::Zero();
-          H(k) = 1.0;
-          scalar_update(H, reading - estimate(k), std * std, estimate, P);
-        }
-        return;
+    // The vehicle's EKF as the mode's sensor sees it (sensor.h).
+    class Filter final : public SensorFilter {
+     public:
+      Filter(Vec6& estimate_ref, Mat6& covariance_ref) : estimate_(estimate_ref), P_(covariance_ref) {}
+      const Vec6& estimate() const override { return estimate_; }
+      void update(const RowVec6& H, double innovation, double variance) override {
+        scalar_update(H, innovation, variance, estimate_, P_);
       }
-      case NavigationMode::kOpticalFlow: {
-        const double true_height = context_.map.height_above_terrain(truth.head<3>());
-        const double prior_height = context_.map.height_above_terrain(prior.head<3>());
-        const Vec3 noise(flow_std_[0] * random.normal(), flow_std_[1] * random.normal(),
-                         flow_std_[2] * random.normal());
-        if (!(true_height > 0.0) || !(prior_height > 0.0) || !std::isfinite(true_height) ||
-            !std::isfinite(prior_height)) {
-          return;  // at or below the terrain the flow is undefined
-        }
-        for (int k = 0; k < 3; ++k) {
-          const double reading = truth(3 + k) / true_height + noise(k);
-          RowVec6 H = RowVec6::Zero();
-          H(2) = -prior(3 + k) / (prior_height * prior_height);
-          H(3 + k) = 1.0 / prior_height;
-          const double predicted =
-              prior(3 + k) / prior_height + H.dot((estimate - prior).transpose());
-          const double std = flow_std_[std::size_t(k)];
-          scalar_update(H, reading - predicted, std * std, estimate, P);
-        }
-        return;
-      }
-      case NavigationMode::kLandmark: {
-        const double variance = landmark_std_ * landmark_std_;
-        for (const Vec3& landmark : leg.landmarks) {
-          const double noise_u = landmark_std_ * random.normal();
-          const double noise_v = landmark_std_ * random.normal();
-          // Nadir camera: c = (r_x, -r_y, -r_z), r = L - X; image (c_x / c_z, c_y / c_z).
-          const Vec3 r_true = landmark - truth.head<3>();
-          const Vec3 r_prior = landmark - prior.head<3>();
-          const Vec3 c_true(r_true.x(), -r_true.y(), -r_true.z());
-          const Vec3 c_prior(r_prior.x(), -r_prior.y(), -r_prior.z());
-          if (!(c_true.z() > 0.0) || !(c_prior.z() > 0.0)) continue;  // no image
-          const double depth = c_prior.z();
-          const double px = c_prior.x() / depth;
-          const double py = c_prior.y() / depth;
-          RowVec6 hu = RowVec6::Zero();
-          hu(0) = -1.0 / depth;
-          hu(2) = -px / depth;
-          RowVec6 hv = RowVec6::Zero();
-          hv(1) = 1.0 / depth;
-          hv(2) = -py / depth;
-          const double reading_u = c_true.x() / c_true.z() + noise_u;
-          const double reading_v = c_true.y() / c_true.z() + noise_v;
-          const double predicted_u = px + hu.dot((estimate - prior).transpose());
-          scalar_update(hu, reading_u - predicted_u, variance, estimate, P);
-          const double predicted_v = py + hv.dot((estimate - prior).transpose());
-          scalar_update(hv, reading_v - predicted_v, variance, estimate, P);
-        }
-        return;
-      }
-    }
+
+     private:
+      Vec6& estimate_;
+      Mat6& P_;
+    } filter(estimate, P);
+    SensorContext sensed;
+    sensed.substep = substep;
+    sensed.h = leg.h;
+    sensed.truth = truth;
+    sensed.prior = prior;
+    sensed.reference_velocity = leg.reference_velocity;
+    sensed.landmarks = leg.landmarks;
+    sensed.map = &context_.map;
+    sensors_[std::size_t(leg.navigation)]->measure(sensed, random, filter);
   }
 
   const PlanningContext& context_;
@@ -296,10 +274,9 @@ class ClosedLoop {
   double range_std_;
   double process_std_;
   double accel_std_;
-  int gps_period_;
-  std::array<double, 6> gps_std_;
-  std::array<double, 3> flow_std_;
-  double landmark_std_;
+  std::array<double, 3> flow_std_;  // the wall camera's optical flow (wall following)
+  // The simulated sensor of every registered mode, by mode id (resolved once).
+  std::array<std::unique_ptr<SimulatedSensor>, kNavigationModeCount> sensors_;
   Mat3 safety_shape_;
   Mat6 initial_factor_;
   std::vector<LegSetup> legs_;

@@ -12,6 +12,7 @@
 #include "corridor/core/text.h"
 #include "corridor/report/benchmark.h"
 #include "corridor/report/figures.h"
+#include "corridor/core/mode_descriptor.h"
 #include "corridor/safety/safety.h"
 #include "viewer_assets.h"
 
@@ -19,6 +20,11 @@ namespace corridor {
 namespace {
 
 using Json = nlohmann::ordered_json;
+
+// Availability bits of a node in the scene: the navigation mask (bit m for mode m) and, above
+// every registered mode's bit, wall following.
+constexpr unsigned kWallBit = 1u << unsigned(kNavigationModeCount);
+static_assert(kNavigationModeCount < 8, "the scene's availability bytes hold the wall bit");
 
 // Voxel classes of the merged boxes.
 enum VoxelClass : std::uint8_t {
@@ -171,14 +177,16 @@ void add_world(Json& scene, const ViewerWorld& world, const PlanPath& shown,
   for (std::size_t id = 0; id < count; ++id) {
     if (world.map.occupied(NodeId(id))) continue;
     nodes[id] = std::uint8_t(world.availability.navigation_mask(NodeId(id)) |
-                             (world.availability.wall_in_range(NodeId(id)) ? 16u : 0u));
+                             (world.availability.wall_in_range(NodeId(id)) ? kWallBit : 0u));
   }
   Json availability;
-  availability["bits"] = {{"free", bit(NavigationMode::kIns)},
-                          {"gps", bit(NavigationMode::kGps)},
-                          {"optical_flow", bit(NavigationMode::kOpticalFlow)},
-                          {"landmark", bit(NavigationMode::kLandmark)},
-                          {"wall", 16}};
+  Json bits;
+  bits["free"] = bit(NavigationMode::kIns);
+  for (int m = 1; m < kNavigationModeCount; ++m) {
+    bits[std::string(to_string(NavigationMode(m)))] = bit(NavigationMode(m));
+  }
+  bits["wall"] = kWallBit;
+  availability["bits"] = std::move(bits);
   // The slice opens at the layer the plan flies most (the start's when there is no path).
   int layer = 0;
   if (!shown.empty()) {
@@ -197,10 +205,9 @@ void add_world(Json& scene, const ViewerWorld& world, const PlanPath& shown,
 
 Json palette_json() {
   Json navigation;
-  navigation["ins"] = hex(navigation_colour(NavigationMode::kIns));
-  navigation["gps"] = hex(navigation_colour(NavigationMode::kGps));
-  navigation["optical_flow"] = hex(navigation_colour(NavigationMode::kOpticalFlow));
-  navigation["landmark"] = hex(navigation_colour(NavigationMode::kLandmark));
+  for (int m = 0; m < kNavigationModeCount; ++m) {
+    navigation[std::string(to_string(NavigationMode(m)))] = hex(navigation_colour(NavigationMode(m)));
+  }
   Json p;
   p["navigation"] = std::move(navigation);
   p["corridor"] = hex(palette::kCorridorFill);
@@ -216,9 +223,11 @@ Json palette_json() {
   p["trajectory"] = "#5a6270";
   p["collision"] = "#c00000";
   Json availability;
-  availability["gps"] = hex(navigation_colour(NavigationMode::kGps));
-  availability["optical_flow"] = hex(navigation_colour(NavigationMode::kOpticalFlow));
-  availability["landmark"] = hex(navigation_colour(NavigationMode::kLandmark));
+  for (int m = 0; m < kNavigationModeCount; ++m) {
+    if (descriptor(NavigationMode(m)).availability_title.empty()) continue;
+    availability[std::string(to_string(NavigationMode(m)))] =
+        hex(navigation_colour(NavigationMode(m)));
+  }
   availability["wall"] = hex(palette::kWallFollowing);
   p["availability"] = std::move(availability);
   return p;

@@ -1,5 +1,7 @@
 #include "corridor/core/modes.h"
 
+#include "corridor/core/mode_descriptor.h"
+
 #include <gtest/gtest.h>
 
 namespace corridor {
@@ -16,8 +18,42 @@ TEST(ModeSet, BenchmarkSetsAreNested) {
     EXPECT_EQ(s->navigation & ~t4.navigation, 0);
     EXPECT_EQ(s->guidance & ~t4.guidance, 0);
   }
-  EXPECT_EQ(t4.navigation, 0x0f);
-  EXPECT_EQ(t4.guidance, 0x03);
+  // TEST4 is the paper's four navigation modes and both guidance modes, whatever else is
+  // registered; TEST5 and `all` add every registered extension.
+  EXPECT_EQ(t4.navigation, bit(NavigationMode::kIns) | bit(NavigationMode::kGps) |
+                               bit(NavigationMode::kOpticalFlow) | bit(NavigationMode::kLandmark));
+  EXPECT_EQ(t4.guidance, bit(GuidanceMode::kWaypoint) | bit(GuidanceMode::kWallFollowing));
+  const ModeSet t5 = *parse_mode_set("TEST5");
+  EXPECT_EQ(t5.navigation & t4.navigation, t4.navigation);
+  for (int m = 0; m < kNavigationModeCount; ++m) EXPECT_TRUE(t5.has(NavigationMode(m))) << m;
+  EXPECT_EQ(t5.guidance, t4.guidance);
+  EXPECT_EQ(ModeSet::all().navigation, t5.navigation);
+  EXPECT_EQ(ModeSet::paper().navigation, t4.navigation);
+}
+
+TEST(ModeRegistry, CountsAndMasksDeriveFromTheList) {
+  EXPECT_EQ(kAllNavigationModes, (1 << kNavigationModeCount) - 1);
+  EXPECT_EQ(kAllGuidanceModes, (1 << kGuidanceModeCount) - 1);
+  EXPECT_EQ(kPaperNavigationModeCount, 4);
+  EXPECT_EQ(to_string(NavigationMode(kNavigationModeCount - 1)).empty(), false);
+  for (int m = 0; m < kNavigationModeCount; ++m) {
+    const NavigationModeDescriptor& d = descriptor(NavigationMode(m));
+    EXPECT_FALSE(d.label.empty()) << m;
+    EXPECT_EQ(d.kml_colour.size(), 8u) << m;
+    // A mode's own keys carry its name, so that two modes never claim the same key.
+    for (const ModeParameter& p : d.parameters) {
+      EXPECT_EQ(p.key.substr(0, to_string(NavigationMode(m)).size()), to_string(NavigationMode(m)))
+          << p.key;
+      EXPECT_TRUE(p.min_open ? p.default_value > p.min : p.default_value >= p.min) << p.key;
+      EXPECT_TRUE(p.max_open ? p.default_value < p.max : p.default_value <= p.max) << p.key;
+    }
+  }
+  // Only INS-only has no availability panel: every other mode has a rule to draw.
+  EXPECT_TRUE(descriptor(NavigationMode::kIns).availability_title.empty());
+  EXPECT_TRUE(descriptor(NavigationMode::kOpticalFlow).reads_height_above_terrain);
+  EXPECT_TRUE(descriptor(NavigationMode::kLandmark).reads_landmarks);
+  EXPECT_FALSE(descriptor(GuidanceMode::kWaypoint).needs_edge_reference);
+  EXPECT_TRUE(descriptor(GuidanceMode::kWallFollowing).needs_edge_reference);
 }
 
 TEST(ModeSet, CustomSpelling) {
@@ -33,7 +69,7 @@ TEST(ModeSet, CustomSpelling) {
 }
 
 TEST(ModeSet, RefusesUnknownNames) {
-  EXPECT_FALSE(parse_mode_set("TEST5").ok());
+  EXPECT_FALSE(parse_mode_set("TEST6").ok());
   EXPECT_FALSE(parse_mode_set("nav=radar").ok());
   EXPECT_FALSE(parse_mode_set("fly=fast").ok());
   EXPECT_NE(parse_mode_set("nav=ins,radar").error().message.find("'radar'"), std::string::npos);

@@ -544,7 +544,7 @@ TEST(AvailabilityFigure, EveryNodeOfTheLayerHasTheColourOfItsAvailability) {
           expected = palette::kOccupied;
           occupied_count += panel == 0 ? 1 : 0;
         } else if (flags[panel]) {
-          expected = availability_colour(panel);
+          expected = availability_colour(layout.kinds[std::size_t(panel)]);
           ++available_count[std::size_t(panel)];
         } else {
           ++unavailable_count[std::size_t(panel)];
@@ -563,12 +563,22 @@ TEST(AvailabilityFigure, EveryNodeOfTheLayerHasTheColourOfItsAvailability) {
       EXPECT_GT(unavailable_count[std::size_t(panel)], 10) << panel;
     }
   }
-  // The four available colours are distinct from each other and from the other two classes.
-  for (int a = 0; a < 4; ++a) {
-    EXPECT_GT(channel_distance(availability_colour(a), palette::kUnavailable), 30);
-    EXPECT_GT(channel_distance(availability_colour(a), palette::kOccupied), 30);
-    for (int b = a + 1; b < 4; ++b) {
-      EXPECT_GT(channel_distance(availability_colour(a), availability_colour(b)), 30);
+  // The paper's four panels, in mode order and wall following last.
+  ASSERT_EQ(layout.kinds.size(), 4u);
+  EXPECT_EQ(layout.kinds[0].navigation, NavigationMode::kGps);
+  EXPECT_EQ(layout.kinds[2].navigation, NavigationMode::kLandmark);
+  EXPECT_FALSE(layout.kinds[3].navigation.has_value());
+  // The available colours of every registered mode's panel and wall following are distinct
+  // from each other and from the other two classes.
+  std::vector<AvailabilityPanel> every{{std::nullopt}};
+  for (int m = 0; m < kNavigationModeCount; ++m) {
+    if (!descriptor(NavigationMode(m)).availability_title.empty()) every.push_back({NavigationMode(m)});
+  }
+  for (std::size_t a = 0; a < every.size(); ++a) {
+    EXPECT_GT(channel_distance(availability_colour(every[a]), palette::kUnavailable), 30);
+    EXPECT_GT(channel_distance(availability_colour(every[a]), palette::kOccupied), 30);
+    for (std::size_t b = a + 1; b < every.size(); ++b) {
+      EXPECT_GT(channel_distance(availability_colour(every[a]), availability_colour(every[b])), 30);
     }
   }
 }
@@ -588,10 +598,10 @@ TEST(AvailabilityFigure, CanyonPanelsShowTheDeniedPassageAndItsWalls) {
   };
   for (const double y : {30.0, 50.0, 70.0}) {
     EXPECT_TRUE(colour_is(pixel(0, -4, y), palette::kUnavailable)) << y;
-    EXPECT_TRUE(colour_is(pixel(3, -4, y), availability_colour(3))) << y;
+    EXPECT_TRUE(colour_is(pixel(3, -4, y), availability_colour(layout.kinds[3]))) << y;
     EXPECT_TRUE(colour_is(pixel(0, -40, y), palette::kOccupied)) << y;
   }
-  EXPECT_TRUE(colour_is(pixel(0, -60, -30), availability_colour(0)));
+  EXPECT_TRUE(colour_is(pixel(0, -60, -30), availability_colour(layout.kinds[0])));
   EXPECT_TRUE(colour_is(pixel(3, -60, -30), palette::kUnavailable));
 }
 

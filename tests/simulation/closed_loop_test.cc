@@ -33,6 +33,7 @@ constexpr double kStandardErrors = 5.0;
 Scenario field_scenario() {
   Scenario s = testing::empty_scenario({61, 31, 8}, Vec3(2, 2, 3));
   s.name = "sim-field";
+  s.modes = ModeSet::all();  // the paper's modes and every registered extension
   s.boxes.push_back({Vec3(0, 40, 0), Vec3(120, 60, 21), Label::kBuilding});
   for (int k = 0; k <= 20; ++k) {
     s.landmarks.push_back(Vec3(6.0 * k, k % 2 == 0 ? 27.0 : 33.0, 0.0));
@@ -197,17 +198,30 @@ TEST_P(StraightSegment, JointModelAgreesWithMonteCarlo) {
 constexpr FilterLinearization kEkf = FilterLinearization::kEstimate;
 constexpr FilterLinearization kLkf = FilterLinearization::kNominal;
 
+// The paper's modes with the filter each needs, then every registered extension under both
+// guidance modes with the nominal linearization in the linear regime (docs/extending.md: a new
+// mode is checked here without a line of its own; one that needs another filter variant adds
+// its case).
+std::vector<ModeCase> every_mode_case() {
+  std::vector<ModeCase> cases = {
+      ModeCase{NavigationMode::kIns, GuidanceMode::kWaypoint},
+      ModeCase{NavigationMode::kGps, GuidanceMode::kWaypoint},
+      ModeCase{NavigationMode::kOpticalFlow, GuidanceMode::kWaypoint, kLkf, true},
+      ModeCase{NavigationMode::kLandmark, GuidanceMode::kWaypoint, kEkf, true},
+      ModeCase{NavigationMode::kIns, GuidanceMode::kWallFollowing},
+      ModeCase{NavigationMode::kGps, GuidanceMode::kWallFollowing},
+      ModeCase{NavigationMode::kOpticalFlow, GuidanceMode::kWallFollowing, kLkf, true},
+      ModeCase{NavigationMode::kLandmark, GuidanceMode::kWallFollowing, kEkf, true}};
+  for (int m = kPaperNavigationModeCount; m < kNavigationModeCount; ++m) {
+    for (int g = 0; g < kGuidanceModeCount; ++g) {
+      cases.push_back(ModeCase{NavigationMode(m), GuidanceMode(g), kLkf, true});
+    }
+  }
+  return cases;
+}
+
 INSTANTIATE_TEST_SUITE_P(
-    EveryMode, StraightSegment,
-    ::testing::Values(
-        ModeCase{NavigationMode::kIns, GuidanceMode::kWaypoint},
-        ModeCase{NavigationMode::kGps, GuidanceMode::kWaypoint},
-        ModeCase{NavigationMode::kOpticalFlow, GuidanceMode::kWaypoint, kLkf, true},
-        ModeCase{NavigationMode::kLandmark, GuidanceMode::kWaypoint, kEkf, true},
-        ModeCase{NavigationMode::kIns, GuidanceMode::kWallFollowing},
-        ModeCase{NavigationMode::kGps, GuidanceMode::kWallFollowing},
-        ModeCase{NavigationMode::kOpticalFlow, GuidanceMode::kWallFollowing, kLkf, true},
-        ModeCase{NavigationMode::kLandmark, GuidanceMode::kWallFollowing, kEkf, true}),
+    EveryMode, StraightSegment, ::testing::ValuesIn(every_mode_case()),
     [](const ::testing::TestParamInfo<ModeCase>& param_info) {
       return std::string(to_string(param_info.param.navigation)) + "_" +
              std::string(to_string(param_info.param.guidance));

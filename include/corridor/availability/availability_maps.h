@@ -35,6 +35,7 @@
 #include <span>
 #include <vector>
 
+#include "corridor/core/mode_descriptor.h"
 #include "corridor/core/modes.h"
 #include "corridor/core/types.h"
 #include "corridor/core/wall.h"
@@ -48,6 +49,36 @@ struct AvailabilityParams {
   double optical_flow_max_elevation_variance = 0.0;     // m^2
   double wall_range = 15.0;                             // m, range sensor reach
   double wall_angle_deg = 30.0;                         // |u . n| <= sin(this)
+  // The `availability` parameters of registered extension modes (core/mode_descriptor.h).
+  ModeParameterValues mode_parameters =
+      ModeParameterValues::defaults(ModeParameter::Section::kAvailability);
+  // The modes whose rules are computed; a mode outside it is unavailable everywhere (the session
+  // leaves out the extensions its vehicle does not have).
+  std::uint8_t computed_modes = kAllNavigationModes;
+};
+
+// What the availability sweep knows at one free node when it asks each mode's rule.
+struct AvailabilityProbe {
+  NodeIndex node;
+  NodeId id = 0;
+  Vec3 position = Vec3::Zero();
+  double sky_view_rad = 0.0;            // the sky-view angle (GPS)
+  bool flat_ground = false;             // the optical-flow footprint test
+  std::uint32_t visible_landmarks = 0;  // landmarks in view and in line of sight
+};
+
+// Where a navigation mode can be used: the availability hook of a registered mode
+// (src/modes/<name>/availability.cc, docs/extending.md), made once per map by
+//   std::unique_ptr<AvailabilityRule> modes::<name>::make_availability_rule(
+//       const OccupancyMap& map, const AvailabilityParams& params);
+// which may precompute fields over the map (the rule's own cost is set-up time, never search
+// time). Contract: `available` is called once per free node, concurrently from several threads
+// (it must be const and thread-safe), and its answer depends only on the map, the parameters and
+// the probe (the result must not depend on the thread count).
+class AvailabilityRule {
+ public:
+  virtual ~AvailabilityRule() = default;
+  virtual bool available(const AvailabilityProbe& probe) const = 0;
 };
 
 class AvailabilityMaps {

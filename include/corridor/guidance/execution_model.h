@@ -164,6 +164,9 @@ class EdgePropagator {
   const GuidanceParams& guidance() const { return guidance_; }
 
  private:
+  // Whether mode m's measurement model reads SubStep::height_above_terrain (its descriptor's
+  // reads_height_above_terrain), resolved once: the terrain look-up costs a column scan.
+  std::array<bool, kNavigationModeCount> reads_height_{};
   void paper_substep(const ClosedLoopStep& loop, const Mat6& drift, NavigationMode navigation,
                      const SubStep& s, Belief<N>& belief,
                      std::vector<ScalarMeasurement>& scratch) const;

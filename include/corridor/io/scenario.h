@@ -104,7 +104,7 @@ struct Scenario {
   AirspaceLimits limits;
 
   VehicleParams vehicle;
-  ModeSet modes = ModeSet::all();  // the modes the vehicle has
+  ModeSet modes = ModeSet::paper();  // the modes the vehicle has (extensions only when listed)
   AvailabilityParams availability;
   NavigationParams navigation;
   GuidanceParams guidance;

@@ -20,6 +20,7 @@
 #include <span>
 #include <vector>
 
+#include "corridor/core/mode_descriptor.h"
 #include "corridor/core/modes.h"
 #include "corridor/core/types.h"
 
@@ -36,6 +37,10 @@ struct NavigationParams {
   std::array<double, 6> gps_std = {0.2, 0.2, 0.5, 0.1, 0.1, 0.2};  // m, m, m, m/s, m/s, m/s
   std::array<double, 3> optical_flow_std = {0.02, 0.02, 0.04};     // 1/s
   double landmark_std = 0.03;  // normalized image coordinates (focal length 1)
+  // The `noise` parameters of registered extension modes (core/mode_descriptor.h), e.g. VIO's
+  // drift; the paper's modes use the fields above.
+  ModeParameterValues mode_parameters =
+      ModeParameterValues::defaults(ModeParameter::Section::kNoise);
 };
 
 // Where the vehicle nominally is during one sub-step of an edge (MODEL.md section 3).
@@ -64,7 +69,8 @@ class MeasurementModel {
   virtual void append_measurements(const SubStep& s, std::vector<ScalarMeasurement>& out) const = 0;
 };
 
-// The model of each mode (MODEL.md section 4), one class per mode:
+// The model of each mode (MODEL.md section 4), one class per mode in src/modes/<name>/measurement.cc
+// (docs/extending.md):
 //  - kIns: no measurement.
 //  - kGps: the six rows of H = I6 when s.index % gps_period_substeps == 0 (a period < 1 counts as
 //    1), variances gps_std^2.

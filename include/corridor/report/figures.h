@@ -39,6 +39,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -74,14 +75,25 @@ inline constexpr Rgb kUnavailable{255, 255, 255};   // availability figure, free
 inline constexpr Rgb kWallFollowing{230, 120, 20};  // availability figure
 }  // namespace palette
 
-// Line colour of a navigation mode: ins red, gps blue, optical_flow green, landmark purple.
+// Line colour of a navigation mode, from its descriptor (core/mode_descriptor.h): ins red, gps
+// blue, optical_flow green, landmark purple, and each registered extension's own.
 Rgb navigation_colour(NavigationMode mode);
 // Top-view obstacle shade for a column whose highest occupied non-ground node sits at `fraction`
 // (0 = bottom layer, 1 = top layer of the lattice): grey, darker for taller.
 Rgb obstacle_top_colour(double fraction);
-// Colour of the available nodes of availability panel `panel` (0 GPS, 1 optical flow,
-// 2 landmark, 3 wall following): the navigation colour mixed half with white, or kWallFollowing.
-Rgb availability_colour(int panel);
+// One panel of the availability figure: the rule of a navigation mode, or wall following (no
+// navigation mode: its availability depends on the edge's direction, so a node shows "a face in
+// range").
+struct AvailabilityPanel {
+  std::optional<NavigationMode> navigation;
+};
+// The panels of a scenario's availability figure, in mode id order and wall following last: each
+// mode whose descriptor has an availability rule, the paper's always and an extension when the
+// vehicle has it.
+std::vector<AvailabilityPanel> availability_panels(const Scenario& scenario);
+// Colour of the available nodes of a panel: the navigation colour mixed half with white, or
+// kWallFollowing.
+Rgb availability_colour(const AvailabilityPanel& panel);
 
 // One view of a figure: where its plot rectangle sits in the image and which world span it shows.
 // Pixel x grows with h (horizontal world axis), pixel y shrinks with v (vertical world axis).
@@ -126,7 +138,8 @@ struct PlanFigureLayout {
 struct AvailabilityFigureLayout {
   int width_px = 0;
   int height_px = 0;
-  std::array<ViewBox, 4> panels;  // GPS, optical flow, landmark, wall following; h = x, v = y
+  std::vector<AvailabilityPanel> kinds;  // availability_panels(scenario)
+  std::vector<ViewBox> panels;           // one per kind, two per row; h = x, v = y
 };
 
 // Geometry of the figures, for annotations and tests; the render functions use exactly these.

@@ -1,0 +1,91 @@
+// What the registry knows of each navigation and guidance mode besides its name
+// (docs/extending.md): its drawing style, what its measurement model reads from the edge, and its
+// own scenario parameters with their accepted ranges.
+//
+// A navigation mode is one line of CORRIDOR_NAVIGATION_MODES (core/modes.h) and a folder
+// src/modes/<name>/ with one file per layer it extends:
+//   descriptor.cc   (core)          this descriptor: corridor::modes::<name>::descriptor()
+//   measurement.cc  (navigation)    make_measurement_model: how it corrects the INS
+//   availability.cc (availability)  make_availability_rule: where it can be used, per node
+//   sensor.cc       (simulation)    make_sensor: what the simulated vehicle measures
+// The layers resolve the hooks into dense per-id tables once (at construction of a filter, a
+// propagator, a simulator, the availability maps): the search never looks a mode up by name.
+//
+// Thread safety: descriptors are immutable static data.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <span>
+#include <string_view>
+#include <vector>
+
+#include "corridor/core/modes.h"
+
+namespace corridor {
+
+// One number of a mode's own, read from the scenario as `<section>.<key>` (docs/formats.md);
+// the reader enforces the range and writes the value into the section's ModeParameterValues.
+struct ModeParameter {
+  enum class Section : std::uint8_t { kNoise, kAvailability };
+  Section section = Section::kNoise;
+  std::string_view key;  // e.g. "vio_drift_percent": prefixed with the mode's name
+  double default_value = 0.0;
+  double min = 0.0;
+  double max = 0.0;
+  bool min_open = false;  // (min, ...] rather than [min, ...]
+  bool max_open = false;
+  std::string_view range_text;  // "in (0, 100] (%)": the reader's message and the range table
+};
+
+struct NavigationModeDescriptor {
+  std::string_view label;              // legends and reports: "VIO/INS"
+  std::array<std::uint8_t, 3> colour;  // figure and viewer line colour, sRGB
+  std::string_view kml_colour;         // KML line colour, aabbggrr
+  // What the mode's measurement model reads from a sub-step beyond position and velocity: the
+  // height above the terrain (SubStep::height_above_terrain) and the landmarks seen from the
+  // edge's end node (SubStep::landmarks). The execution model fills only what some mode reads.
+  bool reads_height_above_terrain = false;
+  bool reads_landmarks = false;
+  // Availability panel of the availability figure: its title and its rule in one line; empty
+  // when the mode is available everywhere (INS-only) and has no panel.
+  std::string_view availability_title;
+  std::string_view availability_rule;
+  std::span<const ModeParameter> parameters;
+};
+
+struct GuidanceModeDescriptor {
+  std::string_view label;  // "waypoint tracking guidance"
+  // Whether the mode needs a per-edge reference (a wall) that AvailabilityMaps answers per edge
+  // and plan files carry (the node's "wall" object, docs/formats.md).
+  bool needs_edge_reference = false;
+};
+
+const NavigationModeDescriptor& descriptor(NavigationMode mode);
+const GuidanceModeDescriptor& descriptor(GuidanceMode mode);
+
+// Values of the modes' own parameters of one scenario section, by mode id and parameter index
+// (the order of the descriptor's `parameters` of that section).
+class ModeParameterValues {
+ public:
+  ModeParameterValues() = default;
+  // The defaults of every registered mode's parameters of `section`.
+  static ModeParameterValues defaults(ModeParameter::Section section);
+
+  double value(NavigationMode mode, std::size_t index) const {
+    return values_[std::size_t(mode)][index];
+  }
+  void set(NavigationMode mode, std::size_t index, double v) {
+    values_[std::size_t(mode)][index] = v;
+  }
+  std::size_t size(NavigationMode mode) const { return values_[std::size_t(mode)].size(); }
+
+ private:
+  std::array<std::vector<double>, kNavigationModeCount> values_;
+};
+
+// The parameters of `mode` that belong to `section`, in their value order.
+std::vector<const ModeParameter*> section_parameters(NavigationMode mode,
+                                                     ModeParameter::Section section);
+
+}  // namespace corridor
