@@ -26,6 +26,7 @@
   X(kGps, gps)                       \
   X(kOpticalFlow, optical_flow)      \
   X(kLandmark, landmark)             \
+  X(kVio, vio)                       \
   /* one line per mode above this one (docs/extending.md) */
 #define CORRIDOR_GUIDANCE_MODES(G) \
   G(kWaypoint, waypoint)           \
