@@ -10,6 +10,7 @@ corridor_add_library(simulation
     simulation_report.cc
     event_flight.cc
   DEPENDS corridor::pipeline corridor::plan_io Threads::Threads nlohmann_json::nlohmann_json)
+corridor_add_mode_sources(corridor_simulation sensor)
 
 # Its figures and the report writer (JSON, Markdown and PNG): apart, so that corridor::report may
 # depend on corridor::simulation without a cycle.
