@@ -178,6 +178,8 @@ TEST(CityScenario, HostileScenariosGetOneClearMessage) {
       {head + "  resolution: [6, 6, 3]\nterrain: {elevation: 0}\n" + tail,
        {"key 'terrain'", "takes its terrain from the file"}},
       {head + "  resolution: [6, 6, 3]\n  colour: red\n" + tail, {"colour"}},
+      {head + "  resolution: [6, 6, 3]\n  voxelization: corners\n" + tail,
+       {"key 'map.voxelization'", "expected cell", "centre", "'corners'"}},
       {"name: bad\nmap:\n  source: ../data/cities/none.json\n  resolution: [6, 6, 3]\n" + tail,
        {"key 'map.source'", "none.json"}},
       {"name: bad\nmap:\n  source: ../data/cities/munich_small.osm\n  resolution: [4, 4, 3]\n"
