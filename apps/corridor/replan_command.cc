@@ -80,25 +80,26 @@ int run_replan(const ReplanFlags& flags) {
   request.search.time_limit_s = flags.time_limit_s;
   request.search.cancel = &interrupted();
 
-  const double t0 = std::chrono::duration<double, std::milli>(
-                        std::chrono::steady_clock::now().time_since_epoch())
-                        .count();
+  const double t0 =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now().time_since_epoch())
+          .count();
   const PlanningSession session(std::move(*scenario), {flags.threads});
-  const double setup_ms = std::chrono::duration<double, std::milli>(
-                              std::chrono::steady_clock::now().time_since_epoch())
-                              .count() -
-                          t0;
+  const double setup_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now().time_since_epoch())
+          .count() -
+      t0;
   const ReplanSession replanner(session);
   Result<ReplanResult> result = replanner.replan(*plan, request);
-  if (!result) return fail("--at-node " + std::to_string(request.at_node) + ": " +
-                           result.error().message);
+  if (!result)
+    return fail("--at-node " + std::to_string(request.at_node) + ": " + result.error().message);
   const Plan& out = result->plan;
-  std::printf("replan     from node %zu (t = %.1f s) with %zu observation(s): %s; set-up %.0f ms, "
-              "replan %.1f ms (maps %.1f ms)\n",
-              request.at_node, out.replan ? out.replan->from_t_s : 0.0,
-              out.replan ? out.replan->observations.size() : 0,
-              result->kept ? "the rest of the plan still flies, kept" : "searched again",
-              setup_ms, result->total_ms, result->maps_ms);
+  std::printf(
+      "replan     from node %zu (t = %.1f s) with %zu observation(s): %s; set-up %.0f ms, "
+      "replan %.1f ms (maps %.1f ms)\n",
+      request.at_node, out.replan ? out.replan->from_t_s : 0.0,
+      out.replan ? out.replan->observations.size() : 0,
+      result->kept ? "the rest of the plan still flies, kept" : "searched again", setup_ms,
+      result->total_ms, result->maps_ms);
   print_plan_summary(out, stdout);
   if (!flags.output.empty()) {
     if (Status written = write_plan(out, flags.output, {.record_time = flags.record_time});

@@ -22,7 +22,8 @@ void AvailabilityMaps::remove_landmark(std::uint32_t landmark) {
     for (std::uint32_t i = begin; i < end; ++i) {
       if (landmark_indices_[i] != landmark) kept.push_back(landmark_indices_[i]);
     }
-    if (kept.size() == before && end > begin) remove_navigation(NodeId(node), NavigationMode::kLandmark);
+    if (kept.size() == before && end > begin)
+      remove_navigation(NodeId(node), NavigationMode::kLandmark);
     begin = end;
     landmark_offsets_[node + 1] = std::uint32_t(kept.size());
   }

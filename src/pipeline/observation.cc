@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <set>
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "corridor/core/text.h"
 #include "corridor/io/files.h"
@@ -88,10 +88,14 @@ bool contains(const ObservationBox& box, const Vec3& p) {
 
 std::string_view to_string(ObservationKind kind) {
   switch (kind) {
-    case ObservationKind::kGpsLost: return "gps-lost";
-    case ObservationKind::kLandmarkMissing: return "landmark-missing";
-    case ObservationKind::kWallMissing: return "wall-missing";
-    case ObservationKind::kModeFailed: return "mode-failed";
+    case ObservationKind::kGpsLost:
+      return "gps-lost";
+    case ObservationKind::kLandmarkMissing:
+      return "landmark-missing";
+    case ObservationKind::kWallMissing:
+      return "wall-missing";
+    case ObservationKind::kModeFailed:
+      return "mode-failed";
   }
   return "gps-lost";
 }
@@ -125,8 +129,9 @@ Result<Observation> parse_observation(std::string_view text) {
         o.landmark = std::uint32_t(*id);
       } else if (o.kind == ObservationKind::kModeFailed) {
         if (!set_failed_mode(o, part)) {
-          return bad_text(text, "a mode that can fail: gps, optical_flow, landmark or "
-                                "wall_following");
+          return bad_text(text,
+                          "a mode that can fail: gps, optical_flow, landmark or "
+                          "wall_following");
         }
       } else {
         return bad_text(text, "no positional argument for " + std::string(to_string(o.kind)));
@@ -154,12 +159,12 @@ Result<Observation> parse_observation(std::string_view text) {
       if (!v || !(*v > 0.0)) return bad_text(text, "radius=R with R > 0 (metres)");
       o.radius_m = *v;
     } else {
-      return bad_text(text, "one of " +
-                                std::string(box_allowed ? "box=X0/Y0/Z0/X1/Y1/Z1"
-                                            : o.kind == ObservationKind::kWallMissing
-                                                ? "near=X/Y/Z, radius=R"
-                                                : "no key") +
-                                ", each once");
+      return bad_text(
+          text, "one of " +
+                    std::string(box_allowed                               ? "box=X0/Y0/Z0/X1/Y1/Z1"
+                                : o.kind == ObservationKind::kWallMissing ? "near=X/Y/Z, radius=R"
+                                                                          : "no key") +
+                    ", each once");
     }
   }
   if (o.kind == ObservationKind::kLandmarkMissing && !positional_done) {
@@ -194,9 +199,9 @@ std::string observation_text(const Observation& o) {
   };
   if (o.kind == ObservationKind::kLandmarkMissing) out += ":" + std::to_string(o.landmark);
   if (o.kind == ObservationKind::kModeFailed) {
-    out += ":" + std::string(o.navigation ? to_string(*o.navigation)
-                                          : to_string(o.guidance.value_or(
-                                                GuidanceMode::kWallFollowing)));
+    out += ":" + std::string(o.navigation
+                                 ? to_string(*o.navigation)
+                                 : to_string(o.guidance.value_or(GuidanceMode::kWallFollowing)));
   }
   if (o.box) {
     out += ":box=" + slash_joined({o.box->min_m.x(), o.box->min_m.y(), o.box->min_m.z(),
@@ -217,8 +222,8 @@ std::string observation_problem(const Observation& o, const Scenario& scenario) 
   }
   if (o.kind == ObservationKind::kModeFailed && o.navigation &&
       !scenario.modes.has(*o.navigation)) {
-    return "event '" + name + "': the vehicle has no " +
-           std::string(to_string(*o.navigation)) + " navigation to fail";
+    return "event '" + name + "': the vehicle has no " + std::string(to_string(*o.navigation)) +
+           " navigation to fail";
   }
   return {};
 }
@@ -335,7 +340,8 @@ class EventReader {
         fail(where + "." + key, std::string("no such key for ") + std::string(to_string(o.kind)));
       }
     };
-    const bool boxed = o.kind == ObservationKind::kGpsLost || o.kind == ObservationKind::kModeFailed;
+    const bool boxed =
+        o.kind == ObservationKind::kGpsLost || o.kind == ObservationKind::kModeFailed;
     refuse_unless("box", boxed);
     refuse_unless("landmark", o.kind == ObservationKind::kLandmarkMissing);
     refuse_unless("near", o.kind == ObservationKind::kWallMissing);
@@ -414,7 +420,8 @@ std::string repeated_key(const std::string& text) {
 Result<std::vector<Observation>> parse_event_file(const std::string& json_text,
                                                   const std::string& source) {
   if (json_text.size() > kMaxEventFileBytes) {
-    return make_error(ErrorCode::kInvalidInput, source + ": more than the 1 MiB an event file may have");
+    return make_error(ErrorCode::kInvalidInput,
+                      source + ": more than the 1 MiB an event file may have");
   }
   if (const std::size_t at = json_nesting_beyond(json_text, kMaxEventNesting);
       at != std::string::npos) {
@@ -428,10 +435,10 @@ Result<std::vector<Observation>> parse_event_file(const std::string& json_text,
   } catch (const Json::exception& e) {
     const std::string what = e.what();
     const std::size_t why = what.find("] ");
-    return make_error(ErrorCode::kInvalidInput,
-                      source + ": not valid JSON: " +
-                          escaped_excerpt(why == std::string::npos ? what : what.substr(why + 2),
-                                          200));
+    return make_error(
+        ErrorCode::kInvalidInput,
+        source + ": not valid JSON: " +
+            escaped_excerpt(why == std::string::npos ? what : what.substr(why + 2), 200));
   }
   if (const std::string key = repeated_key(json_text); !key.empty()) {
     return make_error(ErrorCode::kInvalidInput, source + ": key '" + escaped_excerpt(key, 40) +
@@ -444,8 +451,8 @@ Result<std::vector<Observation>> parse_event_file(const std::string& json_text,
   r.only_keys(j, "", {"format", "events"});
   const std::string format = r.text(r.member(j, "", "format", true), "format");
   if (!r.failed() && format != kEventsFormat) {
-    r.fail("format", std::string("\"") + kEventsFormat + "\", got \"" +
-                         escaped_excerpt(format, 40) + "\"");
+    r.fail("format",
+           std::string("\"") + kEventsFormat + "\", got \"" + escaped_excerpt(format, 40) + "\"");
   }
   std::vector<Observation> events;
   const Json* list = r.member(j, "", "events", true);

@@ -13,7 +13,9 @@ double now_ms() {
       .count();
 }
 
-Error invalid(std::string message) { return make_error(ErrorCode::kInvalidInput, std::move(message)); }
+Error invalid(std::string message) {
+  return make_error(ErrorCode::kInvalidInput, std::move(message));
+}
 
 // Whether b equals a within `relative` of a's largest entry.
 bool close(const Mat6& a, const Mat6& b, double relative) {
@@ -92,13 +94,12 @@ Result<StartState> belief_over(const PlanningSession& session, const Availabilit
   if (!options) return options.error();
   const std::optional<StartState> start = start_state_of(plan);
   PlanningContext context = session.context();
-  const PlanningContext with_maps{context.scenario, context.map, maps, context.safety,
-                                  context.cost, context.cost_to_go,
+  const PlanningContext with_maps{context.scenario,         context.map,  maps,
+                                  context.safety,           context.cost, context.cost_to_go,
                                   start ? &*start : nullptr};
   const std::vector<PathStep> all = steps_of(plan.smoothed);
   const std::span<const PathStep> steps(all.data(), k + 1);
-  const std::vector<StartState> beliefs =
-      beliefs_along(with_maps, steps, options->execution_model);
+  const std::vector<StartState> beliefs = beliefs_along(with_maps, steps, options->execution_model);
   const PlanNode& node = plan.smoothed.nodes[k];
   if (beliefs.size() != k + 1 || !close(node.P, beliefs.back().P.topLeftCorner<6, 6>(), 1e-6) ||
       !close(node.E, beliefs.back().E, 1e-6)) {
@@ -126,8 +127,8 @@ Result<ReplanResult> ReplanSession::replan(const Plan& plan, const ReplanRequest
   const double t0 = now_ms();
   const Scenario& scenario = session_.scenario();
   if (plan.status != PlanStatus::kFound || plan.smoothed.empty()) {
-    return invalid("the plan has no path to replan (status " +
-                   std::string(to_string(plan.status)) + ")");
+    return invalid("the plan has no path to replan (status " + std::string(to_string(plan.status)) +
+                   ")");
   }
   const std::size_t k = request.at_node;
   const std::size_t n = plan.smoothed.nodes.size();

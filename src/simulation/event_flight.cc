@@ -29,9 +29,9 @@ double flight_cost(const PlanningSession& session, const Flight& flight, Executi
   };
   double cost = 0.0;
   for (std::size_t l = 0; l + 1 < flight.nodes.size(); ++l) {
-    cost += session.context().cost.edge_cost(flight.nodes[l].position, shape(flight.nodes[l]),
-                                             flight.nodes[l + 1].position,
-                                             shape(flight.nodes[l + 1]));
+    cost +=
+        session.context().cost.edge_cost(flight.nodes[l].position, shape(flight.nodes[l]),
+                                         flight.nodes[l + 1].position, shape(flight.nodes[l + 1]));
   }
   return cost;
 }
@@ -58,8 +58,7 @@ struct FlownStep {
   std::optional<Wall> wall;
 };
 
-void append(const PlanPath& path, std::size_t begin, std::size_t end,
-            std::vector<FlownStep>& out) {
+void append(const PlanPath& path, std::size_t begin, std::size_t end, std::vector<FlownStep>& out) {
   for (std::size_t i = begin; i < end; ++i) {
     FlownStep s;
     s.step.node = path.nodes[i].index;

@@ -1,8 +1,9 @@
 // In-flight observations: their two spellings (command line, event file) and what they remove
 // from the availability maps.
+#include "corridor/pipeline/observation.h"
+
 #include <gtest/gtest.h>
 
-#include "corridor/pipeline/observation.h"
 #include "corridor/pipeline/planning_session.h"
 #include "support/scenarios.h"
 
@@ -10,10 +11,10 @@ namespace corridor {
 namespace {
 
 TEST(Observation, CommandLineSpellingsRoundTrip) {
-  for (const char* text : {"gps-lost", "gps-lost:box=-10/20/0/10/80/42", "landmark-missing:3",
-                           "wall-missing", "wall-missing:near=0/50/12:radius=7.5",
-                           "mode-failed:optical_flow", "mode-failed:wall_following",
-                           "mode-failed:gps:box=0/0/0/1/1/1"}) {
+  for (const char* text :
+       {"gps-lost", "gps-lost:box=-10/20/0/10/80/42", "landmark-missing:3", "wall-missing",
+        "wall-missing:near=0/50/12:radius=7.5", "mode-failed:optical_flow",
+        "mode-failed:wall_following", "mode-failed:gps:box=0/0/0/1/1/1"}) {
     Result<Observation> o = parse_observation(text);
     ASSERT_TRUE(o) << text << ": " << o.error().message;
     EXPECT_EQ(observation_text(*o), text);

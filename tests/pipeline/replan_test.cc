@@ -1,6 +1,8 @@
 // Replanning in flight (issue 18): the repair keeps the rest of a plan exactly, GPS loss in the
 // canyon moves the plan onto wall following or vision, the new plan starts at node K with its
 // belief and flies in the simulation; contingency plans report their fallback share.
+#include "corridor/pipeline/replan.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -8,7 +10,6 @@
 #include "corridor/io/plan_io.h"
 #include "corridor/io/scenario.h"
 #include "corridor/pipeline/contingency.h"
-#include "corridor/pipeline/replan.h"
 #include "corridor/simulation/event_flight.h"
 
 namespace corridor {
@@ -69,9 +70,9 @@ TEST(Replan, NoObservationKeepsTheRestOfThePlan) {
     }
     // The rest's cost is the plan's less the prefix's, within 1e-9 relative.
     const std::vector<PathStep> steps = steps_of(plan.smoothed);
-    const PathEvaluation prefix = evaluate_path(
-        canyon().context(), std::span<const PathStep>(steps.data(), k + 1),
-        ExecutionModelKind::kJoint);
+    const PathEvaluation prefix =
+        evaluate_path(canyon().context(), std::span<const PathStep>(steps.data(), k + 1),
+                      ExecutionModelKind::kJoint);
     ASSERT_TRUE(prefix.valid);
     EXPECT_NEAR(out.cost_m3, plan.smoothed.cost_m3 - prefix.path.cost_m3,
                 1e-9 * plan.smoothed.cost_m3);
@@ -119,8 +120,8 @@ TEST(Replan, GpsLostInTheCanyonSwitchesToWallFollowingOrVision) {
     const Vec3& p = plan.smoothed.nodes[i].position;
     const PlanNode* nearest = nullptr;
     for (const PlanNode& node : out.raw.nodes) {
-      if (node.navigation && (nearest == nullptr || (node.position - p).norm() <
-                                                        (nearest->position - p).norm())) {
+      if (node.navigation &&
+          (nearest == nullptr || (node.position - p).norm() < (nearest->position - p).norm())) {
         nearest = &node;
       }
     }
@@ -136,10 +137,10 @@ TEST(Replan, GpsLostInTheCanyonSwitchesToWallFollowingOrVision) {
   const std::optional<StartState> start = start_state_of(out);
   ASSERT_TRUE(start);
   const PlanningContext& base = canyon().context();
-  const PlanningContext context{base.scenario, base.map, maps, base.safety, base.cost,
-                                base.cost_to_go, &*start};
-  const PathEvaluation again = evaluate_path(context, steps_of(out.smoothed),
-                                             ExecutionModelKind::kJoint);
+  const PlanningContext context{base.scenario, base.map,        maps,   base.safety,
+                                base.cost,     base.cost_to_go, &*start};
+  const PathEvaluation again =
+      evaluate_path(context, steps_of(out.smoothed), ExecutionModelKind::kJoint);
   ASSERT_TRUE(again.valid) << again.problem;
   EXPECT_NEAR(again.path.cost_m3, out.smoothed.cost_m3, 1e-9 * out.smoothed.cost_m3);
 }
@@ -234,8 +235,8 @@ TEST(Replan, EventFlightReplansWhereTheBlindVehicleDegrades) {
   ASSERT_EQ(r->replans.size(), 1u);
   EXPECT_EQ(r->replans[0].outcome, "replanned");
   // The blind vehicle flies the plan's GPS legs INS-only: more INS time than planned.
-  Result<Flight> planned = flight_from_plan(canyon(), plan.smoothed, ExecutionModelKind::kJoint,
-                                            "plan");
+  Result<Flight> planned =
+      flight_from_plan(canyon(), plan.smoothed, ExecutionModelKind::kJoint, "plan");
   ASSERT_TRUE(planned);
   EXPECT_GT(r->blind.flight.ins_only_time_s(), planned->ins_only_time_s());
   EXPECT_EQ(r->blind.flight.legs.size(), planned->legs.size());
@@ -278,21 +279,30 @@ TEST(Contingency, FallbackShareAndChoiceWithinTolerance) {
   }
   const Plan zero = plan_with_contingency(canyon(), options, {0.0, 3});
   ASSERT_TRUE(zero.contingency);
-  EXPECT_EQ(plan_to_json(Plan{zero.scenario, zero.modes, zero.execution_model, zero.status,
-                              zero.message, zero.raw, zero.smoothed, zero.stats,
-                              zero.georeference, {}, {}}),
+  EXPECT_EQ(plan_to_json(Plan{zero.scenario,
+                              zero.modes,
+                              zero.execution_model,
+                              zero.status,
+                              zero.message,
+                              zero.raw,
+                              zero.smoothed,
+                              zero.stats,
+                              zero.georeference,
+                              {},
+                              {}}),
             plan_to_json(plan));
   EXPECT_DOUBLE_EQ(zero.contingency->fallback_share, fallback_share(fallback));
   const Plan chosen = plan_with_contingency(canyon(), options, {0.25, 3});
   ASSERT_TRUE(chosen.contingency);
   EXPECT_GE(chosen.contingency->fallback_share, zero.contingency->fallback_share);
   EXPECT_LE(chosen.smoothed.cost_m3, 1.25 * plan.smoothed.cost_m3 * (1 + 1e-12));
-  EXPECT_DOUBLE_EQ(
-      chosen.contingency->fallback_share,
-      fallback_share(fallback_nodes(canyon().context(), chosen.smoothed, ExecutionModelKind::kJoint)));
+  EXPECT_DOUBLE_EQ(chosen.contingency->fallback_share,
+                   fallback_share(fallback_nodes(canyon().context(), chosen.smoothed,
+                                                 ExecutionModelKind::kJoint)));
   // The chosen plan flies in the unedited world.
-  EXPECT_TRUE(evaluate_path(canyon().context(), steps_of(chosen.smoothed), ExecutionModelKind::kJoint)
-                  .valid);
+  EXPECT_TRUE(
+      evaluate_path(canyon().context(), steps_of(chosen.smoothed), ExecutionModelKind::kJoint)
+          .valid);
 }
 
 }  // namespace

@@ -7,7 +7,8 @@
 //   gps-lost[:box=X0/Y0/Z0/X1/Y1/Z1]
 //   landmark-missing:ID
 //   wall-missing[:near=X/Y/Z][:radius=R]
-//   mode-failed:MODE[:box=X0/Y0/Z0/X1/Y1/Z1]       MODE: gps, optical_flow, landmark, wall_following
+//   mode-failed:MODE[:box=X0/Y0/Z0/X1/Y1/Z1]       MODE: gps, optical_flow, landmark,
+//   wall_following
 // several joined by commas; and the event file of `corridor simulate --events`
 // (corridor-events/1 JSON, the same events with their times).
 #pragma once

@@ -43,9 +43,9 @@ struct ReplanRequest {
 
 struct ReplanResult {
   Plan plan;
-  bool kept = false;        // the rest of the original plan was kept (no search)
-  double maps_ms = 0.0;     // copying the availability maps and applying the observations
-  double search_ms = 0.0;   // repair check, search, evaluation and smoothing
+  bool kept = false;       // the rest of the original plan was kept (no search)
+  double maps_ms = 0.0;    // copying the availability maps and applying the observations
+  double search_ms = 0.0;  // repair check, search, evaluation and smoothing
   double total_ms = 0.0;
 };
 
