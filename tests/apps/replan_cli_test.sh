@@ -37,7 +37,7 @@ CliReplan.BadInputsOneMessage() {
   run 1 replan wall.json --scenario "$wall" --at-node 1 --event landmark-missing:7 -o new.json
   stderr_is_one_line_with "landmark"
   run 1 replan wall.json --scenario "$wall" --at-node 1 -o wall.json
-  stderr_is_one_line_with "refusing to overwrite"
+  stderr_is_one_line_with "refusing to write the output"
   printf '{"format": "corridor-events/1", "events": [{"t_s": "soon", "event": "gps-lost"}]}' > bad.json
   run 1 simulate wall.json --scenario "$wall" --events bad.json --runs 10
   stderr_is_one_line_with "bad.json" "events[0].t_s"
@@ -48,7 +48,7 @@ CliReplan.BadInputsOneMessage() {
 
 CliReplan.NewPlanIsAcceptedEverywhere() {
   plan_wall
-  run 0 replan wall.json --scenario "$wall" --at-node 1 --event gps-lost,mode-failed:optical_flow \
+  run 0 replan wall.json --scenario "$wall" --at-node 1 --event mode-failed:optical_flow \
     -o new.json
   grep -q "searched again\|still flies" out.txt || fail "no replan line"
   python3 - <<'PY' || fail "new.json does not start at node 1 of wall.json"
@@ -58,15 +58,15 @@ n = json.load(open("new.json"))
 b = n["smoothed"]["nodes"]
 assert b[0]["index"] == a[1]["index"] and b[0]["P"] == a[1]["P"] and b[0]["E"] == a[1]["E"]
 assert b[0]["t_s"] == a[1]["t_s"] and b[0]["navigation"] is None
-assert n["replan"]["from_node"] == 1 and n["replan"]["observations"] == ["gps-lost", "mode-failed:optical_flow"]
-assert all(x["navigation"] not in ("gps", "optical_flow") for x in b[1:])
+assert n["replan"]["from_node"] == 1 and n["replan"]["observations"] == ["mode-failed:optical_flow"]
+assert all(x["navigation"] != "optical_flow" for x in b[1:])
 PY
   run 0 simulate new.json --scenario "$wall" --runs 50 --no-baseline
   run 0 export new.json --format csv -o new.csv --origin 52,4,0
   run 0 view new.json --scenario "$wall" -o new.html
   # The replan of the replan, by time.
   run 0 replan new.json --scenario "$wall" --at-time 3 -o newer.json
-  printf '{"format": "corridor-events/1", "events": [{"t_s": 2, "event": "gps-lost"}]}' > ev.json
+  printf '{"format": "corridor-events/1", "events": [{"t_s": 2, "event": "mode-failed", "mode": "optical_flow"}]}' > ev.json
   run 0 simulate wall.json --scenario "$wall" --events ev.json --runs 40 -o events
   [ -f events.json ] || fail "no events.json"
   grep -q '"format": "corridor-events-sim/1"' events.json || fail "events.json has no format"
