@@ -569,8 +569,8 @@ void solve_with(const PlanningContext& context, const PlannerOptions& options,
   }
   if (options.search == SearchKind::kPareto || options.risk) {
     if (options.risk && !(*options.risk > 0.0 && *options.risk < 1.0)) {
-      result.message = "the risk limit must lie strictly between 0 and 1, got " +
-                       format_number(*options.risk);
+      result.message =
+          "the risk limit must lie strictly between 0 and 1, got " + format_number(*options.risk);
       return;
     }
     if (!(options.pareto_epsilon >= 0.0) || !std::isfinite(options.pareto_epsilon)) {

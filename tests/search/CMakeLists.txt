@@ -16,3 +16,7 @@ corridor_add_test(search_suboptimality_test
 corridor_add_test(search_pareto_test
   SOURCES pareto_test.cc
   DEPENDS corridor::pipeline corridor::plan_io corridor::io)
+
+corridor_add_test(search_risk_test
+  SOURCES risk_test.cc
+  DEPENDS corridor::pipeline corridor::plan_io corridor::io corridor::simulation)

@@ -64,8 +64,8 @@ struct PlanStats {
   std::uint64_t max_labels_per_state = 0;
   // Chance-constrained search (PlannerOptions::risk): the limit R and the bound of the flown
   // (smoothed) path's collision probability (docs/model.md); written only when R was given.
-  std::optional<double> risk_limit;
-  std::optional<double> risk_bound;
+  std::optional<double> risk_limit = std::nullopt;
+  std::optional<double> risk_bound = std::nullopt;
 };
 
 struct Plan {
