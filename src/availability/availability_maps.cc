@@ -13,9 +13,9 @@
 namespace corridor {
 
 // Each registered navigation mode defines its rule in src/modes/<name>/availability.cc.
-#define CORRIDOR_MODE_DECLARE(id, name)                                                        \
-  namespace modes::name {                                                                      \
-  std::unique_ptr<AvailabilityRule> make_availability_rule(const OccupancyMap& map,            \
+#define CORRIDOR_MODE_DECLARE(id, name)                                                       \
+  namespace modes::name {                                                                     \
+  std::unique_ptr<AvailabilityRule> make_availability_rule(const OccupancyMap& map,           \
                                                            const AvailabilityParams& params); \
   }
 CORRIDOR_NAVIGATION_MODES(CORRIDOR_MODE_DECLARE)
@@ -26,15 +26,16 @@ namespace {
 // The rule of every registered mode, by mode id.
 std::array<std::unique_ptr<AvailabilityRule>, kNavigationModeCount> make_rules(
     const OccupancyMap& map, const AvailabilityParams& params) {
-  using Factory = std::unique_ptr<AvailabilityRule> (*)(const OccupancyMap&,
-                                                        const AvailabilityParams&);
+  using Factory =
+      std::unique_ptr<AvailabilityRule> (*)(const OccupancyMap&, const AvailabilityParams&);
 #define CORRIDOR_MODE_ENTRY(id, name) &modes::name::make_availability_rule,
   static constexpr std::array<Factory, kNavigationModeCount> kFactories = {
       CORRIDOR_NAVIGATION_MODES(CORRIDOR_MODE_ENTRY)};
 #undef CORRIDOR_MODE_ENTRY
   std::array<std::unique_ptr<AvailabilityRule>, kNavigationModeCount> rules;
   for (std::size_t m = 0; m < rules.size(); ++m) {
-    if ((params.computed_modes & bit(NavigationMode(m))) != 0) rules[m] = kFactories[m](map, params);
+    if ((params.computed_modes & bit(NavigationMode(m))) != 0)
+      rules[m] = kFactories[m](map, params);
   }
   return rules;
 }
@@ -108,7 +109,7 @@ AvailabilityMaps AvailabilityMaps::compute(const OccupancyMap& map, std::span<co
           }
         }
         counts[id - layer_nodes * std::size_t(k)] = visible;
-        const AvailabilityProbe probe{n, id, p, out.sky_view_[id], optical_flow.available(n),
+        const AvailabilityProbe probe{n,      id, p, out.sky_view_[id], optical_flow.available(n),
                                       visible};
         std::uint8_t mask = 0;
         for (std::size_t m = 0; m < rules.size(); ++m) {

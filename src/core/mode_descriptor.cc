@@ -3,9 +3,9 @@
 namespace corridor {
 
 // Each registered navigation mode defines its descriptor in src/modes/<name>/descriptor.cc.
-#define CORRIDOR_MODE_DECLARE(id, name) \
-  namespace modes::name {               \
-  const NavigationModeDescriptor& descriptor();                                                    \
+#define CORRIDOR_MODE_DECLARE(id, name)         \
+  namespace modes::name {                       \
+  const NavigationModeDescriptor& descriptor(); \
   }
 CORRIDOR_NAVIGATION_MODES(CORRIDOR_MODE_DECLARE)
 #undef CORRIDOR_MODE_DECLARE

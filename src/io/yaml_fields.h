@@ -115,8 +115,7 @@ class Reader {
   // The same with a list built at run time (the registered modes' keys).
   Fields map(const YAML::Node& node, const std::string& path,
              std::span<const std::string_view> allowed);
-  Fields map(const Fields& parent, std::string_view key,
-             std::span<const std::string_view> allowed);
+  Fields map(const Fields& parent, std::string_view key, std::span<const std::string_view> allowed);
 
   void require(const Fields& fields, std::string_view key);
 

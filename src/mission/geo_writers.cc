@@ -229,8 +229,7 @@ Result<std::string> kml_text(const Plan& plan, const GeoFrame& frame, const Miss
       const bool wall = GuidanceMode(guid) == GuidanceMode::kWallFollowing;
       text += "<Style id=\"" + style_id(NavigationMode(nav), GuidanceMode(guid)) +
               "\"><LineStyle><color>" + std::string(kml_colour(NavigationMode(nav))) +
-              "</color><width>" +
-              (wall ? "7" : "3") + "</width></LineStyle></Style>\n";
+              "</color><width>" + (wall ? "7" : "3") + "</width></LineStyle></Style>\n";
     }
   }
   char buffer[96];

@@ -18,8 +18,8 @@
 namespace corridor {
 
 // Each registered navigation mode defines its model in src/modes/<name>/measurement.cc.
-#define CORRIDOR_MODE_DECLARE(id, name)                                                    \
-  namespace modes::name {                                                                  \
+#define CORRIDOR_MODE_DECLARE(id, name)                                                     \
+  namespace modes::name {                                                                   \
   std::unique_ptr<MeasurementModel> make_measurement_model(const NavigationParams& params); \
   }
 CORRIDOR_NAVIGATION_MODES(CORRIDOR_MODE_DECLARE)

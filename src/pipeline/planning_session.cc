@@ -19,7 +19,8 @@ double now_ms() {
 // An extension mode the vehicle does not have is not computed (its rule may cost set-up time).
 AvailabilityMaps compute_availability(const Scenario& s, const OccupancyMap& map, int threads) {
   AvailabilityParams params = s.availability;
-  params.computed_modes = std::uint8_t(params.computed_modes & (kPaperNavigationModes | s.modes.navigation));
+  params.computed_modes =
+      std::uint8_t(params.computed_modes & (kPaperNavigationModes | s.modes.navigation));
   if (s.limits.empty()) return AvailabilityMaps::compute(map, s.landmarks, params, threads);
   const OccupancyMap physical = build_occupancy_map(s, /*with_limits=*/false);
   return AvailabilityMaps::compute(physical, s.landmarks, params, threads);

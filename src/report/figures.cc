@@ -782,8 +782,7 @@ Status render_plan_figure_unchecked(const PlanningSession& session,
 // ---------------------------------------------------------------------------------------------
 // Availability.
 
-bool panel_available(const PlanningSession& session, const AvailabilityPanel& panel,
-                     NodeId node) {
+bool panel_available(const PlanningSession& session, const AvailabilityPanel& panel, NodeId node) {
   const AvailabilityMaps& maps = session.availability();
   return panel.navigation ? maps.available(node, *panel.navigation) : maps.wall_in_range(node);
 }
@@ -878,9 +877,8 @@ Status render_availability_figure_unchecked(const PlanningSession& session, int 
   }
 
   std::vector<LegendItem> legend;
-  legend.push_back(
-      {Swatch::kFill, availability_colour(layout.kinds.front()), "mode available (panel's colour)",
-       0.0, false, 1.0});
+  legend.push_back({Swatch::kFill, availability_colour(layout.kinds.front()),
+                    "mode available (panel's colour)", 0.0, false, 1.0});
   legend.push_back({Swatch::kFill, palette::kUnavailable, "free, mode not available", 0.0});
   legend.push_back({Swatch::kFill, palette::kOccupied, "occupied at this layer", 0.0});
   legend.push_back({Swatch::kLandmark, kInk, "landmark (projected)", 0.0});
@@ -922,7 +920,8 @@ std::vector<AvailabilityPanel> availability_panels(const Scenario& scenario) {
 }
 
 Rgb availability_colour(const AvailabilityPanel& panel) {
-  const Rgb base = panel.navigation ? navigation_colour(*panel.navigation) : palette::kWallFollowing;
+  const Rgb base =
+      panel.navigation ? navigation_colour(*panel.navigation) : palette::kWallFollowing;
   return report_detail::mix(base, palette::kBackground, 0.45);
 }
 
@@ -986,13 +985,13 @@ AvailabilityFigureLayout availability_figure_layout(const PlanningSession& sessi
     const double row = double(panel / 2);
     const double top = kFigureHeaderPx + kTitlePx + row * (kTitlePx + height + kAxisMarginPx);
     layout.panels[panel] = {column * kPanelWidthPx + kPlotLeftPx,
-                                         top,
-                                         x_span * scale,
-                                         height,
-                                         span.x_lo,
-                                         span.x_hi,
-                                         span.y_lo,
-                                         span.y_hi};
+                            top,
+                            x_span * scale,
+                            height,
+                            span.x_lo,
+                            span.x_hi,
+                            span.y_lo,
+                            span.y_hi};
   }
   const double width = 2.0 * kPanelWidthPx;
   const double bottom = layout.panels.back().top_px + height + kAxisMarginPx;

@@ -20,9 +20,9 @@
 namespace corridor {
 
 // Each registered navigation mode defines its sensor in src/modes/<name>/sensor.cc.
-#define CORRIDOR_MODE_DECLARE(id, name)                                                 \
-  namespace modes::name {                                                               \
-  std::unique_ptr<SimulatedSensor> make_sensor(const NavigationParams& params);        \
+#define CORRIDOR_MODE_DECLARE(id, name)                                         \
+  namespace modes::name {                                                       \
+  std::unique_ptr<SimulatedSensor> make_sensor(const NavigationParams& params); \
   }
 CORRIDOR_NAVIGATION_MODES(CORRIDOR_MODE_DECLARE)
 #undef CORRIDOR_MODE_DECLARE
@@ -245,7 +245,8 @@ class ClosedLoop {
     // The vehicle's EKF as the mode's sensor sees it (sensor.h).
     class Filter final : public SensorFilter {
      public:
-      Filter(Vec6& estimate_ref, Mat6& covariance_ref) : estimate_(estimate_ref), P_(covariance_ref) {}
+      Filter(Vec6& estimate_ref, Mat6& covariance_ref)
+          : estimate_(estimate_ref), P_(covariance_ref) {}
       const Vec6& estimate() const override { return estimate_; }
       void update(const RowVec6& H, double innovation, double variance) override {
         scalar_update(H, innovation, variance, estimate_, P_);

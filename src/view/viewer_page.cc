@@ -9,10 +9,10 @@
 #include <nlohmann/json.hpp>
 #include <string_view>
 
+#include "corridor/core/mode_descriptor.h"
 #include "corridor/core/text.h"
 #include "corridor/report/benchmark.h"
 #include "corridor/report/figures.h"
-#include "corridor/core/mode_descriptor.h"
 #include "corridor/safety/safety.h"
 #include "viewer_assets.h"
 
@@ -206,7 +206,8 @@ void add_world(Json& scene, const ViewerWorld& world, const PlanPath& shown,
 Json palette_json() {
   Json navigation;
   for (int m = 0; m < kNavigationModeCount; ++m) {
-    navigation[std::string(to_string(NavigationMode(m)))] = hex(navigation_colour(NavigationMode(m)));
+    navigation[std::string(to_string(NavigationMode(m)))] =
+        hex(navigation_colour(NavigationMode(m)));
   }
   Json p;
   p["navigation"] = std::move(navigation);

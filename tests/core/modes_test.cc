@@ -1,8 +1,8 @@
 #include "corridor/core/modes.h"
 
-#include "corridor/core/mode_descriptor.h"
-
 #include <gtest/gtest.h>
+
+#include "corridor/core/mode_descriptor.h"
 
 namespace corridor {
 namespace {

@@ -158,6 +158,7 @@ TEST(Vio, AvailableWhereEnoughSurfaceIsInRange) {
 
 TEST(Vio, ScenarioKeysAndTheirRanges) {
   const std::string base =
+      "name: vio\n"
       "map: {origin: [0, 0, 0], resolution: [2, 2, 2], size: [10, 10, 5]}\n"
       "start: [2, 2, 4]\ngoal: [12, 12, 4]\n";
   const auto read = parse_scenario(base +

@@ -65,8 +65,8 @@ std::string read_bytes(const std::string& path) {
 // ctest runs each test in its own process, several at once: a folder per process keeps one
 // test from reading a file another is writing.
 std::string output_path(const std::string& name) {
-  const std::filesystem::path dir = std::filesystem::path(CORRIDOR_BINARY_DIR) / "report_test_out" /
-                                    std::to_string(::getpid());
+  const std::filesystem::path dir =
+      std::filesystem::path(CORRIDOR_BINARY_DIR) / "report_test_out" / std::to_string(::getpid());
   std::filesystem::create_directories(dir);
   return (dir / name).string();
 }
@@ -572,7 +572,8 @@ TEST(AvailabilityFigure, EveryNodeOfTheLayerHasTheColourOfItsAvailability) {
   // from each other and from the other two classes.
   std::vector<AvailabilityPanel> every{{std::nullopt}};
   for (int m = 0; m < kNavigationModeCount; ++m) {
-    if (!descriptor(NavigationMode(m)).availability_title.empty()) every.push_back({NavigationMode(m)});
+    if (!descriptor(NavigationMode(m)).availability_title.empty())
+      every.push_back({NavigationMode(m)});
   }
   for (std::size_t a = 0; a < every.size(); ++a) {
     EXPECT_GT(channel_distance(availability_colour(every[a]), palette::kUnavailable), 30);

@@ -220,12 +220,11 @@ std::vector<ModeCase> every_mode_case() {
   return cases;
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    EveryMode, StraightSegment, ::testing::ValuesIn(every_mode_case()),
-    [](const ::testing::TestParamInfo<ModeCase>& param_info) {
-      return std::string(to_string(param_info.param.navigation)) + "_" +
-             std::string(to_string(param_info.param.guidance));
-    });
+INSTANTIATE_TEST_SUITE_P(EveryMode, StraightSegment, ::testing::ValuesIn(every_mode_case()),
+                         [](const ::testing::TestParamInfo<ModeCase>& param_info) {
+                           return std::string(to_string(param_info.param.navigation)) + "_" +
+                                  std::string(to_string(param_info.param.guidance));
+                         });
 
 // A flight that switches modes: GPS waypoints, then INS-only wall following (the estimate drifts
 // while the guidance ignores it), then an INS-only waypoint leg (the guidance now follows the

@@ -40,7 +40,7 @@ enum class NavigationMode : std::uint8_t { CORRIDOR_NAVIGATION_MODES(CORRIDOR_MO
 enum class GuidanceMode : std::uint8_t { CORRIDOR_GUIDANCE_MODES(CORRIDOR_MODE_ENUMERATOR) };
 #undef CORRIDOR_MODE_ENUMERATOR
 
-#define CORRIDOR_MODE_COUNT(id, name) +1
+#define CORRIDOR_MODE_COUNT(id, name) +1  // NOLINT(bugprone-macro-parentheses): a term of a sum
 inline constexpr int kNavigationModeCount = 0 CORRIDOR_NAVIGATION_MODES(CORRIDOR_MODE_COUNT);
 inline constexpr int kGuidanceModeCount = 0 CORRIDOR_GUIDANCE_MODES(CORRIDOR_MODE_COUNT);
 #undef CORRIDOR_MODE_COUNT

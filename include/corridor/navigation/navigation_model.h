@@ -69,8 +69,8 @@ class MeasurementModel {
   virtual void append_measurements(const SubStep& s, std::vector<ScalarMeasurement>& out) const = 0;
 };
 
-// The model of each mode (MODEL.md section 4), one class per mode in src/modes/<name>/measurement.cc
-// (docs/extending.md):
+// The model of each mode (MODEL.md section 4), one class per mode in
+// src/modes/<name>/measurement.cc (docs/extending.md):
 //  - kIns: no measurement.
 //  - kGps: the six rows of H = I6 when s.index % gps_period_substeps == 0 (a period < 1 counts as
 //    1), variances gps_std^2.

@@ -27,10 +27,10 @@ namespace corridor {
 // What a sensor sees on sub-step `substep` (1..n) of a leg.
 struct SensorContext {
   int substep = 1;
-  double h = 0.1;              // sub-step length, s
-  Vec6 truth;                  // true [X; V] at the end of the sub-step, m and m/s
-  Vec6 prior;                  // linearization point [X; V]
-  Vec3 reference_velocity;     // nominal velocity of the leg, m/s
+  double h = 0.1;                   // sub-step length, s
+  Vec6 truth;                       // true [X; V] at the end of the sub-step, m and m/s
+  Vec6 prior;                       // linearization point [X; V]
+  Vec3 reference_velocity;          // nominal velocity of the leg, m/s
   std::span<const Vec3> landmarks;  // landmarks seen from the leg's end node
   const OccupancyMap* map = nullptr;
 };

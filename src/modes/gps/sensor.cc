@@ -1,9 +1,9 @@
 // GPS receiver: position and velocity with white noise, every gps_period_substeps sub-steps.
+#include "corridor/simulation/sensor.h"
+
 #include <algorithm>
 #include <array>
 #include <memory>
-
-#include "corridor/simulation/sensor.h"
 
 namespace corridor::modes::gps {
 namespace {

@@ -1,7 +1,7 @@
 // INS-only: no sensor corrects the INS.
-#include <memory>
-
 #include "corridor/simulation/sensor.h"
+
+#include <memory>
 
 namespace corridor::modes::ins {
 namespace {

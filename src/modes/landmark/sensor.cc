@@ -1,7 +1,7 @@
 // Downward camera imaging known landmarks: normalized image coordinates of the true position.
-#include <memory>
-
 #include "corridor/simulation/sensor.h"
+
+#include <memory>
 
 namespace corridor::modes::landmark {
 namespace {

@@ -1,9 +1,9 @@
 // Downward optical-flow camera: V / h_g of the true state, h_g the true height above terrain.
+#include "corridor/simulation/sensor.h"
+
 #include <array>
 #include <cmath>
 #include <memory>
-
-#include "corridor/simulation/sensor.h"
 
 namespace corridor::modes::optical_flow {
 namespace {

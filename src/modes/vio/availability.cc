@@ -56,8 +56,8 @@ class TexturedSurface final : public AvailabilityRule {
   static bool surface(const OccupancyMap& map, const NodeIndex& n) {
     const LatticeGeometry& g = map.geometry();
     if (!map.occupied(n)) return false;
-    constexpr int kSteps[6][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0},
-                                  {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+    constexpr int kSteps[6][3] = {{1, 0, 0},  {-1, 0, 0}, {0, 1, 0},
+                                  {0, -1, 0}, {0, 0, 1},  {0, 0, -1}};
     for (const auto& d : kSteps) {
       const NodeIndex m{n.i + d[0], n.j + d[1], n.k + d[2]};
       if (g.contains(m) && !map.occupied(m)) return true;

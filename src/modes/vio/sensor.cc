@@ -1,9 +1,10 @@
 // The simulated VIO: the true velocity with the white noise of vio.h.
+#include "corridor/simulation/sensor.h"
+
 #include <array>
 #include <cmath>
 #include <memory>
 
-#include "corridor/simulation/sensor.h"
 #include "vio.h"
 
 namespace corridor::modes::vio {
