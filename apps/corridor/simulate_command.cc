@@ -78,6 +78,14 @@ void print_flight(const FlightReport& f, const ConsistencyExpectations& x, std::
       worst_paper, worst_localization);
 }
 
+// A simulation that did not fly: its message and the exit code of its cause.
+int refused(const Error& error) {
+  std::fprintf(stderr, "corridor simulate: %s\n", error.message.c_str());
+  if (interrupted().load()) return kExitInterrupted;
+  if (error.code == ErrorCode::kBudgetExceeded) return kExitBudget;
+  return error.code == ErrorCode::kInternal ? kExitInternal : kExitBadInput;
+}
+
 // --events: the plan flown blind to the events and with replanning (docs/replanning.md).
 int run_with_events(const SimulateFlags& flags, const PlanningSession& session, const Plan& plan,
                     const SimulationOptions& options) {
@@ -90,12 +98,7 @@ int run_with_events(const SimulateFlags& flags, const PlanningSession& session, 
   Result<EventFlightReport> report = fly_with_events(session, plan, *events, options);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (!report) {
-    std::fprintf(stderr, "corridor simulate: %s\n", report.error().message.c_str());
-    if (interrupted().load()) return kExitInterrupted;
-    if (report.error().code == ErrorCode::kBudgetExceeded) return kExitBudget;
-    return report.error().code == ErrorCode::kInternal ? kExitInternal : kExitBadInput;
-  }
+  if (!report) return refused(report.error());
   std::printf("simulated  %s with %zu event(s) of %s (%zu after the goal, ignored), %zu runs, "
               "seed %llu, %.2f s\n",
               flags.plan.c_str(), report->events.size(), flags.events.c_str(),
@@ -215,12 +218,7 @@ int run_simulate(const SimulateFlags& flags) {
   Result<SimulationReport>& report = *flown;
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (!report) {
-    std::fprintf(stderr, "corridor simulate: %s\n", report.error().message.c_str());
-    if (interrupted().load()) return kExitInterrupted;
-    if (report.error().code == ErrorCode::kBudgetExceeded) return kExitBudget;
-    return report.error().code == ErrorCode::kInternal ? kExitInternal : kExitBadInput;
-  }
+  if (!report) return refused(report.error());
   std::printf("simulated  %s (%s, %s model), %zu runs, seed %llu, %d threads, %.2f s\n",
               flags.plan.c_str(), report->plan_modes.c_str(), report->plan_execution_model.c_str(),
               report->runs, static_cast<unsigned long long>(report->seed), flags.threads, seconds);
