@@ -9,10 +9,10 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 
-# What to build. The library itself (every module but `report` and `simulation_figures`) needs
+# What to build. The library itself (every module but `report`) needs
 # only Eigen3, yaml-cpp, nlohmann_json and Threads; each option below adds its own dependencies.
 include(CMakeDependentOption)
-option(CORRIDOR_BUILD_FIGURES "Build the PNG figures and the benchmark report (corridor::report, corridor::simulation_figures; Cairo)" ON)
+option(CORRIDOR_BUILD_FIGURES "Build the PNG figures and the benchmark report (corridor::report; Cairo)" ON)
 cmake_dependent_option(CORRIDOR_BUILD_APPS "Build the corridor command line (CLI11; needs CORRIDOR_BUILD_FIGURES)" ON
                        "CORRIDOR_BUILD_FIGURES" OFF)
 option(CORRIDOR_BUILD_TESTS "Build the test suite (GTest)" ON)
@@ -107,7 +107,7 @@ function(corridor_add_library name)
   set_target_properties(corridor_${name} PROPERTIES EXPORT_NAME ${name})
   target_include_directories(corridor_${name} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
                                                      $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
-                                              PRIVATE ${PROJECT_SOURCE_DIR}/src)
+                                              PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_options(corridor_${name} PRIVATE ${CORRIDOR_WARNINGS})
   target_link_libraries(corridor_${name} PUBLIC ${ARG_DEPENDS})
   corridor_register_library(corridor_${name})

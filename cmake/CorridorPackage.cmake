@@ -106,7 +106,7 @@ function(corridor_install_package)
   # The public headers of the libraries built (the figures' only with CORRIDOR_BUILD_FIGURES).
   set(excluded)
   if(NOT CORRIDOR_BUILD_FIGURES)
-    set(excluded PATTERN report EXCLUDE PATTERN simulation_figure.h EXCLUDE)
+    set(excluded PATTERN report EXCLUDE)
   endif()
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/corridor
           DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} ${excluded})

@@ -10,6 +10,6 @@ function(corridor_add_fuzzer name)
 endfunction()
 
 corridor_add_fuzzer(fuzz_scenario SOURCES fuzz_scenario.cc DEPENDS corridor::io)
-corridor_add_fuzzer(fuzz_plan SOURCES fuzz_plan.cc DEPENDS corridor::plan_io)
+corridor_add_fuzzer(fuzz_plan SOURCES fuzz_plan.cc DEPENDS corridor::io)
 corridor_add_fuzzer(fuzz_cityjson SOURCES fuzz_cityjson.cc DEPENDS corridor::city)
 corridor_add_fuzzer(fuzz_osm SOURCES fuzz_osm.cc DEPENDS corridor::city)

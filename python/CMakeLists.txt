@@ -11,7 +11,7 @@ pybind11_add_module(corridor_python NO_EXTRAS
 set_target_properties(corridor_python PROPERTIES OUTPUT_NAME corridor CXX_VISIBILITY_PRESET hidden)
 target_compile_options(corridor_python PRIVATE ${CORRIDOR_WARNINGS})
 target_compile_definitions(corridor_python PRIVATE CORRIDOR_VERSION="${PROJECT_VERSION}")
-target_link_libraries(corridor_python PRIVATE corridor::pipeline corridor::io corridor::plan_io
+target_link_libraries(corridor_python PRIVATE corridor::pipeline corridor::io
   corridor::simulation)
 
 set(CORRIDOR_PYTHON_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/python3/dist-packages

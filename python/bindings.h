@@ -81,7 +81,7 @@ void bind_errors(py::module_& m);
 void bind_scenario(py::module_& m);
 void bind_plan(py::module_& m);
 void bind_simulation(py::module_& m);
-// The hook for exports: corridor.exports, the files other programs read (FORMATS.md). Whoever
+// The hook for exports: corridor.exports, the files other programs read (docs/formats.md). Whoever
 // adds an export format (the `mission` module's `corridor export`) binds it in export_bindings.cc.
 void bind_exports(py::module_& m);
 

@@ -121,7 +121,13 @@ void bind_plan(py::module_& m) {
                    "nodes are those of the smoothed path (the raw path when it has none).")
       .def_readonly("scenario", &Plan::scenario)
       .def_readonly("modes", &Plan::modes)
-      .def_readonly("execution_model", &Plan::execution_model)
+      .def_property_readonly(
+          "execution_model",
+          [](const Plan& p) { return std::string(to_string(p.execution_model)); })
+      .def_property_readonly(
+          "reason", [](const Plan& p) { return std::string(to_string(p.reason)); },
+          "Why the search ended: 'reached_goal', 'search_exhausted', 'time_limit', "
+          "'memory_limit', ... ('unknown' for a plan read from a file).")
       .def_property_readonly("status",
                              [](const Plan& p) { return std::string(to_string(p.status)); })
       .def_property_readonly("found", [](const Plan& p) { return p.status == PlanStatus::kFound; })
@@ -151,9 +157,9 @@ void bind_plan(py::module_& m) {
           py::kw_only(), py::arg("record_time") = false,
           "The plan file's text (byte-identical to `corridor plan -o`).")
       .def("__repr__", [](const Plan& p) {
-        return "<corridor.Plan " + p.scenario + " " + p.modes + " " + p.execution_model + ": " +
-               std::string(to_string(p.status)) + ", cost " +
-               std::to_string(flown_path(p).cost_m3) + " m^3>";
+        return "<corridor.Plan " + p.scenario + " " + p.modes + " " +
+               std::string(to_string(p.execution_model)) + ": " + std::string(to_string(p.status)) +
+               ", cost " + std::to_string(flown_path(p).cost_m3) + " m^3>";
       });
 
   py::class_<PlanningSession, SessionPtr> session(

@@ -9,6 +9,7 @@
 
 #include "bindings.h"
 #include "corridor/io/scenario.h"
+#include "corridor/problem/scenario.h"
 
 namespace corridor::python {
 namespace {
@@ -114,8 +115,12 @@ void bind_errors(py::module_& m) {
 }
 
 SessionPtr make_session(Scenario scenario, int threads) {
+  // What the reader refuses is refused here too, whatever built the scenario (issue 15).
+  throw_if_error(validate(scenario));
   const py::gil_scoped_release release;
-  return std::make_shared<PlanningSession>(std::move(scenario), SessionOptions{.threads = threads});
+  SessionOptions options;
+  options.threads = threads;
+  return std::make_shared<PlanningSession>(std::move(scenario), options);
 }
 
 void bind_scenario(py::module_& m) {

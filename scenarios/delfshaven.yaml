@@ -10,7 +10,7 @@
 # (the lowest ground), 8 x 8 x 3 m (131 x 82 x 9 nodes). Measured on a loaded 2-core machine
 # (docs/cities.md): TEST4 joint took 110 s at 4 m, 63 s at 6 m; 8 m keeps the 8 runs of the demo
 # to a few minutes.
-# Start in WGS84, goal in RD New, both 12 m above the ground under them (FORMATS.md forms).
+# Start in WGS84, goal in RD New, both 12 m above the ground under them (docs/formats.md forms).
 name: delfshaven
 description: >-
   Rotterdam Delfshaven (CityJSON LoD2, 853 buildings) crossed corner to corner under a 24 m

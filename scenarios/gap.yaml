@@ -26,4 +26,4 @@ obstacles:
 # The paper flies at 10 m, which is not a lattice level of this map.
 start: [0, 0, 12]
 goal: [0, 100, 12]
-# Every other key takes MODEL.md's benchmark value (vehicle, noises, gains, thresholds).
+# Every other key takes docs/model.md's benchmark value (vehicle, noises, gains, thresholds).

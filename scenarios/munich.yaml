@@ -3,7 +3,7 @@
 # none with a height tag.
 #
 # What it shows: buildings extruded from OSM footprints (levels x 3 m, else the default 10 m),
-# in an east-north-up frame at the extract's south-west corner (OSM is WGS84: FORMATS.md), a
+# in an east-north-up frame at the extract's south-west corner (OSM is WGS84: docs/formats.md), a
 # ceiling at 20 m above the ground and a no-fly zone over the north-west, all in latitude and
 # longitude. OSM has no terrain: the ground is flat and every height is above it.
 name: munich

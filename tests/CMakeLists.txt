@@ -1,4 +1,4 @@
-foreach(module core geo map city baseline availability navigation guidance safety io search smoothing pipeline simulation report mission view apps package python)
+foreach(module core geo map city baseline availability navigation guidance safety problem io search smoothing pipeline simulation report mission view apps package python layering)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

@@ -3,6 +3,6 @@ add_executable(corridor
   movingai_command.cc report_text.cc export_command.cc flags.cc
   view_command.cc progress_display.cc)
 target_compile_options(corridor PRIVATE ${CORRIDOR_WARNINGS})
-target_link_libraries(corridor PRIVATE corridor::pipeline corridor::plan_io corridor::report corridor::baseline
-  corridor::simulation_figures corridor::mission corridor::view CLI11::CLI11)
+target_link_libraries(corridor PRIVATE corridor::pipeline corridor::io corridor::report corridor::baseline
+  corridor::mission corridor::view CLI11::CLI11)
 install(TARGETS corridor RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -9,7 +9,7 @@
 #include <utility>
 
 #include "commands.h"
-#include "corridor/io/files.h"
+#include "corridor/core/files.h"
 #include "corridor/report/benchmark.h"
 #include "corridor/report/benchmark_report.h"
 #include "corridor/report/timing.h"

@@ -6,7 +6,8 @@
 #include <string>
 
 #include "commands.h"
-#include "corridor/io/city_map.h"
+#include "corridor/problem/city_map.h"
+#include "corridor/io/scenario.h"
 #include "corridor/pipeline/planning_session.h"
 #include "corridor/report/city_figure.h"
 #include "flags.h"
@@ -109,7 +110,9 @@ int run_check(const std::string& path, int threads, std::size_t max_nodes,
   const std::size_t nodes = scenario->lattice.node_count();
   std::optional<PlanningSession> built;
   try {
-    built.emplace(std::move(*scenario), SessionOptions{threads});
+    SessionOptions session_options;
+    session_options.threads = threads;
+    built.emplace(std::move(*scenario), session_options);
   } catch (const std::bad_alloc&) {
     std::fprintf(stderr,
                  "%s: out of memory building the maps of its %zu nodes (about %s at ~%zu bytes "
@@ -171,7 +174,7 @@ void add_check_command(CLI::App& app) {
   auto threads = std::make_shared<int>(default_map_threads());
   auto max_nodes = std::make_shared<std::size_t>(default_max_nodes());
   auto figure = std::make_shared<std::string>();
-  cmd->add_option("scenario", *path, "Scenario file (YAML, see FORMATS.md)")->required();
+  cmd->add_option("scenario", *path, "Scenario file (YAML, see docs/formats.md)")->required();
   cmd->add_option("--threads", *threads,
                   "Threads for the availability maps (identical maps for any count; default: the "
                   "cores, at most 8)")

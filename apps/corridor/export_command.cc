@@ -1,5 +1,5 @@
 // `corridor export PLAN --format F -o FILE`: the plan as a mission (QGroundControl .plan, QGC WPL
-// 110) or a map (GeoJSON, KML, CSV); FORMATS.md "Exports", docs/missions.md.
+// 110) or a map (GeoJSON, KML, CSV); docs/formats.md "Exports", docs/missions.md.
 #include <cstdio>
 #include <memory>
 #include <optional>

@@ -65,7 +65,7 @@ int main(int argc, char** argv) try {
   add_view_command(app);
   std::signal(SIGINT, on_sigint);
   // Beyond `ulimit -f` a write fails with EFBIG instead of killing the process: the atomic
-  // writes (corridor/io/files.h) then leave the previous file in place and exit 4.
+  // writes (corridor/core/files.h) then leave the previous file in place and exit 4.
   std::signal(SIGXFSZ, SIG_IGN);
   try {
     app.parse(argc, argv);

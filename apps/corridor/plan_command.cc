@@ -4,8 +4,9 @@
 #include <new>
 
 #include "commands.h"
-#include "corridor/io/files.h"
+#include "corridor/core/files.h"
 #include "corridor/io/plan_io.h"
+#include "corridor/io/scenario.h"
 #include "corridor/pipeline/planning_session.h"
 #include "flags.h"
 #include "progress_display.h"
@@ -73,8 +74,9 @@ int run_plan(const PlanFlags& flags) {
       Plan refused;
       refused.scenario = scenario->name;
       refused.modes = options.modes.name;
-      refused.execution_model = std::string(to_string(options.execution_model));
+      refused.execution_model = options.execution_model;
       refused.status = PlanStatus::kBudgetExceeded;
+      refused.reason = PlanReason::kMemoryLimit;
       refused.message = "memory limit of " + std::to_string(flags.memory_limit_mib) +
                         " MiB reached before the search: the map's " +
                         std::to_string(scenario->lattice.node_count()) + " nodes need about " +
@@ -93,7 +95,9 @@ int run_plan(const PlanFlags& flags) {
     options.memory_limit_bytes = limit - maps;
   }
 
-  const PlanningSession session(std::move(*scenario), {flags.threads});
+  SessionOptions session_options;
+  session_options.threads = flags.threads;
+  const PlanningSession session(std::move(*scenario), session_options);
   // An occupied start or goal: the planner reports no path; say where it is written.
   if (Status endpoints = check_endpoints(session.scenario(), session.map()); !endpoints) {
     std::fprintf(stderr, "%s\n", endpoints.error().message.c_str());
@@ -111,16 +115,17 @@ int run_plan(const PlanFlags& flags) {
     plan = Plan{};
     plan.scenario = session.scenario().name;
     plan.modes = options.modes.name;
-    plan.execution_model = std::string(to_string(options.execution_model));
+    plan.execution_model = options.execution_model;
     plan.status = PlanStatus::kBudgetExceeded;
+    plan.reason = PlanReason::kOutOfMemory;
     plan.message =
         "out of memory during the search, before any --memory-limit was reached (set "
         "--memory-limit below the memory available to get the path to the closest state)";
   }
-  // The search states the limit it was given, the part left after the maps: name both.
-  if (const std::string search_limit =
-          "memory limit of " + std::to_string(options.memory_limit_bytes >> 20) + " MiB reached";
-      flags.memory_limit_mib > 0 && plan.message.rfind(search_limit, 0) == 0) {
+  // The search states the limit it was given, the part left after the maps: name both. Its
+  // message starts with budget_words (planner.h), so the rest is cut after them.
+  if (const std::string search_limit = budget_words(PlanReason::kMemoryLimit, options);
+      flags.memory_limit_mib > 0 && plan.reason == PlanReason::kMemoryLimit) {
     plan.message =
         "memory limit of " + std::to_string(flags.memory_limit_mib) + " MiB reached (~" +
         std::to_string(((flags.memory_limit_mib << 20) - options.memory_limit_bytes) >> 20) +
@@ -144,7 +149,7 @@ int run_plan(const PlanFlags& flags) {
     case PlanStatus::kNoPath:
       return kExitNoPath;
     case PlanStatus::kBudgetExceeded:
-      return interrupted().load() ? kExitInterrupted : kExitBudget;
+      return plan.reason == PlanReason::kInterrupted ? kExitInterrupted : kExitBudget;
   }
   return kExitInternal;
 }
@@ -157,7 +162,7 @@ void add_plan_command(CLI::App& app) {
       app.add_subcommand("plan",
                          "Plan a path with its navigation and guidance modes and print a summary; "
                          "exit 0 found, 2 no path, 3 budget exceeded.");
-  cmd->add_option("scenario", flags->scenario, "Scenario file (YAML, see FORMATS.md)")->required();
+  cmd->add_option("scenario", flags->scenario, "Scenario file (YAML, see docs/formats.md)")->required();
   cmd->add_option("--modes", flags->modes,
                   "Mode set: TEST1 (ins,gps; waypoint), TEST2 (+optical_flow), TEST3 (TEST1 + "
                   "wall_following), TEST4 (all), or nav=ins,gps;guid=waypoint")

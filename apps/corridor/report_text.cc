@@ -65,7 +65,7 @@ std::vector<ScheduleEntry> mode_schedule(const PlanPath& path) {
 
 void print_plan_summary(const Plan& plan, std::FILE* out) {
   std::fprintf(out, "plan       %s, modes %s, execution model %s\n", plan.scenario.c_str(),
-               plan.modes.c_str(), plan.execution_model.c_str());
+               plan.modes.c_str(), std::string(to_string(plan.execution_model)).c_str());
   std::fprintf(out, "status     %s\n", std::string(to_string(plan.status)).c_str());
   if (!plan.message.empty()) std::fprintf(out, "reason     %s\n", plan.message.c_str());
   if (plan.status == PlanStatus::kFound) {

@@ -7,11 +7,11 @@
 #include <thread>
 
 #include "commands.h"
-#include "corridor/io/files.h"
+#include "corridor/core/files.h"
 #include "corridor/io/plan_io.h"
 #include "corridor/io/scenario.h"
 #include "corridor/pipeline/planning_session.h"
-#include "corridor/simulation/simulation_figure.h"
+#include "corridor/report/simulation_figure.h"
 #include "corridor/simulation/simulation_report.h"
 #include "flags.h"
 #include "progress_display.h"
@@ -136,7 +136,9 @@ int run_simulate(const SimulateFlags& flags) {
     options.simulation.memory_limit_bytes = limit - maps;
   }
 
-  const PlanningSession session(std::move(*scenario), {flags.threads});
+  SessionOptions session_options;
+  session_options.threads = flags.threads;
+  const PlanningSession session(std::move(*scenario), session_options);
   if (Status endpoints = check_endpoints(session.scenario(), session.map()); !endpoints) {
     std::fprintf(stderr, "%s\n", endpoints.error().message.c_str());
     return kExitBadInput;

@@ -6,9 +6,10 @@
 // downward camera can recognise. Every parameter not set here keeps its default (docs/model.md).
 #include <cstdio>
 #include <string>
+#include <utility>
 
-#include "corridor/io/scenario.h"
 #include "corridor/pipeline/planning_session.h"
+#include "corridor/problem/scenario.h"
 
 namespace {
 
@@ -35,7 +36,13 @@ corridor::Scenario two_buildings() {
 }  // namespace
 
 int main() {
-  const corridor::PlanningSession session(two_buildings());
+  corridor::Scenario scenario = two_buildings();
+  // A scenario built in code is checked as the file reader checks one: ranges, lattice, gains.
+  if (corridor::Status valid = corridor::validate(scenario); !valid) {
+    std::fprintf(stderr, "plan_from_code: %s\n", valid.error().message.c_str());
+    return 1;
+  }
+  const corridor::PlanningSession session(std::move(scenario));
   // A start or goal inside a building or outside the lattice: say which, do not plan.
   if (corridor::Status endpoints = corridor::check_endpoints(session.scenario(), session.map());
       !endpoints) {

@@ -5,17 +5,18 @@
 #include <cstdint>
 #include <vector>
 
+#include "corridor/availability/availability_maps.h"
 #include "corridor/core/types.h"
 #include "corridor/map/lattice.h"
 
 namespace corridor::availability_detail {
 
-inline constexpr int kSectorCount = 72;  // 5 deg azimuth sectors (MODEL.md section 2)
+inline constexpr int kSectorCount = 72;  // 5 deg azimuth sectors (docs/model.md section 2)
 inline constexpr int kPlaneCount = kSectorCount / 2;
 
 // Sector of the horizontal bearing (dx, dy), anticlockwise from +x. A bearing that lies on a
 // sector boundary up to rounding (the axes and diagonals of a square lattice) belongs to the
-// sector that starts there, as the half-open intervals [5s, 5s + 5) of MODEL.md say.
+// sector that starts there, as the half-open intervals [5s, 5s + 5) of docs/model.md say.
 int bearing_sector(double dx, double dy);
 
 // Sky-view angle (radians) from the largest elevation tangent of each sector (0 when the sector
@@ -81,20 +82,14 @@ struct LandmarkCamera {
 };
 bool line_of_sight(const OccupancyMap& map, const Vec3& p, const Vec3& l);
 
-// The nearest qualifying face per normal (+x, -x, +y, -y) of a node of the node's own layer.
-struct FaceChoice {
-  double distance = -1.0;  // perpendicular distance d; < 0 when none
-  double range_sq = 0.0;   // |X - c|^2, the ordering key
-  NodeId building = 0;     // the building node owning the face
-};
 // The wall faces of one layer, by normal, with prefix counts along each wall's direction so that
 // rows of the search window without any face are skipped in O(1).
 class WallFaceLayer {
  public:
   WallFaceLayer(const OccupancyMap& map, int k);
   bool empty() const { return face_count_ == 0; }
-  // The nearest qualifying face per normal for node n of this layer (MODEL.md section 2).
-  std::array<FaceChoice, 4> nearest(const NodeIndex& n, double wall_range) const;
+  // The nearest qualifying face per normal for node n of this layer (docs/model.md section 2).
+  std::array<WallFace, 4> nearest(const NodeIndex& n, double wall_range) const;
 
  private:
   // Normal q in {+x, -x, +y, -y}; `row` is the coordinate along the normal's axis, `col` along
@@ -109,7 +104,7 @@ class WallFaceLayer {
 };
 
 // Whether `a` is preferred to `b` (smaller range, then smaller d), with a tolerance for rounding.
-bool face_preferred(const FaceChoice& a, const FaceChoice& b);
+bool face_preferred(const WallFace& a, const WallFace& b);
 
 inline const std::array<Vec3, 4>& wall_normals() {
   static const std::array<Vec3, 4> normals = {Vec3::UnitX(), -Vec3::UnitX(), Vec3::UnitY(),

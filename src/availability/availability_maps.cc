@@ -58,7 +58,7 @@ AvailabilityMaps AvailabilityMaps::compute(const OccupancyMap& map, std::span<co
   std::vector<std::vector<std::uint32_t>> layer_indices(std::size_t(g.size.k));
   // Face candidates per layer, in node order, concatenated afterwards (face_slot_ holds the
   // index within the layer until then).
-  std::vector<std::vector<std::array<FaceCandidate, 4>>> layer_faces(std::size_t(g.size.k));
+  std::vector<std::vector<std::array<WallFace, 4>>> layer_faces(std::size_t(g.size.k));
 
   // The sky view runs by rows of columns (one obstacle look-up then serves every layer of a
   // column); everything else by layers.
@@ -88,12 +88,10 @@ AvailabilityMaps AvailabilityMaps::compute(const OccupancyMap& map, std::span<co
         if (visible > 0) mask |= bit(NavigationMode::kLandmark);
         out.navigation_mask_[id] = mask;
         if (!faces.empty()) {
-          const std::array<FaceChoice, 4> nearest = faces.nearest(n, params.wall_range);
-          std::array<FaceCandidate, 4> candidates;
+          const std::array<WallFace, 4> candidates = faces.nearest(n, params.wall_range);
           bool any = false;
           for (std::size_t q = 0; q < 4; ++q) {
-            candidates[q] = {nearest[q].distance, nearest[q].range_sq, nearest[q].building};
-            any = any || nearest[q].distance >= 0.0;
+            any = any || candidates[q].distance >= 0.0;
           }
           if (any) {
             out.face_slot_[id] = std::uint32_t(layer_faces[std::size_t(k)].size());
@@ -122,7 +120,7 @@ AvailabilityMaps AvailabilityMaps::compute(const OccupancyMap& map, std::span<co
       std::uint32_t& slot = out.face_slot_[layer_nodes * std::size_t(k) + c];
       if (slot != kNoFaces) slot += first;
     }
-    std::vector<std::array<FaceCandidate, 4>>& faces = layer_faces[std::size_t(k)];
+    std::vector<std::array<WallFace, 4>>& faces = layer_faces[std::size_t(k)];
     out.faces_.insert(out.faces_.end(), faces.begin(), faces.end());
     faces = {};
   }
@@ -136,18 +134,16 @@ std::span<const std::uint32_t> AvailabilityMaps::visible_landmarks(NodeId node) 
 }
 
 std::optional<Wall> AvailabilityMaps::wall_for_edge(NodeId node, const Vec3& u) const {
-  using availability_detail::FaceChoice;
   const std::array<Vec3, 4>& normals = availability_detail::wall_normals();
   const double sin_max = wall_sin_max_ * (1.0 + 1e-12);  // inclusive despite rounding of sin
   const std::uint32_t slot = face_slot_[node];
   if (slot == kNoFaces) return std::nullopt;
   int best = -1;
-  FaceChoice best_face;
+  WallFace best_face;
   // Normals in the tie-break order +x, -x, +y, -y: a later one must be strictly better.
   for (int q = 0; q < 4; ++q) {
-    const FaceCandidate& f = faces_[slot][std::size_t(q)];
-    if (f.distance < 0.0 || std::abs(u.dot(normals[std::size_t(q)])) > sin_max) continue;
-    const FaceChoice face{f.distance, f.range_sq, f.building};
+    const WallFace& face = faces_[slot][std::size_t(q)];
+    if (face.distance < 0.0 || std::abs(u.dot(normals[std::size_t(q)])) > sin_max) continue;
     if (best < 0 || availability_detail::face_preferred(face, best_face)) {
       best = q;
       best_face = face;
@@ -162,9 +158,9 @@ std::optional<Wall> AvailabilityMaps::wall_for_edge(NodeId node, const Vec3& u) 
 
 bool AvailabilityMaps::wall_in_range(NodeId node) const {
   if (face_slot_[node] == kNoFaces) return false;
-  const std::array<FaceCandidate, 4>& faces = faces_[face_slot_[node]];
+  const std::array<WallFace, 4>& faces = faces_[face_slot_[node]];
   return std::any_of(faces.begin(), faces.end(),
-                     [](const FaceCandidate& f) { return f.distance >= 0.0; });
+                     [](const WallFace& f) { return f.distance >= 0.0; });
 }
 
 namespace {

@@ -19,7 +19,7 @@ LandmarkCamera::LandmarkCamera(const std::array<double, 2>& camera_fov_deg)
                    std::tan(0.5 * camera_fov_deg[1] * std::numbers::pi / 180.0)} {}
 
 bool LandmarkCamera::in_view(const Vec3& p, const Vec3& l) const {
-  // Downward camera: c = (r_x, -r_y, -r_z) with r = L - X (MODEL.md section 4).
+  // Downward camera: c = (r_x, -r_y, -r_z) with r = L - X (docs/model.md section 4).
   const Vec3 r = l - p;
   const double cz = -r.z();
   if (!(cz > 0.0)) return false;

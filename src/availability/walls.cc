@@ -5,7 +5,7 @@
 
 namespace corridor::availability_detail {
 
-bool face_preferred(const FaceChoice& a, const FaceChoice& b) {
+bool face_preferred(const WallFace& a, const WallFace& b) {
   if (a.distance < 0.0) return false;
   if (b.distance < 0.0) return true;
   // Ranges and distances are products of small integers and half-integers with the resolution;
@@ -67,9 +67,9 @@ int WallFaceLayer::faces_in(int q, int row, int col_lo, int col_hi) const {
   return int(prefix[base + std::size_t(col_hi) + 1] - prefix[base + std::size_t(col_lo)]);
 }
 
-std::array<FaceChoice, 4> WallFaceLayer::nearest(const NodeIndex& n, double wall_range) const {
+std::array<WallFace, 4> WallFaceLayer::nearest(const NodeIndex& n, double wall_range) const {
   const LatticeGeometry& g = map_.geometry();
-  std::array<FaceChoice, 4> best;
+  std::array<WallFace, 4> best;
   for (int q = 0; q < 4; ++q) {
     const int sign = normal_sign(q);
     const double res_n = along_x(q) ? g.resolution.x() : g.resolution.y();
@@ -80,7 +80,7 @@ std::array<FaceChoice, 4> WallFaceLayer::nearest(const NodeIndex& n, double wall
     const int max_b = int(std::min(std::floor(wall_range / res_t * (1.0 + 1e-12)), double(nc)));
     const int col_lo = std::max(here_col - max_b, 0);
     const int col_hi = std::min(here_col + max_b, nc - 1);
-    FaceChoice& choice = best[std::size_t(q)];
+    WallFace& choice = best[std::size_t(q)];
     // The owner of a face in front of X sits `a` rows behind X (against the normal); its face is
     // half a resolution in front of it, so d = (a - 1/2) res_n > 0 for every a >= 1.
     for (int a = 1;; ++a) {
@@ -101,7 +101,7 @@ std::array<FaceChoice, 4> WallFaceLayer::nearest(const NodeIndex& n, double wall
           if (m == 0 || col > col_hi || !has_face(q, row, col)) continue;
         }
         const double lateral = m * res_t;
-        const FaceChoice candidate{d, d * d + lateral * lateral, g.id(node_of(q, row, col, k_))};
+        const WallFace candidate{d, d * d + lateral * lateral, g.id(node_of(q, row, col, k_))};
         if (face_preferred(candidate, choice)) choice = candidate;
         break;
       }

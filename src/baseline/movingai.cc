@@ -10,7 +10,7 @@
 #include <limits>
 
 #include "corridor/core/text.h"
-#include "corridor/io/files.h"
+#include "corridor/core/files.h"
 
 namespace corridor::baseline {
 namespace {

@@ -1,3 +1,6 @@
 corridor_add_library(core
-  SOURCES modes.cc text.cc
+  SOURCES modes.cc text.cc files.cc
   DEPENDS Eigen3::Eigen)
+# The safe file layer (corridor/core/files.h) was the library corridor::files; the old name is
+# kept for code being merged onto this layout (use corridor::core).
+add_library(corridor::files ALIAS corridor_core)

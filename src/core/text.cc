@@ -1,5 +1,9 @@
 #include "corridor/core/text.h"
 
+#include <array>
+#include <charconv>
+#include <cstdio>
+
 namespace corridor {
 
 std::string escaped_excerpt(std::string_view text, std::size_t limit) {
@@ -63,6 +67,24 @@ std::string xml_escape(std::string_view text) {
     }
   }
   return out;
+}
+
+std::string shortest_number(double v) {
+  std::array<char, 32> buffer{};
+  const auto result = std::to_chars(buffer.data(), buffer.data() + buffer.size(), v);
+  return std::string(buffer.data(), result.ptr);
+}
+
+std::string fixed_decimals(double value, int decimals) {
+  std::array<char, 352> text{};  // DBL_MAX with 20 decimals fits
+  std::snprintf(text.data(), text.size(), "%.*f", decimals, value);
+  return text.data();
+}
+
+std::string readable_number(double v) {
+  std::array<char, 32> text{};
+  std::snprintf(text.data(), text.size(), "%.6g", v);
+  return text.data();
 }
 
 }  // namespace corridor

@@ -1,4 +1,4 @@
-# Georeferencing (FORMATS.md, "City maps and georeferenced scenarios"): CRS names and conversions
+# Georeferencing (docs/formats.md, "City maps and georeferenced scenarios"): CRS names and conversions
 # through PROJ, the local frame (CRS axes or east-north-up through GeographicLib).
 
 corridor_add_library(geo

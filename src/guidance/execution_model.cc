@@ -7,25 +7,13 @@
 #include <cmath>
 #include <cstdint>
 
+#include "corridor/core/symmetrize.h"
 #include "corridor/map/lattice.h"
 
-// The two execution models of MODEL.md section 5 over the sub-steps of an edge.
+// The two execution models of docs/model.md section 5 over the sub-steps of an edge.
 
 namespace corridor {
 namespace {
-
-// Averages m with its transpose, from row and column `first` on (the leading block is left alone
-// when its symmetry is known).
-template <int R>
-void symmetrize(Eigen::Matrix<double, R, R>& m, int first = 0) {
-  for (int r = first; r < R; ++r) {
-    for (int c = r + 1; c < R; ++c) {
-      const double mean = 0.5 * (m(r, c) + m(c, r));
-      m(r, c) = mean;
-      m(c, r) = mean;
-    }
-  }
-}
 
 // The paper's Euler step of the Lyapunov equation (eqs 12 and 19) is
 // (I + hA) E (I + hA)^T - h^2 A E A^T + ..., which is not positive semi-definite once E is

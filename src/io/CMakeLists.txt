@@ -1,19 +1,13 @@
-# Reading and writing files safely (regular files only, size caps, atomic writes, safe names):
-# every reader and writer of the project goes through it (corridor/io/files.h).
-corridor_add_library(files
-  SOURCES files.cc
-  DEPENDS corridor::core)
-
-# Files people and other programs read and write (FORMATS.md): scenarios (YAML) and plans (JSON).
+# Files people and other programs read and write (docs/formats.md): scenarios (YAML, with their
+# city keys) and plans (JSON). Above the search: a plan file is the search's result type.
 corridor_add_library(io
   SOURCES
     scenario_reader.cc
     yaml_fields.cc
     city_map_reader.cc
-  DEPENDS corridor::core corridor::map corridor::city corridor::geo corridor::files yaml-cpp)
-
-# Plan files: a separate library because a plan is the search's result type (search/plan.h is
-# header-only), while the search itself reads scenarios through corridor::io.
-corridor_add_library(plan_io
-  SOURCES plan_io.cc
-  DEPENDS corridor::core corridor::files nlohmann_json::nlohmann_json)
+    plan_io.cc
+  DEPENDS corridor::problem corridor::search corridor::city corridor::geo yaml-cpp
+          nlohmann_json::nlohmann_json)
+# The former plan-file library, now part of corridor::io; the old name is kept for code being
+# merged onto this layout (use corridor::io).
+add_library(corridor::plan_io ALIAS corridor_io)

@@ -1,4 +1,4 @@
-// The city part of the scenario reader (FORMATS.md, "City maps and georeferenced scenarios"):
+// The city part of the scenario reader (docs/formats.md, "City maps and georeferenced scenarios"):
 // `map:` with a `source`, `limits:`, and start/goal written as {lat, lon, agl|amsl} or
 // {x, y, agl|amsl}. scenario_reader.cc calls it from one place per section; everything that
 // needs the city file (CRS, lattice, terrain, endpoints in the local frame) is resolved in
@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "corridor/io/scenario.h"
-#include "io/yaml_fields.h"
+#include "yaml_fields.h"
 
 namespace corridor::city_keys {
 

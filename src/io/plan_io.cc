@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "corridor/core/text.h"
-#include "corridor/io/files.h"
+#include "corridor/core/files.h"
 
 namespace corridor {
 namespace {
@@ -453,7 +453,7 @@ std::string plan_to_json(const Plan& plan, const PlanWriteOptions& options) {
   j["format"] = kPlanFormat;
   j["scenario"] = plan.scenario;
   j["modes"] = plan.modes;
-  j["execution_model"] = plan.execution_model;
+  j["execution_model"] = std::string(to_string(plan.execution_model));
   if (plan.georeference) j["georeference"] = georeference_json(*plan.georeference);
   j["status"] = std::string(to_string(plan.status));
   if (!plan.message.empty()) j["message"] = plan.message;
@@ -542,7 +542,12 @@ Result<Plan> parse_plan(const std::string& json_text, const std::string& source)
   }
   plan.scenario = r.text(r.member(j, "", "scenario"), "scenario");
   plan.modes = r.text(r.member(j, "", "modes"), "modes");
-  plan.execution_model = r.text(r.member(j, "", "execution_model"), "execution_model");
+  const std::string model = r.text(r.member(j, "", "execution_model"), "execution_model");
+  if (const std::optional<ExecutionModelKind> kind = parse_execution_model(model)) {
+    plan.execution_model = *kind;
+  } else if (!r.failed()) {
+    r.fail("execution_model", "paper or joint, got '" + model + "'");
+  }
   plan.georeference = r.georeference(r.member(j, "", "georeference", false), "georeference");
   const std::string status = r.text(r.member(j, "", "status"), "status");
   if (status == "found") {

@@ -18,11 +18,12 @@
 #include <string_view>
 #include <tuple>
 
+#include "city_map_reader.h"
 #include "corridor/core/text.h"
-#include "corridor/io/city_map.h"
 #include "corridor/io/scenario.h"
-#include "io/city_map_reader.h"
-#include "io/yaml_fields.h"
+#include "corridor/problem/city_map.h"
+#include "corridor/problem/parameter_ranges.h"
+#include "yaml_fields.h"
 
 namespace corridor {
 namespace {
@@ -33,99 +34,7 @@ using yaml::kAnyFinite;
 using yaml::kNonNegative;
 using yaml::kPositive;
 
-// The accepted range of every number of a scenario (docs/formats.md, "Parameter ranges"): wide
-// enough for any vehicle and city (speeds from a crawl to an airliner's, noise from a survey
-// GNSS to no sensor at all), narrow enough that every product the planner forms stays finite in
-// a double (covariances grow like accel_std^2 T^3, the costs like their square roots times the
-// length) and that no edge needs more than kMaxSubstepsPerEdge sub-steps. The edge checks of the
-// search still treat any non-finite number as unsafe; these ranges make it not happen.
-constexpr Bound kAngleUpTo180{0.0, 180.0, false, false, "in [0, 180]"};
-constexpr Bound kFieldOfView{0.0, 180.0, true, true, "in (0, 180)"};
-constexpr Bound kWallAngle{0.0, 90.0, false, false, "in [0, 90]"};
-constexpr Bound kCoordinate{-1e8, 1e8, false, false, "in [-1e8, 1e8] (m)"};
-constexpr Bound kResolution{0.01, 1000.0, false, false, "in [0.01, 1000] (m)"};
-constexpr Bound kSpeed{0.01, 1000.0, false, false, "in [0.01, 1000] (m/s)"};
-constexpr Bound kSafetyDistance{0.001, 1e4, false, false, "in [0.001, 10000] (m)"};
-constexpr Bound kInitialPositionStd{0.0, 1e4, false, false, "in [0, 10000] (m)"};
-constexpr Bound kInitialVelocityStd{0.0, 1000.0, false, false, "in [0, 1000] (m/s)"};
-constexpr Bound kElevationVariance{0.0, 1e8, false, false, "in [0, 1e8] (m^2)"};
-constexpr Bound kWallRange{0.0, 1000.0, true, false, "in (0, 1000] (m)"};
-constexpr Bound kMeasurementStd{1e-6, 1e4, false, false, "in [1e-6, 10000]"};
-constexpr Bound kAccelStd{1e-6, 1000.0, false, false, "in [1e-6, 1000] (m/s^2)"};
-constexpr Bound kProcessStd{0.0, 1000.0, false, false, "in [0, 1000]"};
-constexpr Bound kGain{1e-6, 1e4, false, false, "in [1e-6, 10000]"};
-constexpr Bound kSubstep{0.001, 10.0, false, false, "in [0.001, 10] (s)"};
-constexpr int kMaxGpsPeriod = 1'000'000;
-// The filter steps each edge in ceil(T / substep_s) sub-steps; a crawl across a coarse lattice
-// at a fine step would make every edge (and the set-up's precomputed runs) arbitrarily long.
-constexpr double kMaxSubstepsPerEdge = 10'000;
-
-// The shortest text that reads back as the same double ("12", "0.1").
-std::string format_number(double v) {
-  std::array<char, 32> buffer{};
-  const auto result = std::to_chars(buffer.data(), buffer.data() + buffer.size(), v);
-  return std::string(buffer.data(), result.ptr);
-}
-
-// Built with += rather than a chain of operator+: GCC 12 reports a false -Wrestrict on the chain.
-std::string format_vec3(const Vec3& v) {
-  std::string out = "[";
-  out += format_number(v.x());
-  out += ", ";
-  out += format_number(v.y());
-  out += ", ";
-  out += format_number(v.z());
-  out += "]";
-  return out;
-}
-
-std::string format_node(const NodeIndex& n) {
-  std::string out = "(";
-  out += std::to_string(n.i);
-  out += ", ";
-  out += std::to_string(n.j);
-  out += ", ";
-  out += std::to_string(n.k);
-  out += ")";
-  return out;
-}
-
-// A number for a message, to a precision a person reads (0.6, not 0.5999999999999996).
-std::string readable_number(double m) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.6g", m);
-  return text;
-}
-
-std::string location(const std::string& source, const SourceMark& mark) {
-  if (mark.line <= 0) return source + ": ";
-  return source + ":" + std::to_string(mark.line) + ":" + std::to_string(mark.column) + ": ";
-}
-
-// Why `p` has no nearest node in the lattice (the nearest lattice point lies outside it, on the
-// axes named), or nullopt when it has one. Done in floating point: a far-away point must not
-// overflow an int.
-std::optional<std::string> outside_reason(const LatticeGeometry& g, const Vec3& p) {
-  constexpr std::array<const char*, 3> kAxes = {"x", "y", "z"};
-  const std::array<int, 3> sizes = {g.size.i, g.size.j, g.size.k};
-  const std::array<char, 3> index_names = {'i', 'j', 'k'};
-  std::string reason;
-  for (int a = 0; a < 3; ++a) {
-    const double lo = g.origin[a];
-    const double hi = g.origin[a] + (sizes[std::size_t(a)] - 1) * g.resolution[a];
-    const double f = std::round((p[a] - lo) / g.resolution[a]);
-    if (f >= 0.0 && f <= sizes[std::size_t(a)] - 1) continue;
-    const double beyond_m = p[a] < lo ? lo - p[a] : p[a] - hi;
-    if (!reason.empty()) reason += "; ";
-    reason += std::string(kAxes[std::size_t(a)]) + " = " + format_number(p[a]) + " is " +
-              readable_number(beyond_m) + " m " + (p[a] < lo ? "below" : "above") +
-              " the map's range [" + format_number(lo) + ", " + format_number(hi) + "] (nearest " +
-              index_names[std::size_t(a)] + " would be " + format_number(f) +
-              ", the lattice has 0.." + std::to_string(sizes[std::size_t(a)] - 1) + ")";
-  }
-  if (reason.empty()) return std::nullopt;
-  return reason;
-}
+using namespace ranges;  // NOLINT(google-build-using-namespace): the table of parameter_ranges.h
 
 class ScenarioParser {
  public:
@@ -174,14 +83,10 @@ class ScenarioParser {
     city_.finish(s);  // reads map.source; endpoints and limits into the local frame
     if (reader_.failed()) return reader_.error();
 
-    for (const auto& [key, p, mark] :
-         {std::tuple{"start", s.start, s.start_mark}, std::tuple{"goal", s.goal, s.goal_mark}}) {
-      if (auto reason = outside_reason(s.lattice, p)) {
-        return make_error(ErrorCode::kInvalidInput, location(source_, mark) + "key '" + key +
-                                                        "': " + format_vec3(p) +
-                                                        " is outside the map: " + *reason);
-      }
-    }
+    // What the keys above checked where they were read, and what only the whole scenario shows
+    // (endpoints outside the map once a city map placed them): the checks of a Scenario built in
+    // code, with the same words.
+    if (Status valid = validate(s); !valid) return valid.error();
     return s;
   }
 
@@ -255,8 +160,8 @@ class ScenarioParser {
     const std::uint64_t limit = std::min<std::uint64_t>(
         limits_.max_nodes, std::numeric_limits<NodeId>::max());  // ids must fit a NodeId
     if (!overflow && columns * std::uint64_t(g.size.k) <= limit) return;
-    const std::string count =
-        overflow ? format_number(approx_nodes) : std::to_string(columns * std::uint64_t(g.size.k));
+    const std::string count = overflow ? shortest_number(approx_nodes)
+                                       : std::to_string(columns * std::uint64_t(g.size.k));
     reader_.fail(size, map.path_of("size"),
                  std::to_string(g.size.i) + " x " + std::to_string(g.size.j) + " x " +
                      std::to_string(g.size.k) + " = " + count +
@@ -321,8 +226,8 @@ class ScenarioParser {
           constexpr std::array<const char*, 3> kAxes = {"x", "y", "z"};
           reader_.fail(*box.find("min"), box.path_of("min"),
                        std::string("min must not exceed max on any axis, but on ") +
-                           kAxes[std::size_t(a)] + " min = " + format_number(b.min[a]) +
-                           " > max = " + format_number(b.max[a]));
+                           kAxes[std::size_t(a)] + " min = " + shortest_number(b.min[a]) +
+                           " > max = " + shortest_number(b.max[a]));
           return;
         }
       }
@@ -531,15 +436,11 @@ class ScenarioParser {
     reader_.number(guidance, "process_std", kProcessStd, g.process_std);
     const YAML::Node* model = reader_.value_of(guidance, "execution_model");
     if (model == nullptr) return guidance;
-    // Spelled out here rather than with parse_execution_model so that reading a scenario does
-    // not need the guidance library.
     const auto name = reader_.string_node(*model, guidance.path_of("execution_model"),
                                           guidance.find_key("execution_model"));
     if (!name) return guidance;
-    if (*name == "joint") {
-      g.execution_model = ExecutionModelKind::kJoint;
-    } else if (*name == "paper") {
-      g.execution_model = ExecutionModelKind::kPaper;
+    if (const std::optional<ExecutionModelKind> kind = parse_execution_model(*name)) {
+      g.execution_model = *kind;
     } else {
       reader_.fail(*model, guidance.path_of("execution_model"),
                    "expected joint or paper, got " + yaml::describe(*model));
@@ -547,30 +448,12 @@ class ScenarioParser {
     return guidance;
   }
 
-  // The guidance laws are stepped with explicit Euler at the filter's sub-step h (MODEL.md
-  // section 5): per axis e <- [1 h; -h kp, 1 - h kd] e, or with kp = 0 on the axes wall following
-  // does not servo. Gains or a sub-step for which that step grows the error would make E grow
-  // without bound (or turn indefinite under the paper model) on any edge, so they are refused
-  // here rather than planned with.
+  // The cross-parameter checks of validate(), pointed at the key the file wrote.
   void check_closed_loop_stable(const Fields& guidance, const Fields& filter, const Scenario& s) {
-    const double h = s.navigation.substep_s;
-    const double kp = s.guidance.kp;
-    const double kd = s.guidance.derivative_gain();
-    // Spectral radius of [1 h; -h kp, 1 - h kd]: trace t, determinant d.
-    const double t = 2.0 - h * kd;
-    const double d = 1.0 - h * kd + h * h * kp;
-    const double discriminant = 0.25 * t * t - d;
-    const double radius =
-        discriminant < 0.0 ? std::sqrt(d) : std::abs(0.5 * t) + std::sqrt(discriminant);
-    const double free_axis = std::abs(1.0 - h * kd);  // the eigenvalue besides 1 when kp = 0
-    if (radius < 1.0 && free_axis <= 1.0) return;
+    const std::optional<std::string> unstable = closed_loop_instability(s);
+    if (!unstable) return;
+    const std::string& what = *unstable;
     const char* key = guidance.has("kp") ? "kp" : guidance.has("kd") ? "kd" : nullptr;
-    const std::string what =
-        "the guidance loop is unstable at the filter's sub-step: with kp = " + readable_number(kp) +
-        " 1/s^2, kd = " + readable_number(kd) + " 1/s and h = " + readable_number(h) +
-        " s one step multiplies the flown error by up to " +
-        readable_number(std::max(radius, free_axis)) +
-        "; expected kp h < kd and kp h^2 - 2 kd h + 4 > 0 (smaller gains or filter.substep_s)";
     if (key != nullptr) {
       reader_.fail(*guidance.find(key), guidance.path_of(key), what);
     } else if (filter.has("substep_s")) {
@@ -582,20 +465,10 @@ class ScenarioParser {
     }
   }
 
-  // The longest lattice edge (the diagonal) in sub-steps, bounded so that a slow vehicle on a
-  // coarse lattice with a fine step cannot make one edge (or the set-up) take minutes.
   void check_edge_substeps(const Fields& top, const Fields& filter, const Scenario& s) {
-    const double edge_m = s.lattice.resolution.norm();
-    const double duration_s = edge_m / s.vehicle.speed;
-    const double substeps = std::ceil(duration_s / s.navigation.substep_s);
-    if (substeps <= kMaxSubstepsPerEdge) return;
-    const std::string what =
-        "a diagonal lattice edge of " + readable_number(edge_m) + " m at " +
-        readable_number(s.vehicle.speed) + " m/s takes " + readable_number(duration_s) + " s, " +
-        readable_number(substeps) + " filter sub-steps of " +
-        readable_number(s.navigation.substep_s) + " s (at most " +
-        readable_number(kMaxSubstepsPerEdge) +
-        "); expected a higher vehicle.speed, a longer filter.substep_s or a finer map.resolution";
+    const std::optional<std::string> excess = edge_substep_excess(s);
+    if (!excess) return;
+    const std::string& what = *excess;
     const Fields vehicle = reader_.map(top, "vehicle", {"speed", "safety_distance", "initial_std"});
     if (vehicle.has("speed")) {
       reader_.fail(*vehicle.find("speed"), vehicle.path_of("speed"), what);
@@ -747,31 +620,7 @@ Result<Scenario> parse_checked(const std::string& text, const std::string& sourc
   return ScenarioParser(source, limits).parse(root);
 }
 
-// Labels of the nodes whose coordinate lies in [lo, hi] on axis `a` do not change when the
-// interval is cut to one resolution beyond the lattice, and the cut keeps the map's index
-// arithmetic within int range for boxes kilometres away.
-bool clip_to_lattice(const LatticeGeometry& g, double& lo, double& hi, int a, int size) {
-  const double first = g.origin[a] - g.resolution[a];
-  const double last = g.origin[a] + size * g.resolution[a];
-  lo = std::max(lo, first);
-  hi = std::min(hi, last);
-  return lo <= hi;
-}
-
 }  // namespace
-
-std::size_t physical_memory_bytes() {
-  const long pages = sysconf(_SC_PHYS_PAGES);
-  const long page_size = sysconf(_SC_PAGE_SIZE);
-  if (pages <= 0 || page_size <= 0) return 0;
-  return std::size_t(pages) * std::size_t(page_size);
-}
-
-std::size_t default_max_nodes() {
-  const std::size_t memory = physical_memory_bytes();
-  if (memory == 0) return 200'000'000;
-  return memory / 2 / kApproxBytesPerNode;
-}
 
 Result<Scenario> parse_scenario(const std::string& yaml_text, const std::string& source,
                                 const ScenarioLimits& limits) {
@@ -792,53 +641,6 @@ Result<Scenario> load_scenario(const std::string& path, const ScenarioLimits& li
   auto text = read_regular_file(path, limits.max_file_bytes, "a scenario");
   if (!text) return text.error();
   return parse_scenario(*text, path, limits);
-}
-
-OccupancyMap build_occupancy_map(const Scenario& scenario, bool with_limits) {
-  const LatticeGeometry& g = scenario.lattice;
-  OccupancyMap map = scenario.city ? scenario.city->map : OccupancyMap(g);
-  if (scenario.terrain_elevation && !scenario.city) {
-    const double z = *scenario.terrain_elevation;
-    if (z >= g.origin.z() - g.resolution.z()) {
-      apply_flat_terrain(map, z);
-    } else {
-      // Entirely below the lattice: no node is ground, but heights are still measured from it.
-      for (int j = 0; j < g.size.j; ++j) {
-        for (int i = 0; i < g.size.i; ++i) map.set_terrain_elevation(i, j, z);
-      }
-    }
-  }
-  const std::array<int, 3> sizes = {g.size.i, g.size.j, g.size.k};
-  for (BoxObstacle box : scenario.boxes) {
-    bool overlaps = true;
-    for (int a = 0; a < 3; ++a) {
-      overlaps = overlaps && clip_to_lattice(g, box.min[a], box.max[a], a, sizes[std::size_t(a)]);
-    }
-    if (overlaps) apply_box(map, box);
-  }
-  if (with_limits) apply_airspace_limits(map, scenario.limits);
-  return map;
-}
-
-Status check_endpoints(const Scenario& scenario, const OccupancyMap& map) {
-  for (const auto& [key, p, mark] : {std::tuple{"start", scenario.start, scenario.start_mark},
-                                     std::tuple{"goal", scenario.goal, scenario.goal_mark}}) {
-    const std::string where = location(scenario.source, mark) + "key '" + key + "': ";
-    const std::optional<NodeIndex> node = map.geometry().nearest(p);
-    if (!node) {
-      const auto reason = outside_reason(map.geometry(), p);
-      return make_error(ErrorCode::kInvalidInput, where + format_vec3(p) + " is outside the map" +
-                                                      (reason ? ": " + *reason : std::string()));
-    }
-    const Label label = map.label(*node);
-    if (is_occupied(label)) {
-      return make_error(ErrorCode::kNotPosable,
-                        where + format_vec3(p) + " snaps to node " + format_node(*node) + " at " +
-                            format_vec3(map.geometry().position(*node)) + ", which is occupied (" +
-                            std::string(to_string(label)) + ")");
-    }
-  }
-  return Ok{};
 }
 
 }  // namespace corridor

@@ -1,4 +1,4 @@
-#include "io/yaml_fields.h"
+#include "yaml_fields.h"
 
 #include <algorithm>
 #include <charconv>
@@ -63,9 +63,7 @@ bool is_non_finite_spelling(std::string_view s) {
   return lower == "inf" || lower == "infinity" || lower == "nan";
 }
 
-std::string number_words(const Bound& bound) {
-  return *bound.words == '\0' ? "a number" : std::string("a number ") + bound.words;
-}
+std::string number_words(const Bound& bound) { return expected_number_words(bound); }
 
 // An upper bound at the int limit is a storage limit, not part of the schema: not worth saying
 // unless it is hit.

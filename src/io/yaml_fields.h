@@ -22,21 +22,13 @@
 
 #include "corridor/core/result.h"
 #include "corridor/core/types.h"
+#include "corridor/problem/parameter_ranges.h"
 
 namespace corridor::yaml {
 
-// The accepted range of a number, with the words that describe it in messages ("> 0").
-struct Bound {
-  double lo = -1e308;
-  double hi = 1e308;
-  bool lo_open = false;
-  bool hi_open = false;
-  const char* words = "";  // e.g. "> 0", "in (0, 180)"; empty for any finite number
-
-  bool contains(double v) const {
-    return (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
-  }
-};
+// The accepted range of a number (corridor/problem/parameter_ranges.h: one table for the reader
+// and for validate()).
+using Bound = ParameterRange;
 
 inline constexpr Bound kAnyFinite{};
 inline constexpr Bound kPositive{0.0, 1e308, true, false, "> 0"};

@@ -1,4 +1,4 @@
-# A plan placed on the Earth and written for autopilots, ground stations and GIS (FORMATS.md
+# A plan placed on the Earth and written for autopilots, ground stations and GIS (docs/formats.md
 # "Exports", docs/missions.md). PROJ converts projected CRSs and EGM96 heights; GeographicLib's
 # LocalCartesian is the east-north-up frame.
 corridor_add_library(mission

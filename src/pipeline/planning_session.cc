@@ -1,8 +1,10 @@
 #include "corridor/pipeline/planning_session.h"
 
 #include <chrono>
+#include <stdexcept>
+#include <string>
 
-#include "corridor/io/city_map.h"
+#include "corridor/problem/city_map.h"
 #include "corridor/smoothing/smoother.h"
 
 namespace corridor {
@@ -35,15 +37,51 @@ void georeference_plan(const Scenario& s, Plan& plan) {
   }
 }
 
+std::unique_ptr<SafetyTest> make_safety_test(const SessionOptions& options,
+                                             const OccupancyMap& map) {
+  if (!options.safety_test) return std::make_unique<DistanceFieldSafetyTest>(map);
+  std::unique_ptr<SafetyTest> test = options.safety_test(map);
+  // A programming error of the caller, not an input problem: the context needs an object.
+  if (!test) throw std::invalid_argument("SessionOptions::safety_test returned null");
+  return test;
+}
+
+std::unique_ptr<CostObjective> make_cost(const SessionOptions& options, const Scenario& s) {
+  if (!options.cost_objective) return std::make_unique<TubeVolumeCost>(s.vehicle.safety_distance);
+  std::unique_ptr<CostObjective> cost = options.cost_objective(s);
+  if (!cost) throw std::invalid_argument("SessionOptions::cost_objective returned null");
+  return cost;
+}
+
 }  // namespace
+
+Status SessionOptions::validate() const {
+  if (threads < 1) {
+    return make_error(
+        ErrorCode::kInvalidInput,
+        "SessionOptions::threads: expected an integer >= 1, got " + std::to_string(threads));
+  }
+  return Ok{};
+}
+
+Result<std::unique_ptr<PlanningSession>> PlanningSession::create(Scenario scenario,
+                                                                 const SessionOptions& options) {
+  if (Status valid = corridor::validate(scenario); !valid) return valid.error();
+  if (Status valid = options.validate(); !valid) return valid.error();
+  auto session = std::make_unique<PlanningSession>(std::move(scenario), options);
+  if (Status endpoints = check_endpoints(session->scenario(), session->map()); !endpoints) {
+    return endpoints.error();
+  }
+  return session;
+}
 
 PlanningSession::PlanningSession(Scenario scenario, const SessionOptions& options)
     : construction_start_ms_(now_ms()),
       scenario_(std::move(scenario)),
       map_(build_occupancy_map(scenario_)),
       availability_(compute_availability(scenario_, map_, options.threads)),
-      safety_(std::make_unique<DistanceFieldSafetyTest>(map_)),
-      cost_(std::make_unique<TubeVolumeCost>(scenario_.vehicle.safety_distance)),
+      safety_(make_safety_test(options, map_)),
+      cost_(make_cost(options, scenario_)),
       context_{scenario_, map_, availability_, *safety_, *cost_} {
   if (const auto goal = map_.geometry().nearest(scenario_.goal)) {
     cost_to_go_ = CostToGo::compute(context_, map_.geometry().id(*goal));
@@ -56,11 +94,12 @@ Plan PlanningSession::plan(const PlannerOptions& options) const {
   Plan plan;
   plan.scenario = scenario_.name;
   plan.modes = options.modes.name;
-  plan.execution_model = std::string(to_string(options.execution_model));
+  plan.execution_model = options.execution_model;
   if (scenario_.georeference) plan.georeference = scenario_.georeference;
 
   const SearchResult search = StrategyPlanner(context_).solve(options);
   plan.status = search.status;
+  plan.reason = search.reason;
   plan.message = search.message;
   plan.stats = search.stats;
   if (search.path.empty()) return plan;
@@ -71,6 +110,7 @@ Plan PlanningSession::plan(const PlannerOptions& options) const {
   PathEvaluation raw = evaluate_path(context_, search.path, options.execution_model);
   if (!raw.valid) {
     plan.status = PlanStatus::kNoPath;
+    plan.reason = PlanReason::kReevaluationFailed;
     plan.message = "internal error: the searched path fails re-evaluation: " + raw.problem;
     return plan;
   }

@@ -4,8 +4,13 @@ if(NOT CORRIDOR_BUILD_FIGURES)
 endif()
 corridor_add_library(report
   SOURCES drawing.cc figures.cc benchmark.cc benchmark_report.cc timing.cc city_figure.cc
-  DEPENDS corridor::pipeline corridor::plan_io corridor::simulation corridor::baseline
+          simulation_figure.cc
+  DEPENDS corridor::pipeline corridor::io corridor::simulation corridor::baseline
     PkgConfig::CAIRO)
 # The timing report names the build it measured (timing.h: MachineInfo::build_type).
 set_source_files_properties(timing.cc PROPERTIES
   COMPILE_DEFINITIONS "CORRIDOR_BUILD_TYPE=\"${CMAKE_BUILD_TYPE}\"")
+# The simulation's figures were the library corridor::simulation_figures (in src/simulation, linking
+# this one: a cycle); they are part of this library now. The old name is kept for code being
+# merged onto this layout (use corridor::report).
+add_library(corridor::simulation_figures ALIAS corridor_report)

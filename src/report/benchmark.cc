@@ -12,10 +12,11 @@
 #include <optional>
 #include <thread>
 
-#include "corridor/io/files.h"
+#include "corridor/core/files.h"
 #include "corridor/io/plan_io.h"
 #include "corridor/io/scenario.h"
 #include "corridor/pipeline/planning_session.h"
+#include "corridor/core/text.h"
 
 namespace corridor {
 
@@ -66,11 +67,7 @@ std::string plan_file_name(const BenchmarkRow& row) {
          ".json";
 }
 
-std::string fixed(double value, int decimals) {
-  char text[64];
-  std::snprintf(text, sizeof text, "%.*f", decimals, value);
-  return text;
-}
+std::string fixed(double value, int decimals) { return fixed_decimals(value, decimals); }
 
 std::string progress_line(std::size_t done, std::size_t total, const BenchmarkRow& row) {
   return "[" + std::to_string(done) + "/" + std::to_string(total) + "] " + row.scenario + " " +
@@ -190,6 +187,7 @@ Result<BenchmarkResult> run_benchmark(const BenchmarkOptions& options,
           // Interrupted before this run started: it produced nothing, so its plan file (from an
           // earlier bench, maybe) is left as it is.
           row.plan.status = PlanStatus::kBudgetExceeded;
+          row.plan.reason = PlanReason::kNotRun;
           row.plan.message = "not run: interrupted before it started";
           continue;
         }

@@ -7,18 +7,15 @@
 #include <set>
 #include <vector>
 
-#include "corridor/io/files.h"
+#include "corridor/core/files.h"
 #include "corridor/pipeline/planning_session.h"
 #include "corridor/report/figures.h"
+#include "corridor/core/text.h"
 
 namespace corridor {
 namespace {
 
-std::string fixed(double value, int decimals) {
-  char text[64];
-  std::snprintf(text, sizeof text, "%.*f", decimals, value);
-  return text;
-}
+std::string fixed(double value, int decimals) { return fixed_decimals(value, decimals); }
 
 const BenchmarkRow* find_row(const BenchmarkResult& result, const std::string& scenario,
                              const std::string& modes, ExecutionModelKind model) {
@@ -60,6 +57,7 @@ void nested_cost_findings(const BenchmarkResult& result, std::vector<Finding>& o
       // own: the nesting argument covers the first; smoothing is a greedy pass over each raw path.
       for (const bool smoothed : {false, true}) {
         Finding f;
+        f.kind = smoothed ? ClaimKind::kSmoothedNested : ClaimKind::kSearchNested;
         f.scenario = scenario;
         f.claim = std::string(smoothed ? "smoothed plan" : "search (raw path)") +
                   ": TEST4 costs at most TEST1 (" + model_name(model) + ")";
@@ -90,6 +88,7 @@ void canyon_findings(const BenchmarkResult& result, std::vector<Finding>& out) {
     for (int k = 1; k <= 2; ++k) {
       if (!t[k]) continue;
       Finding f;
+      f.kind = ClaimKind::kCanyonNoGpsDenied;
       f.scenario = "canyon";
       f.claim = "TEST" + std::to_string(k) +
                 " does not fly the GPS-denied canyon at the flight level (" + model_name(model) +
@@ -104,6 +103,7 @@ void canyon_findings(const BenchmarkResult& result, std::vector<Finding>& out) {
     for (int k = 3; k <= 4; ++k) {
       if (!t[k]) continue;
       Finding f;
+      f.kind = ClaimKind::kCanyonWallFollowing;
       f.scenario = "canyon";
       f.claim = "TEST" + std::to_string(k) +
                 " flies the canyon at the flight level with wall following, on a shorter path "
@@ -134,6 +134,7 @@ void field_findings(const BenchmarkResult& result, std::vector<Finding>& out) {
     const BenchmarkRow* t4 = find_row(result, "field", "TEST4", model);
     if (!t4) continue;
     Finding f;
+    f.kind = ClaimKind::kFieldLandmark;
     f.scenario = "field";
     f.claim = "TEST4 uses landmark navigation somewhere (" + model_name(model) + ")";
     const double share = t4->shares.navigation[std::size_t(NavigationMode::kLandmark)];
@@ -144,7 +145,7 @@ void field_findings(const BenchmarkResult& result, std::vector<Finding>& out) {
   }
 }
 
-// Where a real city's plans are on the Earth (FORMATS.md "City maps and georeferenced
+// Where a real city's plans are on the Earth (docs/formats.md "City maps and georeferenced
 // scenarios"): the plan files carry the same object, and every node its lat_lon.
 std::string georeference_line(const Georeference& g) {
   char text[512];
@@ -332,8 +333,8 @@ std::string benchmark_report(const BenchmarkResult& result) {
   bool raw_broken = false, smoothed_broken = false;
   for (const Finding& f : findings) {
     if (f.holds) continue;
-    raw_broken = raw_broken || f.claim.rfind("search", 0) == 0;
-    smoothed_broken = smoothed_broken || f.claim.rfind("smoothed", 0) == 0;
+    raw_broken = raw_broken || f.kind == ClaimKind::kSearchNested;
+    smoothed_broken = smoothed_broken || f.kind == ClaimKind::kSmoothedNested;
   }
   if (raw_broken) {
     md +=
@@ -343,7 +344,7 @@ std::string benchmark_report(const BenchmarkResult& result) {
         "uncertain can take a state first, and the more certain label from which the rest of "
         "TEST1's path was cheaper is never kept. Cost-to-come does not order beliefs, so A*'s "
         "optimality argument does not hold here; a search keeping every non-dominated label per "
-        "state (MODEL.md section 8, the improvement beyond the paper) would never return a "
+        "state (docs/model.md section 8, the improvement beyond the paper) would never return a "
         "costlier TEST4 path.\n";
   }
   if (smoothed_broken) {
@@ -409,7 +410,7 @@ std::string benchmark_report(const BenchmarkResult& result) {
         "about 16.4 m, docs/model.md), so `paper` accepts INS-only stretches that `joint` "
         "refuses. Under wall following neither reads P; `paper` integrates the wall sensors' "
         "error as a white noise of density R (B~ R B~^T h per sub-step) where `joint` takes it "
-        "as each 0.1 s sample's own error (h^2 B~ R B~^T, MODEL.md section 5), so `joint`'s "
+        "as each 0.1 s sample's own error (h^2 B~ R B~^T, docs/model.md section 5), so `joint`'s "
         "corridor along walls is narrower still.\n";
   return md;
 }

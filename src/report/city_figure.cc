@@ -4,8 +4,8 @@
 #include <cmath>
 #include <cstdio>
 
-#include "corridor/io/city_map.h"
-#include "report/drawing.h"
+#include "corridor/problem/city_map.h"
+#include "drawing.h"
 
 namespace corridor::report {
 namespace {

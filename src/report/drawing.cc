@@ -1,4 +1,4 @@
-#include "report/drawing.h"
+#include "drawing.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,8 @@
 #include <cstring>
 #include <numbers>
 
-#include "corridor/io/files.h"
+#include "corridor/core/files.h"
+#include "corridor/core/text.h"
 
 namespace corridor::report_detail {
 namespace {
@@ -56,7 +57,7 @@ Status write_png(const Canvas& canvas, const std::string& png_path) {
                                                 cairo_status_to_string(cairo_status(canvas.cr())));
   }
   cairo_surface_flush(canvas.surface.get());
-  // Encoded in memory, then written atomically (corridor/io/files.h): a failed write leaves the
+  // Encoded in memory, then written atomically (corridor/core/files.h): a failed write leaves the
   // previous figure, never a truncated one.
   std::string png;
   const cairo_status_t status = cairo_surface_write_to_png_stream(
@@ -182,11 +183,7 @@ std::string format_tick(double value) {
   return buffer;
 }
 
-std::string format_fixed(double value, int decimals) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.*f", decimals, value);
-  return buffer;
-}
+std::string format_fixed(double value, int decimals) { return fixed_decimals(value, decimals); }
 
 std::string format_grouped(double value) {
   if (!std::isfinite(value)) return format_fixed(value, 0);

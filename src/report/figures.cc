@@ -9,7 +9,7 @@
 #include <utility>
 
 #include "corridor/safety/safety.h"
-#include "report/drawing.h"
+#include "drawing.h"
 
 namespace corridor {
 namespace {
@@ -727,11 +727,11 @@ Status render_plan_figure_unchecked(const PlanningSession& session,
   const LatticeGeometry& g = session.map().geometry();
 
   std::string header = scenario.name + ": navigation and guidance strategy plans";
-  const std::string& model = panels.front().plan->execution_model;
+  const ExecutionModelKind model = panels.front().plan->execution_model;
   const bool same_model = std::all_of(panels.begin(), panels.end(), [&](const PlanPanel& p) {
     return p.plan->execution_model == model;
   });
-  if (same_model && !model.empty()) header += " (execution model: " + model + ")";
+  if (same_model) header += " (execution model: " + std::string(to_string(model)) + ")";
   draw_header(cr, header, layout.width_px);
 
   const Raster top_raster = top_view_raster(session, layout.flight_layer);

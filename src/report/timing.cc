@@ -21,6 +21,8 @@
 #include "corridor/search/path_evaluation.h"
 #include "corridor/search/planning_context.h"
 #include "corridor/smoothing/smoother.h"
+#include "corridor/core/text.h"
+#include "corridor/io/scenario.h"
 
 #ifndef CORRIDOR_BUILD_TYPE
 #define CORRIDOR_BUILD_TYPE ""
@@ -40,11 +42,7 @@ bool cancelled(const PlannerOptions& options) {
   return options.cancel != nullptr && options.cancel->load(std::memory_order_relaxed);
 }
 
-std::string fixed(double value, int decimals) {
-  char text[64];
-  std::snprintf(text, sizeof text, "%.*f", decimals, value);
-  return text;
-}
+std::string fixed(double value, int decimals) { return fixed_decimals(value, decimals); }
 
 // 1234567 -> "1.23 M": rates span six orders of magnitude between the A* and the planner.
 std::string si(double value) {
@@ -255,11 +253,12 @@ Sample plan_once(const PlanningSession& session, const PlannerOptions& options) 
   Plan& plan = sample.plan;
   plan.scenario = session.scenario().name;
   plan.modes = options.modes.name;
-  plan.execution_model = std::string(to_string(options.execution_model));
+  plan.execution_model = options.execution_model;
   auto t0 = Clock::now();
   const SearchResult search = StrategyPlanner(session.context()).solve(options);
   sample.search_ms = ms_since(t0);
   plan.status = search.status;
+  plan.reason = search.reason;
   plan.message = search.message;
   plan.stats = search.stats;
   if (search.path.empty()) return sample;
@@ -267,6 +266,7 @@ Sample plan_once(const PlanningSession& session, const PlannerOptions& options) 
   PathEvaluation raw = evaluate_path(session.context(), search.path, options.execution_model);
   if (!raw.valid) {
     plan.status = PlanStatus::kNoPath;
+    plan.reason = PlanReason::kReevaluationFailed;
     plan.message = "internal error: the searched path fails re-evaluation: " + raw.problem;
   } else {
     plan.raw = std::move(raw.path);

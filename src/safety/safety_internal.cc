@@ -1,4 +1,4 @@
-#include "safety/safety_internal.h"
+#include "safety_internal.h"
 
 #include <Eigen/Eigenvalues>
 

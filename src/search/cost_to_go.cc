@@ -3,7 +3,7 @@
 #include <queue>
 
 #include "corridor/safety/safety.h"
-#include "search/moves.h"
+#include "moves.h"
 
 namespace corridor {
 
@@ -30,20 +30,18 @@ CostToGo CostToGo::compute(const PlanningContext& context, NodeId goal) {
   table.cost_[goal] = 0.0;
   open.push({0.0, goal});
   while (!open.empty()) {
-    const auto [d, n] = open.top();
+    const double d = open.top().first;  // not a structured binding: the lambda below reads it
+    const NodeId n = open.top().second;
     open.pop();
     if (d > table.cost_[n]) continue;
     const NodeIndex a = g.index(n);
-    for (const internal::LatticeMove& move : moves) {
-      const std::optional<NodeId> to = internal::neighbour(g, a, move);
-      if (!to) continue;
-      const NodeId nb = *to;
+    internal::for_each_neighbour(g, a, moves, [&](int m, NodeId nb) {
       // Edges are symmetric: the move from nb back to n costs the same.
-      const double next = d + move.min_cost;
-      if (next >= table.cost_[nb] || !posable(nb)) continue;
+      const double next = d + moves[std::size_t(m)].min_cost;
+      if (next >= table.cost_[nb] || !posable(nb)) return;
       table.cost_[nb] = next;
       open.push({next, nb});
-    }
+    });
   }
   return table;
 }

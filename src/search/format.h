@@ -5,6 +5,7 @@
 #include <string>
 
 #include "corridor/core/types.h"
+#include "corridor/core/text.h"
 
 namespace corridor::internal {
 
@@ -19,9 +20,7 @@ inline std::string format_position(const Vec3& p) {
 }
 
 inline std::string format_number(double value, int decimals = 1) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.*f", decimals, value);
-  return buffer;
+  return fixed_decimals(value, decimals);
 }
 
 }  // namespace corridor::internal

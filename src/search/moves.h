@@ -43,4 +43,15 @@ inline std::optional<NodeId> neighbour(const LatticeGeometry& g, const NodeIndex
   return g.id(b);
 }
 
+// Calls visit(m, nb) for each move m from node `a` that stays in the lattice, in move order: the
+// one loop over the 26 moves of the planner's expansion, its reachability check and the
+// cost-to-go table.
+template <class Visit>
+inline void for_each_neighbour(const LatticeGeometry& g, const NodeIndex& a,
+                               const std::array<LatticeMove, 26>& moves, Visit&& visit) {
+  for (int m = 0; m < 26; ++m) {
+    if (const std::optional<NodeId> nb = neighbour(g, a, moves[std::size_t(m)])) visit(m, *nb);
+  }
+}
+
 }  // namespace corridor::internal

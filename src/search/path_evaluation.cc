@@ -3,8 +3,8 @@
 #include <cmath>
 #include <cstdlib>
 
-#include "search/edge_evaluator.h"
-#include "search/format.h"
+#include "corridor/search/edge_evaluator.h"
+#include "format.h"
 
 namespace corridor {
 

@@ -13,11 +13,11 @@
 #include <vector>
 
 #include "corridor/search/cost_to_go.h"
-#include "search/edge_evaluator.h"
-#include "search/format.h"
-#include "search/moves.h"
-#include "search/open_list.h"
-#include "search/paged_storage.h"
+#include "corridor/search/edge_evaluator.h"
+#include "format.h"
+#include "moves.h"
+#include "open_list.h"
+#include "paged_storage.h"
 
 namespace corridor {
 
@@ -181,7 +181,7 @@ class Search {
 
     std::int32_t reached_goal = -1;
     std::int32_t closest = 0;
-    std::optional<std::string> budget;
+    std::optional<PlanReason> budget;
     std::uint64_t expansions = 0;
     while (!open_.empty()) {
       const OpenEntry top = open_.pop();
@@ -217,6 +217,7 @@ class Search {
 
     if (reached_goal >= 0) {
       result.status = PlanStatus::kFound;
+      result.reason = PlanReason::kReachedGoal;
       result.path = trace(reached_goal);
       return;
     }
@@ -227,12 +228,14 @@ class Search {
                                  format_number(distance) + " m from the goal";
     if (budget) {
       result.status = PlanStatus::kBudgetExceeded;
-      result.message = *budget + " after " + std::to_string(expansions) + " expansions; " +
+      result.reason = *budget;
+      result.message = budget_words(*budget, options_) + " after " + std::to_string(expansions) + " expansions; " +
                        approach + " (the raw path below leads there)";
       result.path = trace(closest);
       return;
     }
     result.status = PlanStatus::kNoPath;
+    result.reason = PlanReason::kSearchExhausted;
     result.message =
         diagnose(start, goal) + "; " + std::to_string(expansions) + " states expanded, " + approach;
   }
@@ -249,25 +252,22 @@ class Search {
   // its successor's label share the node's h, so a cheaper floor still has a smaller key.
   double key(double g, double h) const { return g + weight_ * h; }
 
-  std::optional<std::string> check_budget(std::uint64_t expansions,
-                                          std::chrono::steady_clock::time_point t0) const {
+  std::optional<PlanReason> check_budget(std::uint64_t expansions,
+                                         std::chrono::steady_clock::time_point t0) const {
     if (options_.max_expansions > 0 && expansions >= options_.max_expansions) {
-      return "expansion limit of " + std::to_string(options_.max_expansions) + " reached";
+      return PlanReason::kExpansionLimit;
     }
     if ((expansions & 63) != 0) return std::nullopt;
     if (options_.cancel != nullptr && options_.cancel->load(std::memory_order_relaxed)) {
-      return std::string("interrupted");
+      return PlanReason::kInterrupted;
     }
     if (options_.time_limit_s > 0.0) {
       const double elapsed =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      if (elapsed > options_.time_limit_s) {
-        return "time limit of " + format_number(options_.time_limit_s, 3) + " s reached";
-      }
+      if (elapsed > options_.time_limit_s) return PlanReason::kTimeLimit;
     }
     if (options_.memory_limit_bytes > 0 && bytes_in_use() > options_.memory_limit_bytes) {
-      return "memory limit of " + std::to_string(options_.memory_limit_bytes >> 20) +
-             " MiB reached";
+      return PlanReason::kMemoryLimit;
     }
     return std::nullopt;
   }
@@ -299,24 +299,20 @@ class Search {
     const Mat3& from_shape = beliefs_[from.belief].shape;
     const NodeIndex a = g_.index(from.node);
     const Vec3 pa = g_.position(a);
-    for (int m = 0; m < 26; ++m) {
-      const Move& move = moves_[std::size_t(m)];
-      const std::optional<NodeId> next = internal::neighbour(g_, a, move);
-      if (!next || context_.map.occupied(*next)) continue;
-      const NodeId nb = *next;
-      if (!statics_.edge_clear(from.node, m, nb)) continue;
-      const Vec3 pb = pa + move.delta_m;
+    internal::for_each_neighbour(g_, a, moves_, [&](int m, NodeId nb) {
+      if (context_.map.occupied(nb) || !statics_.edge_clear(from.node, m, nb)) return;
+      const Vec3 pb = pa + moves_[std::size_t(m)].delta_m;
       const double h = heuristic(nb, pb, goal_position);
-      if (!std::isfinite(h)) continue;  // the goal cannot be reached from there even with S alone
+      if (!std::isfinite(h)) return;  // the goal cannot be reached from there even with S alone
       // No belief makes the edge cheaper than the one ending in S alone (the cost is monotone in
       // both shapes and every augmented ellipsoid contains S).
       const double g_floor = from.g + context_.cost.edge_cost(pa, from_shape, pb, S_);
       StateList first;
-      if (improvable_states(nb, g_floor, first, 1) == 0) continue;
+      if (improvable_states(nb, g_floor, first, 1) == 0) return;
       ++from.pending;
       open_.push({key(g_floor, h), h, g_floor, state_id(nb, NavigationMode(0), GuidanceMode(0)),
                   from_label, std::int8_t(m)});
-    }
+    });
   }
 
   bool cannot_improve(StateId state, double g) const {
@@ -445,15 +441,12 @@ class Search {
       const NodeId n = frontier.back();
       frontier.pop_back();
       const NodeIndex a = g_.index(n);
-      for (int m = 0; m < 26; ++m) {
-        const std::optional<NodeId> next = internal::neighbour(g_, a, moves_[std::size_t(m)]);
-        if (!next) continue;
-        const NodeId nb = *next;
-        if (seen[nb] || context_.map.occupied(nb) || !statics_.edge_clear(n, m, nb)) continue;
+      internal::for_each_neighbour(g_, a, moves_, [&](int m, NodeId nb) {
+        if (seen[nb] || context_.map.occupied(nb) || !statics_.edge_clear(n, m, nb)) return;
         seen[nb] = true;
         if (nb == goal) reachable = true;
         frontier.push_back(nb);
-      }
+      });
     }
     if (!reachable) {
       return "the goal is unreachable even with no uncertainty: the safety distance alone blocks "
@@ -541,21 +534,24 @@ void solve_with(const PlanningContext& context, const PlannerOptions& options,
   const auto start_index = g.nearest(context.scenario.start);
   const auto goal_index = g.nearest(context.scenario.goal);
   if (!start_index || !goal_index) {
+    result.reason = PlanReason::kEndpointOutsideMap;
     result.message = std::string(!start_index ? "start" : "goal") + " lies outside the map";
     return;
   }
   const NodeId start = g.id(*start_index), goal = g.id(*goal_index);
   if (std::string problem = endpoint_problem<N>(context, options.execution_model, start, goal);
       !problem.empty()) {
+    result.reason = PlanReason::kEndpointNotPosable;
     result.message = problem;
     return;
   }
-  if (!(options.suboptimality >= 1.0) || !std::isfinite(options.suboptimality)) {
-    result.message = "suboptimality must be a finite factor of at least 1, got " +
-                     format_number(options.suboptimality);
+  if (Status valid = options.validate(); !valid) {
+    result.reason = PlanReason::kInvalidOptions;
+    result.message = valid.error().message;
     return;
   }
   if (result.modes.empty()) {
+    result.reason = PlanReason::kNoModes;
     result.message = "mode set " + options.modes.name + " shares no navigation or no guidance " +
                      "mode with the vehicle's modes of the scenario";
     return;
@@ -571,6 +567,69 @@ void solve_with(const PlanningContext& context, const PlannerOptions& options,
 }
 
 }  // namespace
+
+std::string_view to_string(PlanReason reason) {
+  switch (reason) {
+    case PlanReason::kReachedGoal: return "reached_goal";
+    case PlanReason::kSearchExhausted: return "search_exhausted";
+    case PlanReason::kEndpointOutsideMap: return "endpoint_outside_map";
+    case PlanReason::kEndpointNotPosable: return "endpoint_not_posable";
+    case PlanReason::kNoModes: return "no_modes";
+    case PlanReason::kInvalidOptions: return "invalid_options";
+    case PlanReason::kReevaluationFailed: return "reevaluation_failed";
+    case PlanReason::kExpansionLimit: return "expansion_limit";
+    case PlanReason::kTimeLimit: return "time_limit";
+    case PlanReason::kMemoryLimit: return "memory_limit";
+    case PlanReason::kInterrupted: return "interrupted";
+    case PlanReason::kOutOfMemory: return "out_of_memory";
+    case PlanReason::kNotRun: return "not_run";
+    case PlanReason::kUnknown: return "unknown";
+  }
+  return "unknown";
+}
+
+bool is_budget(PlanReason reason) {
+  switch (reason) {
+    case PlanReason::kExpansionLimit:
+    case PlanReason::kTimeLimit:
+    case PlanReason::kMemoryLimit:
+    case PlanReason::kInterrupted:
+    case PlanReason::kOutOfMemory:
+    case PlanReason::kNotRun:
+      return true;
+    default:
+      return false;
+  }
+}
+
+Status PlannerOptions::validate() const {
+  if (!(suboptimality >= 1.0) || !std::isfinite(suboptimality)) {
+    return make_error(ErrorCode::kInvalidInput,
+                      "suboptimality must be a finite factor of at least 1, got " +
+                          format_number(suboptimality));
+  }
+  if (!(time_limit_s >= 0.0) || !std::isfinite(time_limit_s)) {
+    return make_error(ErrorCode::kInvalidInput,
+                      "time_limit_s must be a finite number of seconds >= 0 (0: no limit), got " +
+                          format_number(time_limit_s));
+  }
+  return Ok{};
+}
+
+std::string budget_words(PlanReason reason, const PlannerOptions& options) {
+  switch (reason) {
+    case PlanReason::kExpansionLimit:
+      return "expansion limit of " + std::to_string(options.max_expansions) + " reached";
+    case PlanReason::kTimeLimit:
+      return "time limit of " + format_number(options.time_limit_s, 3) + " s reached";
+    case PlanReason::kMemoryLimit:
+      return "memory limit of " + std::to_string(options.memory_limit_bytes >> 20) + " MiB reached";
+    case PlanReason::kInterrupted:
+      return "interrupted";
+    default:
+      return "";
+  }
+}
 
 SearchResult StrategyPlanner::solve(const PlannerOptions& options) const {
   SearchResult result;

@@ -7,13 +7,8 @@ corridor_add_library(simulation
     flight.cc
     simulator.cc
     shortest_safe_path.cc
+    simulation_statistics.cc
     simulation_report.cc
-  DEPENDS corridor::pipeline corridor::plan_io Threads::Threads nlohmann_json::nlohmann_json)
+    simulation_serialization.cc
+  DEPENDS corridor::pipeline corridor::io Threads::Threads nlohmann_json::nlohmann_json)
 
-# Its figures and the report writer (JSON, Markdown and PNG): apart, so that corridor::report may
-# depend on corridor::simulation without a cycle.
-if(CORRIDOR_BUILD_FIGURES)
-  corridor_add_library(simulation_figures
-    SOURCES simulation_figure.cc
-    DEPENDS corridor::simulation corridor::report)
-endif()

@@ -11,7 +11,7 @@
 #include "corridor/safety/safety.h"
 #include "corridor/simulation/random.h"
 
-// The closed loop of one vehicle, written from MODEL.md's definitions of the sensors, the filter
+// The closed loop of one vehicle, written from docs/model.md's definitions of the sensors, the filter
 // and the guidance laws, not from the covariance models (see the header for the step order).
 
 namespace corridor {
@@ -348,9 +348,18 @@ std::size_t MonteCarloResult::collisions() const {
                                    [](const RunOutcome& o) { return o.collided; }));
 }
 
+Status SimulationOptions::validate() const {
+  if (runs == 0) return make_error(ErrorCode::kInvalidInput, "no runs to simulate");
+  if (!(time_limit_s >= 0.0) || !std::isfinite(time_limit_s)) {
+    return make_error(ErrorCode::kInvalidInput,
+                      "time_limit_s must be a finite number of seconds >= 0 (0: no limit)");
+  }
+  return Ok{};
+}
+
 Result<MonteCarloResult> simulate_flight(const PlanningContext& context, const Flight& flight,
                                          const SimulationOptions& options) {
-  if (options.runs == 0) return make_error(ErrorCode::kInvalidInput, "no runs to simulate");
+  if (Status valid = options.validate(); !valid) return valid.error();
   if (flight.nodes.size() != flight.legs.size() + 1) {
     return make_error(ErrorCode::kInvalidInput, "the flight has no predictions for its nodes");
   }

@@ -2,7 +2,7 @@
 
 #include <optional>
 
-#include "search/edge_evaluator.h"
+#include "corridor/search/edge_evaluator.h"
 
 namespace corridor {
 namespace {

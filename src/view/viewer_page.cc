@@ -276,7 +276,8 @@ std::string viewer_scene_json(const ViewerInput& input) {
   Json notes = Json::array();
   scene["format"] = kViewFormat;
   scene["title"] = input.title.empty()
-                       ? plan.scenario + " · " + plan.modes + " · " + plan.execution_model
+                       ? plan.scenario + " · " + plan.modes + " · " +
+                             std::string(to_string(plan.execution_model))
                        : input.title;
   const ViewerWorld* world = input.world;
   if (world) {
@@ -319,7 +320,7 @@ std::string viewer_scene_json(const ViewerInput& input) {
   p["status"] = std::string(to_string(plan.status));
   p["message"] = plan.message;
   p["modes"] = plan.modes;
-  p["execution_model"] = plan.execution_model;
+  p["execution_model"] = std::string(to_string(plan.execution_model));
   p["cost_m3"] = shown.cost_m3;
   p["length_m"] = shown.length_m;
   p["flight_time_s"] = shown.flight_time_s();
@@ -398,7 +399,7 @@ Result<std::string> viewer_page(const ViewerInput& input) {
   const std::string_view page = view_detail::kPageTemplate;
   const std::string title = input.title.empty()
                                 ? "corridor: " + input.plan.scenario + " (" + input.plan.modes +
-                                      ", " + input.plan.execution_model + ")"
+                                      ", " + std::string(to_string(input.plan.execution_model)) + ")"
                                 : input.title;
   const std::pair<std::string_view, std::string> fills[] = {
       {"{{TITLE}}", xml_escape(title)},

@@ -30,7 +30,7 @@ void set(OccupancyMap& map, int i, int j, int k, Label label) {
 
 // --- Independent references ------------------------------------------------------------------
 
-// Sky view straight from MODEL.md: every occupied non-ground node, elevation and bearing by atan2.
+// Sky view straight from docs/model.md: every occupied non-ground node, elevation and bearing by atan2.
 double brute_force_sky_view(const OccupancyMap& map, const Vec3& p) {
   const LatticeGeometry& g = map.geometry();
   std::array<double, 72> theta{};

@@ -12,7 +12,7 @@
 #include "corridor/guidance/guidance_model.h"
 #include "corridor/map/lattice.h"
 
-// References here are written from MODEL.md sections 3 and 5 without the code under test: the
+// References here are written from docs/model.md sections 3 and 5 without the code under test: the
 // paper's wall-frame equations with their own rotation, the 12 x 12 joint covariance propagated as
 // one dense matrix, and a seeded Monte Carlo of the closed loop (true double integrator, guidance
 // law on a simulated Kalman filter estimate or on simulated wall sensors).
@@ -527,7 +527,7 @@ TEST(JointModel, PrecomputedRunsEqualTheSubStepLoop) {
   expect_wall_runs_equal_the_substep_loop<9>(nav);
 }
 
-// MODEL.md section 5: INS-only waypoint flight from P_start (2 m, 0.4 m/s) for 10 s gives a
+// docs/model.md section 5: INS-only waypoint flight from P_start (2 m, 0.4 m/s) for 10 s gives a
 // position sigma of about 6 m under `paper` and about 16 m under `joint`.
 TEST(ExecutionModels, InsOnlyTenSecondsMatchesModelMd) {
   std::vector<Vec3> straight;
@@ -577,7 +577,7 @@ void PrintTo(const MonteCarloSetup& setup, std::ostream* out) {
   *out << to_string(setup.navigation) << "/" << to_string(setup.guidance) << " x" << setup.runs;
 }
 
-// The simulated Kalman filter (batch form) on the linearized sensors, written from MODEL.md.
+// The simulated Kalman filter (batch form) on the linearized sensors, written from docs/model.md.
 std::vector<SimStep> build_schedule(const std::vector<Vec3>& path, const MonteCarloSetup& setup,
                                     const Mat6& p0) {
   const double speed = 3.5, qa = 1.0;
@@ -755,7 +755,7 @@ INSTANTIATE_TEST_SUITE_P(
              std::string(to_string(param_info.param.guidance));
     });
 
-// The same Monte Carlo rejects the paper's model in INS-only flight (MODEL.md: it is optimistic),
+// The same Monte Carlo rejects the paper's model in INS-only flight (docs/model.md: it is optimistic),
 // which also shows the comparison above has the power to fail.
 TEST(PaperModelMonteCarlo, IsOptimisticInInsOnlyFlight) {
   const MonteCarloSetup setup{NavigationMode::kIns, GuidanceMode::kWaypoint, 4000};

@@ -1,4 +1,4 @@
-// The city keys of the scenario reader (FORMATS.md, "City maps and georeferenced scenarios"):
+// The city keys of the scenario reader (docs/formats.md, "City maps and georeferenced scenarios"):
 // georeferenced lattices, endpoints in WGS84 and in the source CRS, operating limits as
 // obstacles, and one clear message for each hostile scenario.
 #include <gtest/gtest.h>
@@ -11,7 +11,7 @@
 #include <iterator>
 #include <string>
 
-#include "corridor/io/city_map.h"
+#include "corridor/problem/city_map.h"
 #include "corridor/io/scenario.h"
 
 namespace corridor {

@@ -1,6 +1,6 @@
-// corridor/io/files.h: regular files only, size caps, atomic writes that leave the previous file
+// corridor/core/files.h: regular files only, size caps, atomic writes that leave the previous file
 // on failure, no writing through links or over inputs, safe names (issue 12).
-#include "corridor/io/files.h"
+#include "corridor/core/files.h"
 
 #include <gtest/gtest.h>
 #include <sys/resource.h>

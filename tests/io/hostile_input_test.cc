@@ -350,7 +350,7 @@ Plan small_plan() {
   Plan plan;
   plan.scenario = "t";
   plan.modes = "TEST4";
-  plan.execution_model = "joint";
+  plan.execution_model = ExecutionModelKind::kJoint;
   plan.status = PlanStatus::kFound;
   for (int n = 0; n < 3; ++n) {
     PlanNode node;

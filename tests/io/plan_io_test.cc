@@ -14,7 +14,7 @@ Plan sample_plan() {
   Plan plan;
   plan.scenario = "canyon";
   plan.modes = "TEST3";
-  plan.execution_model = "joint";
+  plan.execution_model = ExecutionModelKind::kJoint;
   plan.status = PlanStatus::kFound;
   for (PlanPath* path : {&plan.raw, &plan.smoothed}) {
     for (int n = 0; n < 4; ++n) {

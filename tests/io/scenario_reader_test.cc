@@ -153,7 +153,7 @@ TEST(ScenarioReader, OmittedKeysTakeTheBenchmarkValues) {
   const Result<Scenario> result = parse(kMinimal);
   ASSERT_TRUE(result.ok()) << result.error().message;
   const Scenario& s = *result;
-  // MODEL.md's benchmark values, written out here independently of the struct defaults.
+  // docs/model.md's benchmark values, written out here independently of the struct defaults.
   EXPECT_EQ(s.description, "");
   ASSERT_TRUE(s.terrain_elevation.has_value());
   EXPECT_EQ(*s.terrain_elevation, 0.0);

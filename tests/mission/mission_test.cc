@@ -35,7 +35,7 @@ Plan test_plan() {
   Plan plan;
   plan.scenario = "unit";
   plan.modes = "TEST4";
-  plan.execution_model = "joint";
+  plan.execution_model = ExecutionModelKind::kJoint;
   plan.status = PlanStatus::kFound;
   struct Leg {
     Vec3 p;

@@ -341,7 +341,7 @@ TEST(NavigationFilter, OpticalFlowAndLandmarksReduceOnlyTheObservedDirections) {
   }
 }
 
-// Image coordinates of a nadir camera at `position`, written from MODEL.md section 4.
+// Image coordinates of a nadir camera at `position`, written from docs/model.md section 4.
 Vec2 project(const Vec3& landmark, const Vec3& position) {
   const Vec3 r = landmark - position;
   const Vec3 c(r.x(), -r.y(), -r.z());

@@ -73,6 +73,7 @@ def test_plan_is_the_cli_plan_file(gap_plan, tmp_path):
 def test_plan_fields_and_numpy_shapes(gap_plan):
     assert gap_plan.status == "found" and gap_plan.found and gap_plan.message == ""
     assert (gap_plan.scenario, gap_plan.modes, gap_plan.execution_model) == ("gap", "TEST4", "joint")
+    assert gap_plan.reason == "reached_goal"
     nodes = gap_plan.nodes
     assert nodes[0].navigation is None and nodes[0].guidance is None and nodes[0].t_s == 0.0
     assert gap_plan.flight_time == nodes[-1].t_s
@@ -243,3 +244,9 @@ def test_simulation_of_another_scenarios_plan_is_refused(gap_plan):
                        match="^simulate: the plan was planned for scenario 'gap', but the "
                              "scenario is 'small-block'$"):
         corridor.simulate(corridor.Scenario(**SMALL), gap_plan, runs=10)
+
+
+def test_budget_reason_is_an_enum_not_a_message(gap_session):
+    stopped = gap_session.plan(modes="TEST4", max_expansions=2)
+    assert stopped.status == "budget_exceeded" and stopped.reason == "expansion_limit"
+    assert stopped.message.startswith("expansion limit of 2 reached after 2 expansions; ")

@@ -143,7 +143,7 @@ Plan synthetic_plan() {
   Plan plan;
   plan.scenario = "small-world";
   plan.modes = "TEST4";
-  plan.execution_model = "joint";
+  plan.execution_model = ExecutionModelKind::kJoint;
   plan.status = PlanStatus::kFound;
   const auto gps = NavigationMode::kGps;
   const auto of = NavigationMode::kOpticalFlow;
@@ -161,7 +161,7 @@ Plan synthetic_plan() {
   return plan;
 }
 
-// The augmented shape by MODEL.md section 6, written out for E_X = sigma^2 I and S = diag(s^2).
+// The augmented shape by docs/model.md section 6, written out for E_X = sigma^2 I and S = diag(s^2).
 double augmented_semi_axis(double sigma, const Vec3& s, int axis) {
   const double trace_4e = 3.0 * 4.0 * sigma * sigma;
   const double trace_s = s.squaredNorm();

@@ -266,7 +266,7 @@ TEST(NearSingularSafety, RankDeficientCovariancePlusSNeverAcceptsANodeInside) {
   EXPECT_GT(counts.sweep_hits, counts.edges / 10);
 }
 
-// One of the failures the random cases found before the fix in exact_safety_test.cc: a needle
+// One of the failures the random cases found before the fix in exact_safety.cc: a needle
 // of eigenvalues ~ (463, 4.6e-7, 4.6e-10) m^2 (semi-axes 21.5 m, 0.7 mm and 21 um; positive
 // definite, condition 1e12) whose axis passes through the node (12, 36, 9): q = 0.6071, checked
 // in exact rational arithmetic. The row spans, from a cofactor inverse, skipped the node, and

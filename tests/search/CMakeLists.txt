@@ -1,6 +1,6 @@
 corridor_add_test(search_test
   SOURCES planner_test.cc
-  DEPENDS corridor::pipeline corridor::plan_io)
+  DEPENDS corridor::pipeline corridor::io)
 
 # The open list is private to the module (src/search/open_list.h); its order is what makes the
 # plans the same as with one heap, so it is tested against one directly.
@@ -11,4 +11,4 @@ target_include_directories(search_open_list_test PRIVATE ${PROJECT_SOURCE_DIR}/s
 
 corridor_add_test(search_suboptimality_test
   SOURCES suboptimality_test.cc
-  DEPENDS corridor::pipeline corridor::plan_io corridor::io)
+  DEPENDS corridor::pipeline corridor::io)

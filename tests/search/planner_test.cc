@@ -135,7 +135,7 @@ void expect_plan_file_valid(const PlanningSession& session, const Plan& plan) {
   const ExactSafetyTest exact(session.map());
   const PlanningContext context{session.scenario(), session.map(), session.availability(), exact,
                                 session.context().cost};
-  const auto kind = *parse_execution_model(plan.execution_model);
+  const ExecutionModelKind kind = plan.execution_model;
   for (const PlanPath* path : {&reread->raw, &reread->smoothed}) {
     const std::vector<PathStep> steps = steps_of(*path);
     const PathEvaluation again = evaluate_path(context, steps, kind);

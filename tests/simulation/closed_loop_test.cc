@@ -49,7 +49,7 @@ const PlanningSession& field_session() {
 
 // The same field with a small initial uncertainty (0.3 m, 0.1 m/s): the regime in which the
 // camera measurements (optical flow V / h_g, landmark image coordinates at 12 m) are close to
-// linear over the errors, as MODEL.md section 4 assumes.
+// linear over the errors, as docs/model.md section 4 assumes.
 const PlanningSession& linear_field_session() {
   static const PlanningSession session([] {
     Scenario s = field_scenario();
@@ -228,7 +228,7 @@ TEST(ModeSwitches, JointModelAgreesAcrossModeChanges) {
   expect_joint_consistent(f, "gps-ins-wall-gps");
 }
 
-// MODEL.md section 5: in INS-only flight the paper model's E is optimistic, because it treats the
+// docs/model.md section 5: in INS-only flight the paper model's E is optimistic, because it treats the
 // strongly time-correlated estimation error as white noise. Measured here after 10 s.
 TEST(PaperModel, IsOptimisticInInsOnlyFlight) {
   // Nodes i = 5, 10, 15, 20, 23 (x = 10 ... 46 m): 36 m at 3.5 m/s, 10.3 s.

@@ -32,7 +32,9 @@ PlannerOptions options_for(const char* modes, ExecutionModelKind model) {
 TEST(PlanDeterminism, SameBytesForAnyAvailabilityThreadCount) {
   std::vector<std::string> joint, paper, partial;
   for (const int threads : {1, 2, 4}) {
-    const PlanningSession session(gap(), {threads});
+    SessionOptions session_options;
+    session_options.threads = threads;
+    const PlanningSession session(gap(), session_options);
     joint.push_back(plan_to_json(session.plan(options_for("TEST4", ExecutionModelKind::kJoint))));
     if (threads == 2) continue;  // the paper model and a budget: 1 and 4 threads
     paper.push_back(plan_to_json(session.plan(options_for("TEST3", ExecutionModelKind::kPaper))));
@@ -50,7 +52,9 @@ TEST(PlanDeterminism, SameBytesForAnyAvailabilityThreadCount) {
 }
 
 TEST(SimulationDeterminism, SameBytesForAnyThreadCountFromAPlanFile) {
-  const PlanningSession session(gap(), {2});
+  SessionOptions session_options;
+  session_options.threads = 2;
+  const PlanningSession session(gap(), session_options);
   const std::string text =
       plan_to_json(session.plan(options_for("TEST1", ExecutionModelKind::kJoint)));
   const Result<Plan> plan = parse_plan(text, "gap.json");  // as `corridor simulate` reads it

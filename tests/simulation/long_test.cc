@@ -13,7 +13,7 @@
 
 #include "corridor/io/scenario.h"
 #include "corridor/pipeline/planning_session.h"
-#include "corridor/simulation/simulation_figure.h"
+#include "corridor/report/simulation_figure.h"
 #include "corridor/simulation/simulation_report.h"
 #include "support/scenarios.h"
 
@@ -27,7 +27,7 @@ std::filesystem::path output_dir() {
 }
 
 // Straight INS-only waypoint flight from the benchmark's initial uncertainty, a node every 4 m
-// (1.14 s) for 20 s: the curve of MODEL.md section 5's claim (paper ~6 m, truth ~16 m per axis
+// (1.14 s) for 20 s: the curve of docs/model.md section 5's claim (paper ~6 m, truth ~16 m per axis
 // after 10 s).
 TEST(SimulationLong, PaperModelOptimismInInsOnlyFlight) {
   Scenario s = testing::empty_scenario({61, 31, 8}, Vec3(2, 2, 3));
@@ -89,7 +89,9 @@ TEST(SimulationLong, BenchmarkScenarios) {
   for (const auto& file : files) {
     Result<Scenario> scenario = load_scenario(file.string());
     ASSERT_TRUE(scenario.ok()) << scenario.error().message;
-    const PlanningSession session(std::move(*scenario), {2});
+    SessionOptions session_options;
+    session_options.threads = 2;
+    const PlanningSession session(std::move(*scenario), session_options);
     for (const char* modes : {"TEST1", "TEST2", "TEST3", "TEST4"}) {
       PlannerOptions planner;
       planner.modes = *parse_mode_set(modes);

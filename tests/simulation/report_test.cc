@@ -12,7 +12,7 @@
 #include "corridor/pipeline/planning_session.h"
 #include "corridor/safety/safety.h"
 #include "corridor/simulation/shortest_safe_path.h"
-#include "corridor/simulation/simulation_figure.h"
+#include "corridor/report/simulation_figure.h"
 #include "corridor/simulation/simulation_report.h"
 #include "support/scenarios.h"
 

@@ -95,7 +95,7 @@ Plan straight_plan(const Scenario& s) {
   Plan plan;
   plan.scenario = s.name;
   plan.modes = "TEST4";
-  plan.execution_model = "joint";
+  plan.execution_model = ExecutionModelKind::kJoint;
   plan.status = PlanStatus::kFound;
   const LatticeGeometry& g = s.lattice;
   for (int n = 0; n < 4; ++n) {
@@ -284,7 +284,7 @@ SimulationReport report_with_tracks() {
   SimulationReport report;
   report.scenario = "test-canyon";
   report.plan_modes = "TEST4";
-  report.plan_execution_model = "joint";
+  report.plan.execution_model = ExecutionModelKind::kJoint;
   report.runs = 2;
   report.requested_runs = 2;
   report.json_trajectories = 5;

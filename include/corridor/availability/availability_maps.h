@@ -1,4 +1,4 @@
-// Where each navigation and guidance mode can be used (paper Table 1, MODEL.md section 2).
+// Where each navigation and guidance mode can be used (paper Table 1, docs/model.md section 2).
 //
 // Availability is precomputed once per map, node by node:
 //  - GPS: the sky-view angle, the narrowest opening of the sky over 36 vertical planes, must
@@ -10,7 +10,7 @@
 //    the direction of the edge, so it is answered per edge by `wall_for_edge`.
 // INS-only and waypoint tracking are available everywhere.
 //
-// Choices where MODEL.md is silent:
+// Choices where docs/model.md is silent:
 //  - sky view: an occupied non-ground node straight above the node (same column) is at 90 deg in
 //    every bearing, so the sky view is 0 under an overhang; one below in the own column does not
 //    count. A bearing on a sector boundary (up to 1e-9 of a sector) belongs to the sector that
@@ -50,6 +50,14 @@ struct AvailabilityParams {
   double wall_angle_deg = 30.0;                         // |u . n| <= sin(this)
 };
 
+// A wall face a node may follow: the nearest qualifying face of one normal (+x, -x, +y, -y) in
+// the node's layer (docs/model.md section 2).
+struct WallFace {
+  double distance = -1.0;  // perpendicular distance d, m; < 0 when none
+  double range_sq = 0.0;   // |X - c|^2, m^2, the ordering key
+  NodeId building = 0;     // the building node owning the face
+};
+
 class AvailabilityMaps {
  public:
   // Computes every map; `threads` > 1 splits the work by layers (the sky view by rows of columns)
@@ -71,7 +79,7 @@ class AvailabilityMaps {
   std::span<const std::uint32_t> visible_landmarks(NodeId node) const;
 
   // The wall an edge of unit direction `u` arriving at `node` follows, or nullopt when wall
-  // following is not available for it (MODEL.md section 2, with its tie-break rule). O(1): the
+  // following is not available for it (docs/model.md section 2, with its tie-break rule). O(1): the
   // nearest face per normal is precomputed. nullopt for occupied nodes.
   std::optional<Wall> wall_for_edge(NodeId node, const Vec3& u) const;
   // Whether some edge direction at `node` can follow a wall (any face in range).
@@ -85,16 +93,6 @@ class AvailabilityMaps {
   double layer_share_wall(int k, const OccupancyMap& map) const;
 
  private:
-  // Per node and per wall normal (+x, -x, +y, -y): the nearest qualifying face of the node's
-  // layer by the range |X - c| (ties: smaller d, then the smaller coordinate along the wall), if
-  // any. The angle test depends only on the normal, so the best of these four that passes it is
-  // the face MODEL.md section 2 selects.
-  struct FaceCandidate {
-    double distance = -1.0;  // perpendicular distance d, m; < 0 when none
-    double range_sq = 0.0;   // |X - c|^2, m^2, the ordering key
-    NodeId building = 0;     // the building node owning the face
-  };
-
   AvailabilityParams params_;
   LatticeGeometry geometry_;
   double wall_sin_max_ = 0.5;  // sin(params_.wall_angle_deg)
@@ -107,12 +105,16 @@ class AvailabilityMaps {
   // 96 per node near a wall, instead of 96 a node.
   static constexpr std::uint32_t kNoFaces = 0xffffffffu;
   std::vector<std::uint32_t> face_slot_;
-  std::vector<std::array<FaceCandidate, 4>> faces_;
+  // Per node and per wall normal (+x, -x, +y, -y): the nearest qualifying face of the node's
+  // layer by the range |X - c| (ties: smaller d, then the smaller coordinate along the wall), if
+  // any. The angle test depends only on the normal, so the best of these four that passes it is
+  // the face docs/model.md section 2 selects.
+  std::vector<std::array<WallFace, 4>> faces_;
 };
 
 // Building blocks, public so that tests and reports can use them on their own.
 
-// Sky-view angle (radians) at a free position `p` over `map` (MODEL.md section 2); O(nodes).
+// Sky-view angle (radians) at a free position `p` over `map` (docs/model.md section 2); O(nodes).
 double sky_view_angle(const OccupancyMap& map, const Vec3& p);
 // Whether the downward camera at node `n` sees flat ground by the optical-flow rule (a direct sum
 // over the footprint; compute() uses prefix sums). False for occupied or out-of-lattice nodes.

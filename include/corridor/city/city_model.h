@@ -1,4 +1,4 @@
-// The city model: what every city reader produces and the voxelizer consumes (FORMATS.md, "City
+// The city model: what every city reader produces and the voxelizer consumes (docs/formats.md, "City
 // maps and georeferenced scenarios"; issue 13).
 //
 // A city file (CityJSON, CityJSONSeq, OpenStreetMap ...) is read into a `CityModel`: a list of

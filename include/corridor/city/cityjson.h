@@ -1,5 +1,5 @@
 // CityJSON readers: CityJSON 1.0, 1.1, 2.0 files and CityJSONSeq (`.jsonl`) streams into a
-// `CityModel` (city_model.h; FORMATS.md "City maps and georeferenced scenarios").
+// `CityModel` (city_model.h; docs/formats.md "City maps and georeferenced scenarios").
 //
 // What is read:
 // - `vertices` with the `transform` applied (required from 1.1 on, optional in 1.0): every

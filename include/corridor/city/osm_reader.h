@@ -1,4 +1,4 @@
-// OpenStreetMap buildings as a city model (issue 13; FORMATS.md "City maps and georeferenced
+// OpenStreetMap buildings as a city model (issue 13; docs/formats.md "City maps and georeferenced
 // scenarios"): XML (`.osm`, `.osm.bz2`, `.osm.gz`) and PBF (`.pbf`, `.osm.pbf`) through
 // libosmium.
 //

@@ -1,4 +1,4 @@
-// Where a plan's local frame sits on the Earth (FORMATS.md, "City maps and georeferenced
+// Where a plan's local frame sits on the Earth (docs/formats.md, "City maps and georeferenced
 // scenarios"). A scenario read from a city file carries one; a plan file records it as its
 // `georeference` object, and every node then adds its WGS84 `lat_lon`.
 //

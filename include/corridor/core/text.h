@@ -22,4 +22,13 @@ std::size_t json_nesting_beyond(std::string_view text, int limit);
 // double-quoted attribute of KML, HTML and other XML documents.
 std::string xml_escape(std::string_view text);
 
+// The shortest text that reads back as the same double ("12", "0.1"): how a message quotes a
+// value it refuses.
+std::string shortest_number(double v);
+// `value` with exactly `decimals` digits after the point (printf's %.*f): the one fixed-decimal
+// formatter of reports, figures and messages ("12.5", "nan", "inf" as printf writes them).
+std::string fixed_decimals(double value, int decimals);
+// A number for a message, to a precision a person reads (0.6, not 0.5999999999999996): %.6g.
+std::string readable_number(double v);
+
 }  // namespace corridor

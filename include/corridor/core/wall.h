@@ -1,4 +1,4 @@
-// A wall face as wall-following guidance sees it (paper section IV.B, MODEL.md section 2).
+// A wall face as wall-following guidance sees it (paper section IV.B, docs/model.md section 2).
 #pragma once
 
 #include "corridor/core/types.h"

@@ -1,5 +1,5 @@
 // Coordinate reference systems through PROJ: naming a CRS, and converting between it and WGS84
-// (FORMATS.md, "City maps and georeferenced scenarios").
+// (docs/formats.md, "City maps and georeferenced scenarios").
 //
 // Axis order is always x = easting (or longitude), y = northing (or latitude) on the source side,
 // whatever the EPSG definition says (PROJ's "always_xy" normalisation): EPSG:4326 is officially

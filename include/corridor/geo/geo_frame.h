@@ -1,4 +1,4 @@
-// The planner's local frame on the Earth (FORMATS.md, "City maps and georeferenced scenarios").
+// The planner's local frame on the Earth (docs/formats.md, "City maps and georeferenced scenarios").
 //
 // Node (0, 0, 0) of a city scenario's lattice sits at `origin_crs`: the lattice's min corner on
 // the lowest ground, in the source CRS (x, y, height in the source's height datum).

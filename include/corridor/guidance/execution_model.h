@@ -1,5 +1,5 @@
 // Guidance modes: how the flown-path error covariance E evolves along an edge (paper section IV,
-// MODEL.md sections 3 and 5).
+// docs/model.md sections 3 and 5).
 //
 // E is the covariance of e = [X - X*; V - V*], the flown path against the edge's reference. Under
 // waypoint tracking the guidance law acts on the navigation estimate, so the estimation error
@@ -14,7 +14,7 @@
 //    C = Cov(e, x~) of flown error and estimation error (the default).
 //
 // `EdgePropagator` advances the whole belief (P, E and C) along one straight edge, interleaving
-// the guidance step and the navigation filter exactly as MODEL.md section 5 orders them.
+// the guidance step and the navigation filter exactly as docs/model.md section 5 orders them.
 //
 // Speed (issue 6): under the joint model and waypoint tracking, a run of sub-steps without a
 // measurement is a fixed linear map of the joint covariance of [e; x~] that depends only on the
@@ -72,7 +72,7 @@ struct Belief {
   Eigen::Matrix<double, 6, N> C = Eigen::Matrix<double, 6, N>::Zero();  // Cov(e, x~), joint only
 };
 
-// One straight edge flown at constant speed with one pair of modes (MODEL.md section 3).
+// One straight edge flown at constant speed with one pair of modes (docs/model.md section 3).
 struct EdgeSpec {
   Vec3 from = Vec3::Zero();
   Vec3 to = Vec3::Zero();

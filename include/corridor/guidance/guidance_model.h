@@ -1,5 +1,5 @@
 // Guidance modes as closed-loop matrices: the extension point for a new guidance law
-// (paper section IV, MODEL.md section 5).
+// (paper section IV, docs/model.md section 5).
 //
 // A guidance law closes the loop on the flown error e = [X - X*; V - V*] (world frame, m and
 // m/s, position block first). Over one sub-step of length h, linearized on the edge's nominal

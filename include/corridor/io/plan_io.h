@@ -1,4 +1,4 @@
-// Plan files: the corridor-plan/1 JSON of FORMATS.md, written so that reading it back gives the
+// Plan files: the corridor-plan/1 JSON of docs/formats.md, written so that reading it back gives the
 // same doubles (shortest round-trip form) and the same bytes for the same plan.
 //
 // The reader is strict like the scenario reader: unknown keys, wrong types, matrices that are
@@ -23,7 +23,7 @@ struct PlanWriteOptions {
   bool record_time = false;
 };
 
-// The plan as JSON text (two-space indentation, keys in FORMATS.md order, a final newline).
+// The plan as JSON text (two-space indentation, keys in docs/formats.md order, a final newline).
 std::string plan_to_json(const Plan& plan, const PlanWriteOptions& options = {});
 Status write_plan(const Plan& plan, const std::string& path, const PlanWriteOptions& options = {});
 

@@ -1,7 +1,7 @@
 // The node lattice and its labels: the environment model of the paper's section V.A.
 //
 // The map is a regular lattice of nodes (i, j, k), counted from 0, at
-// `origin + (i dx, j dy, k dz)` (MODEL.md section 1). Each node carries a label: free, building
+// `origin + (i dx, j dy, k dz)` (docs/model.md section 1). Each node carries a label: free, building
 // (occupied, its walls usable for wall following), other (occupied, no wall following) or ground
 // (occupied terrain). Outside the lattice nothing is occupied, but no path may leave it.
 //
@@ -24,7 +24,7 @@ using NodeId = std::uint32_t;
 enum class Label : std::uint8_t { kFree = 0, kBuilding = 1, kOther = 2, kGround = 3 };
 
 inline bool is_occupied(Label label) { return label != Label::kFree; }
-// "free", "building", "other", "ground": the names FORMATS.md gives the labels.
+// "free", "building", "other", "ground": the names docs/formats.md gives the labels.
 std::string_view to_string(Label label);
 
 // Geometry of the lattice: where nodes are, how they are numbered. Immutable, cheap to copy.

@@ -1,4 +1,4 @@
-// The files `corridor export` writes (FORMATS.md, "Exports"; docs/missions.md):
+// The files `corridor export` writes (docs/formats.md, "Exports"; docs/missions.md):
 //  - qgc-plan: QGroundControl's JSON plan (fileType Plan, version 1; mission version 2 with
 //    firmwareType, vehicleType, cruiseSpeed, hoverSpeed, plannedHomePosition and SimpleItems of
 //    exactly seven params; geoFence version 2 and rallyPoints version 2, empty), as

@@ -1,4 +1,4 @@
-// A plan placed on the Earth (FORMATS.md, "City maps and georeferenced scenarios" and "Exports").
+// A plan placed on the Earth (docs/formats.md, "City maps and georeferenced scenarios" and "Exports").
 //
 // A `GeoFrame` maps the planner's local frame to WGS84 latitude and longitude and back, and says
 // in which datum every height is:

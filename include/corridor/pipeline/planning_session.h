@@ -1,16 +1,17 @@
 // The whole planning pipeline, from a scenario to a plan: build the labelled map and the
 // availability maps, search (section V.E), re-evaluate the path from scratch, smooth it
-// (section V.F) and assemble the plan of FORMATS.md.
+// (section V.F) and assemble the plan of docs/formats.md.
 //
 // A `PlanningSession` owns everything derived from one scenario, so that several runs (mode sets,
 // execution models) share the map, availability maps and distance field. It is immutable after
 // construction; `plan` may be called from several threads at once.
 #pragma once
 
+#include <functional>
 #include <memory>
 
 #include "corridor/availability/availability_maps.h"
-#include "corridor/io/scenario.h"
+#include "corridor/problem/scenario.h"
 #include "corridor/safety/cost.h"
 #include "corridor/safety/safety.h"
 #include "corridor/search/cost_to_go.h"
@@ -21,12 +22,31 @@
 namespace corridor {
 
 struct SessionOptions {
-  int threads = 1;  // for the availability maps
+  int threads = 1;  // for the availability maps, >= 1
+
+  // The extension points of safety/safety.h and safety/cost.h, injected: each factory is called
+  // once, after the labelled map is built, and the session owns what it returns. Empty (the
+  // default): today's DistanceFieldSafetyTest on the map and TubeVolumeCost with the vehicle's
+  // safety distance. A custom SafetyTest must keep the contract of safety.h (never accept what
+  // the exact test rejects, or document that it is not a safety guarantee); a custom
+  // CostObjective's heuristic must stay admissible and consistent (cost.h). A factory must not
+  // return null (std::invalid_argument: a bug of the caller, not an input problem).
+  std::function<std::unique_ptr<SafetyTest>(const OccupancyMap& map)> safety_test;
+  std::function<std::unique_ptr<CostObjective>(const Scenario& scenario)> cost_objective;
+
+  // Refuses values the session cannot run with (threads < 1), naming the option.
+  Status validate() const;
 };
 
 class PlanningSession {
  public:
+  // The scenario is taken as given: read ones are valid (load_scenario validates), one built in
+  // code should pass validate() first, or use `create`.
   explicit PlanningSession(Scenario scenario, const SessionOptions& options = {});
+  // validate(scenario), options.validate(), the session, then check_endpoints: the one call for a
+  // scenario built in code, with the reader's messages for what it would refuse.
+  static Result<std::unique_ptr<PlanningSession>> create(Scenario scenario,
+                                                         const SessionOptions& options = {});
   PlanningSession(const PlanningSession&) = delete;
   PlanningSession& operator=(const PlanningSession&) = delete;
 

@@ -85,7 +85,7 @@ struct BenchmarkResult {
 Result<BenchmarkResult> run_benchmark(const BenchmarkOptions& options,
                                       const ScenarioDone& on_scenario = {});
 
-// The table of FORMATS.md's benchmark columns, as Markdown.
+// The table of docs/formats.md's benchmark columns, as Markdown.
 std::string benchmark_table(const BenchmarkResult& result);
 
 }  // namespace corridor

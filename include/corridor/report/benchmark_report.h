@@ -11,11 +11,22 @@
 namespace corridor {
 
 // One claim of the experiment, checked on the benchmark's rows.
+// Which claim of check_findings a finding checks: what the report branches on (the text of
+// `claim` is for people).
+enum class ClaimKind {
+  kSearchNested,         // the search's raw path: TEST4 costs at most TEST1
+  kSmoothedNested,       // the smoothed plan: TEST4 costs at most TEST1
+  kCanyonNoGpsDenied,    // canyon: TEST1, TEST2 do not fly the GPS-denied stretch
+  kCanyonWallFollowing,  // canyon: TEST3, TEST4 fly it with wall following, shorter
+  kFieldLandmark,        // field: TEST4 uses landmark navigation
+};
+
 struct Finding {
+  ClaimKind kind = ClaimKind::kSearchNested;
   std::string scenario;
-  std::string claim;      // what should hold, in words
+  std::string claim;  // what should hold, in words
   bool holds = false;
-  std::string evidence;   // the numbers behind the verdict
+  std::string evidence;  // the numbers behind the verdict
 };
 
 // The suite's claims (issue: "what it must show"):

@@ -29,7 +29,7 @@
 #include "corridor/core/result.h"
 #include "corridor/core/types.h"
 #include "corridor/guidance/execution_model.h"
-#include "corridor/io/scenario.h"
+#include "corridor/problem/scenario.h"
 #include "corridor/search/plan.h"
 #include "corridor/search/planner.h"
 

@@ -1,5 +1,5 @@
 // The cost of a plan: the volume of the uncertainty corridor swept by the augmented ellipsoid
-// (paper section V.D, equation 20 with its misprint fixed; MODEL.md section 7).
+// (paper section V.D, equation 20 with its misprint fixed; docs/model.md section 7).
 //
 // Between two nodes the corridor is a tapered elliptic tube whose cross-section, normal to the
 // edge, shrinks or grows linearly from the shadow of one ellipsoid to that of the other; its

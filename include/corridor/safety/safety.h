@@ -1,5 +1,5 @@
 // Safety: is the vehicle, with its flown-path uncertainty, clear of every obstacle at a node
-// (posable) and along an edge (traversable)? Paper section V.C, MODEL.md section 6.
+// (posable) and along an edge (traversable)? Paper section V.C, docs/model.md section 6.
 //
 // The vehicle occupies the augmented ellipsoid: the outer ellipsoid of the Minkowski sum of the
 // 2-sigma ellipsoid of E's position block and the safety ellipsoid S. Along an edge its centre
@@ -80,7 +80,7 @@ struct PosabilityViolation {
 };
 
 // The safety test: an extension point (exact, or faster with the same answers).
-// Contract: `traversable` never accepts an edge the exact test of MODEL.md section 6 rejects;
+// Contract: `traversable` never accepts an edge the exact test of docs/model.md section 6 rejects;
 // both endpoints' posability is part of traversability.
 class SafetyTest {
  public:

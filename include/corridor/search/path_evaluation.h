@@ -1,11 +1,11 @@
 // Re-evaluation of a path from scratch: propagate P and E along it with the scenario's models and
-// check every edge the way the planner must have (MODEL.md sections 3 to 7).
+// check every edge the way the planner must have (docs/model.md sections 3 to 7).
 //
 // This is the planner's independent witness: the smoother uses it for every shortcut it tries,
 // tests use it on plan files, and later commands (simulation, export) trust a plan only after it.
 // An edge between 26-neighbours needs its modes available at its end node; a longer segment
 // (after smoothing) needs them at every lattice node it passes near (points at most half a
-// resolution apart, rounded to the nearest node), other than its start (MODEL.md section 9).
+// resolution apart, rounded to the nearest node), other than its start (docs/model.md section 9).
 #pragma once
 
 #include <optional>

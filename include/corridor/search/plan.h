@@ -1,5 +1,5 @@
 // A plan: the path, the modes flown on each edge, and the predicted uncertainty at every node
-// (paper section V.E; the file format is FORMATS.md's corridor-plan/1).
+// (paper section V.E; the file format is docs/formats.md's corridor-plan/1).
 #pragma once
 
 #include <cstdint>
@@ -12,6 +12,7 @@
 #include "corridor/core/modes.h"
 #include "corridor/core/types.h"
 #include "corridor/core/wall.h"
+#include "corridor/guidance/execution_model.h"
 
 namespace corridor {
 
@@ -26,6 +27,31 @@ inline std::string_view to_string(PlanStatus status) {
   }
   return "no_path";
 }
+
+// Why a search ended as it did, for programs to branch on (as Ceres' TerminationType); the plan's
+// message says the same to a person. Not written to plan files (corridor-plan/1 has the message
+// only): a plan read from a file has kUnknown.
+enum class PlanReason {
+  kReachedGoal,          // found
+  kSearchExhausted,      // no_path: every state reachable under the mode set was expanded
+  kEndpointOutsideMap,   // no_path: start or goal has no nearest node in the lattice
+  kEndpointNotPosable,   // no_path: start or goal cannot hold the vehicle (occupied, too close)
+  kNoModes,              // no_path: the run's mode set shares no mode with the vehicle's
+  kInvalidOptions,       // no_path: PlannerOptions::validate refused the options
+  kReevaluationFailed,   // no_path: the searched path failed re-evaluation (a bug)
+  kExpansionLimit,       // budget_exceeded: PlannerOptions::max_expansions
+  kTimeLimit,            // budget_exceeded: PlannerOptions::time_limit_s
+  kMemoryLimit,          // budget_exceeded: PlannerOptions::memory_limit_bytes (or the maps')
+  kInterrupted,          // budget_exceeded: PlannerOptions::cancel was set (Ctrl-C)
+  kOutOfMemory,          // budget_exceeded: the machine ran out before any limit
+  kNotRun,               // budget_exceeded: the run was never started (interrupted before)
+  kUnknown,              // read from a plan file
+};
+
+// "reached_goal", "search_exhausted", ..., "unknown"
+std::string_view to_string(PlanReason reason);
+// Whether `reason` is one of the budget reasons (the status is then budget_exceeded).
+bool is_budget(PlanReason reason);
 
 struct PlanNode {
   NodeIndex index;
@@ -62,8 +88,9 @@ struct PlanStats {
 struct Plan {
   std::string scenario;
   std::string modes;            // mode-set name, e.g. "TEST4"
-  std::string execution_model;  // "paper" or "joint"
+  ExecutionModelKind execution_model = ExecutionModelKind::kJoint;
   PlanStatus status = PlanStatus::kNoPath;
+  PlanReason reason = PlanReason::kUnknown;
   std::string message;          // why, when not found
   PlanPath raw;
   PlanPath smoothed;

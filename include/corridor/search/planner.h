@@ -1,5 +1,5 @@
 // The navigation and guidance strategy planner: A* over (node, navigation mode, guidance mode)
-// with uncertainty propagated along every edge (paper section V.E, MODEL.md section 8).
+// with uncertainty propagated along every edge (paper section V.E, docs/model.md section 8).
 //
 // Each search state is a lattice node with the pair of modes of the edge into it; it has up to
 // 26 x 4 x 2 = 208 successors, limited to the run's mode set and to the modes available at the
@@ -42,10 +42,21 @@ struct PlannerOptions {
   const std::atomic<bool>* cancel = nullptr;  // set to true to stop (treated as a budget)
   // Called every 4096 expansions with stage "search" (core/progress.h); changes nothing.
   ProgressCallback progress;
+
+  // Refuses options no search can run with, naming the option: a suboptimality that is not a
+  // finite factor >= 1, a negative or non-finite time limit. StrategyPlanner::solve calls it
+  // (reason kInvalidOptions); callers may call it first.
+  Status validate() const;
 };
+
+// The words a budget stop's message starts with ("memory limit of 64 MiB reached", "interrupted"),
+// for the limit of `options` that `reason` names; empty for a reason that is not a budget of the
+// search. The message goes on with the expansions and the closest state reached.
+std::string budget_words(PlanReason reason, const PlannerOptions& options);
 
 struct SearchResult {
   PlanStatus status = PlanStatus::kNoPath;
+  PlanReason reason = PlanReason::kSearchExhausted;
   std::string message;           // why, when not found
   ModeSet modes;                 // the modes searched: the run's set within the vehicle's
   std::vector<PathStep> path;    // start to goal (found), or to the closest state (budget)

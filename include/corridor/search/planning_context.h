@@ -6,7 +6,7 @@
 #pragma once
 
 #include "corridor/availability/availability_maps.h"
-#include "corridor/io/scenario.h"
+#include "corridor/problem/scenario.h"
 #include "corridor/map/lattice.h"
 #include "corridor/safety/cost.h"
 #include "corridor/safety/safety.h"

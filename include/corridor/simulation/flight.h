@@ -1,5 +1,5 @@
 // What the Monte Carlo flies: a polyline of straight legs, each with its pair of modes, and what
-// the two execution models predict for it (MODEL.md sections 3 to 5).
+// the two execution models predict for it (docs/model.md sections 3 to 5).
 //
 // A `Flight` is built from a plan path (the plan's walls, the landmarks the availability maps see
 // from each leg's end node) or from a list of path steps (walls from the availability maps), and

@@ -7,7 +7,7 @@
 //  - the mean NEES e^T E^-1 e (6-D) and e_X^T E_X^-1 e_X (3-D position), whose expectations are 6
 //    and 3 with the chi-square bounds of statistics.h;
 //  - the share of runs inside the 2-sigma ellipsoid of the position (e_X^T E_X^-1 e_X <= 4, the
-//    ellipsoid MODEL.md section 6 inflates), expectation P(chi2_3 <= 4) = 0.7385, with its Wilson
+//    ellipsoid docs/model.md section 6 inflates), expectation P(chi2_3 <= 4) = 0.7385, with its Wilson
 //    interval;
 //  - the same for x~ against P (the localization filter's own consistency).
 // Per flight: the share of runs whose safety ellipsoid touched an occupied node, with its Wilson
@@ -118,6 +118,9 @@ struct SimulatePlanOptions {
   // Trajectories written to the JSON: SimulationReport::json_trajectories.
   std::size_t json_trajectories = 0;
   double confidence = 0.95;
+
+  // SimulationOptions::validate, and at least 2 runs (a covariance), a confidence in (0, 1).
+  Status validate() const;
 };
 
 // Flies the plan's smoothed path (its raw path when it has no smoothed one) and, if asked, the

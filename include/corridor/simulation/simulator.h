@@ -1,10 +1,10 @@
 // Monte Carlo flight of the closed loop along a Flight: true motion, simulated sensors, the
 // navigation filter filtering them and the guidance law acting on its estimate or on the wall
-// readings, at the sub-steps of MODEL.md section 3. An implementation of the vehicle, not of the
+// readings, at the sub-steps of docs/model.md section 3. An implementation of the vehicle, not of the
 // covariance models: nothing here reads P or E of a model.
 //
 // One run, per leg A -> B (n = ceil(T / h_max) sub-steps of h = T / n, reference
-// X*_i = A + (i/n)(B - A), V* = V0 u), per sub-step i = 1..n, in the order of MODEL.md section 5:
+// X*_i = A + (i/n)(B - A), V* = V0 u), per sub-step i = 1..n, in the order of docs/model.md section 5:
 //  1. guidance command from the readings at the start of the sub-step:
 //     waypoint:       a = -kp (X-hat - X*_{i-1}) - kd (V-hat - V*);
 //     wall following: in the wall frame W (x along the wall, y toward it, z up), from a range
@@ -32,7 +32,7 @@
 // first leg; the true state is the estimate minus x~_0 ~ N(0, P_start), so e_0 = -x~_0.
 //
 // Collisions: the safety ellipsoid S centred on the true position, checked at the start and swept
-// along the straight true motion of every sub-step (the exact swept test of MODEL.md section 6
+// along the straight true motion of every sub-step (the exact swept test of docs/model.md section 6
 // with constant shape S). A collision is counted and the run goes on (its errors still count).
 //
 // Determinism: run r draws only from RunRandom(seed, r) and writes only its own records; the
@@ -56,7 +56,7 @@ namespace corridor {
 // Where the vehicle's filter linearizes its measurements (GPS is linear: no difference).
 enum class FilterLinearization {
   // On the plan's reference (nominal position and V0 u at the sub-step): the linearized Kalman
-  // filter of MODEL.md section 4, whose gains are the planner's, applied to the real, nonlinear
+  // filter of docs/model.md section 4, whose gains are the planner's, applied to the real, nonlinear
   // readings. The default: it flies the filter the plan's P describes.
   kNominal,
   // At the filter's own prior estimate of the sub-step: an extended Kalman filter. With the
@@ -104,6 +104,9 @@ struct SimulationOptions {
   // draws: runs are started in order and a run once started is finished, so a partial result is
   // a prefix of the full one, whatever the thread count.
   bool keep_partial = false;
+
+  // Refuses options no simulation runs with: no runs, a negative or non-finite time limit.
+  Status validate() const;
 };
 
 // The errors of one run at one node: e = [X - X*; V - V*] (reference of the leg into the node;

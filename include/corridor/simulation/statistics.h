@@ -47,7 +47,7 @@ Interval mean_nees_bounds(int dimension, std::size_t runs, double confidence = 0
 Interval wilson_interval(std::size_t successes, std::size_t trials, double confidence = 0.95);
 
 // "Inside the 2-sigma ellipsoid": a 3-D position error e_X with e_X^T E_X^-1 e_X <= 4, the set
-// that MODEL.md section 6 inflates by the safety ellipsoid. Its probability under a consistent
+// that docs/model.md section 6 inflates by the safety ellipsoid. Its probability under a consistent
 // Gaussian is P(chi2_3 <= 4) = 0.7385.
 inline constexpr double kTwoSigmaSquared = 4.0;
 inline constexpr int kTwoSigmaDimension = 3;

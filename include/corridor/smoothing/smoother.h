@@ -1,5 +1,5 @@
 // Post-processing of a lattice path into sparse waypoints: the Theta*-like shortcutting of the
-// paper's section V.F (MODEL.md section 9).
+// paper's section V.F (docs/model.md section 9).
 //
 // Walking the raw path, a node is dropped whenever the straight segment from the last kept node
 // to the node after it can be flown with one pair of modes available all along it, and is

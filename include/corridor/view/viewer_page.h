@@ -1,4 +1,4 @@
-// The 3D viewer: one self-contained HTML page (`corridor view`, FORMATS.md "Exports") that shows
+// The 3D viewer: one self-contained HTML page (`corridor view`, docs/formats.md "Exports") that shows
 // a plan in its world with three.js, opened from disk with no network.
 //
 // The page carries three things: the viewer's script (viewer/src/main.js bundled with three.js
@@ -28,7 +28,7 @@
 
 #include "corridor/availability/availability_maps.h"
 #include "corridor/core/result.h"
-#include "corridor/io/scenario.h"
+#include "corridor/problem/scenario.h"
 #include "corridor/map/lattice.h"
 #include "corridor/search/plan.h"
 

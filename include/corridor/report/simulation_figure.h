@@ -1,8 +1,8 @@
 // Figures of a Monte Carlo simulation (PNG, drawn with Cairo and the report module's drawing
 // helpers; the palette of corridor/report/figures.h). The same report gives the same bytes.
 //
-// A library of its own, corridor::simulation_figures (simulation + report), so that the report
-// module may use corridor::simulation (its statistics and tables) without a dependency cycle.
+// Part of corridor::report, which sits above corridor::simulation: the simulation computes and
+// serializes (JSON, Markdown), the report draws; the dependency goes one way.
 #pragma once
 
 #include <cstddef>

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <limits>
 
-#include "safety/safety_internal.h"
+#include "safety_internal.h"
 
 namespace corridor {
 

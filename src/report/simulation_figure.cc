@@ -1,11 +1,11 @@
-#include "corridor/simulation/simulation_figure.h"
+#include "corridor/report/simulation_figure.h"
 
 #include <algorithm>
 #include <cmath>
 #include <string>
 
 #include "corridor/report/figures.h"
-#include "report/drawing.h"
+#include "drawing.h"
 
 // The simulation figure: one top view per flight with the predicted corridors and the true paths.
 
@@ -232,15 +232,30 @@ void draw_panel(cairo_t* cr, const PlanningSession& session, const SimulationRep
   report_detail::draw_axes(cr, box, "x (m)", "y (m)");
 }
 
+// One legend entry: a 34 px stroke in the item's style, then its text.
+struct LegendItem {
+  Rgb colour;
+  double alpha;
+  bool dashed;
+  double width;
+  std::string text;
+};
+
+void draw_legend_item(cairo_t* cr, const LegendItem& item, double x, double y) {
+  const double dash[] = {6.0, 4.0};
+  cairo_set_dash(cr, dash, item.dashed ? 2 : 0, 0.0);
+  cairo_set_line_width(cr, item.width);
+  set_colour(cr, item.colour, item.alpha);
+  cairo_move_to(cr, x, y - 4.0);
+  cairo_line_to(cr, x + 34.0, y - 4.0);
+  cairo_stroke(cr);
+  cairo_set_dash(cr, nullptr, 0, 0.0);
+  set_colour(cr, kInk);
+  draw_text(cr, x + 44.0, y, item.text, 12.0);
+}
+
 void draw_legend(cairo_t* cr, double left_px, double top_px) {
-  struct Item {
-    Rgb colour;
-    double alpha;
-    bool dashed;
-    double width;
-    const char* text;
-  };
-  const Item items[] = {
+  const LegendItem items[] = {
       {palette::kCorridorFill, 0.5, false, 8.0, "predicted 2-sigma corridor, joint model"},
       {kPaperCorridor, 1.0, true, 1.2, "its edges under the paper model"},
       {kTrajectory, 0.6, false, 1.0, "true path of a sampled run"},
@@ -249,17 +264,8 @@ void draw_legend(cairo_t* cr, double left_px, double top_px) {
        "nominal path: ins red, gps blue, optical flow green, landmark purple; dashed: wall"},
   };
   double y = top_px;
-  for (const Item& item : items) {
-    const double dash[] = {6.0, 4.0};
-    cairo_set_dash(cr, dash, item.dashed ? 2 : 0, 0.0);
-    cairo_set_line_width(cr, item.width);
-    set_colour(cr, item.colour, item.alpha);
-    cairo_move_to(cr, left_px, y - 4.0);
-    cairo_line_to(cr, left_px + 34.0, y - 4.0);
-    cairo_stroke(cr);
-    cairo_set_dash(cr, nullptr, 0, 0.0);
-    set_colour(cr, kInk);
-    draw_text(cr, left_px + 44.0, y, item.text, 12.0);
+  for (const LegendItem& item : items) {
+    draw_legend_item(cr, item, left_px, y);
     y += 20.0;
   }
 }
@@ -346,14 +352,7 @@ Status render_sigma_figure(const FlightReport& flight, const std::string& title,
   cairo_restore(cr);
   report_detail::draw_axes(cr, box, "nominal time (s)", "position error (m)");
 
-  struct Item {
-    Rgb colour;
-    double alpha;
-    bool dashed;
-    double width;
-    std::string text;
-  };
-  const Item items[] = {
+  const LegendItem items[] = {
       {kInk, 1.0, false, 1.0,
        "Monte Carlo: RMS position error of " + std::to_string(runs) + " runs"},
       {palette::kAugmentedOutline, 1.0, false, 2.2, "joint model: sqrt(tr E_X)"},
@@ -364,21 +363,12 @@ Status render_sigma_figure(const FlightReport& flight, const std::string& title,
   double y = box.top_px + box.height_px + 64.0;
   double x = box.left_px;
   for (std::size_t k = 0; k < std::size(items); ++k) {
-    const Item& item = items[k];
+    const LegendItem& item = items[k];
     if (k == 2) {
       x = box.left_px + 380.0;
       y = box.top_px + box.height_px + 64.0;
     }
-    const double dash[] = {6.0, 4.0};
-    cairo_set_dash(cr, dash, item.dashed ? 2 : 0, 0.0);
-    cairo_set_line_width(cr, item.width);
-    set_colour(cr, item.colour, item.alpha);
-    cairo_move_to(cr, x, y - 4.0);
-    cairo_line_to(cr, x + 34.0, y - 4.0);
-    cairo_stroke(cr);
-    cairo_set_dash(cr, nullptr, 0, 0.0);
-    set_colour(cr, kInk);
-    draw_text(cr, x + 44.0, y, item.text, 12.0);
+    draw_legend_item(cr, item, x, y);
     y += 22.0;
   }
   return report_detail::write_png(*canvas, png_path);

@@ -1,4 +1,4 @@
-#include "corridor/io/files.h"
+#include "corridor/core/files.h"
 
 #include <fcntl.h>
 #include <sys/stat.h>

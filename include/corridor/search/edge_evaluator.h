@@ -1,6 +1,8 @@
-// Private to the search and smoothing modules: one edge of the strategy graph, propagated and
-// checked with the scenario's models. The planner, the path evaluator and the smoother all go
-// through this class, so an edge means the same thing to each of them.
+// One edge of the strategy graph (paper section V.E), propagated and checked with the scenario's
+// models. The planner, the path evaluator and the smoother (corridor::smoothing) all go through
+// this class, so an edge means the same thing to each of them. Public so that the smoother, one
+// module up, uses it through the search's interface; its namespace says that it is the
+// planner's machinery, not an API for programs that only plan (those use PlanningSession).
 //
 // Not thread-safe: it owns scratch buffers that make propagation allocation-free. Use one per
 // thread.
@@ -80,7 +82,7 @@ class EdgeEvaluator {
                                       context_.scenario.vehicle.initial_velocity_std);
   }
 
-  // Augmented ellipsoid of a belief (MODEL.md section 6).
+  // Augmented ellipsoid of a belief (docs/model.md section 6).
   Mat3 shape(const Belief<N>& belief) const {
     return augmented_shape(belief.E.template topLeftCorner<3, 3>(), safety_shape_);
   }
