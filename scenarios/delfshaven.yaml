@@ -16,7 +16,7 @@
 # 13 m from a node to the next building cell, so the narrow streets are closed at this
 # resolution, and start and goal sit 15 m above the ground (the ground's cells and the start's
 # 2 m initial sigma leave no room at 12 m).
-# Start in WGS84, goal in RD New, both 15 m above the ground under them (FORMATS.md forms).
+# Start in WGS84, goal in RD New, both 15 m above the ground under them (docs/formats.md forms).
 name: delfshaven
 description: >-
   Rotterdam Delfshaven (CityJSON LoD2, 853 buildings) crossed corner to corner under a 30 m

@@ -1,8 +1,10 @@
 #include "corridor/pipeline/planning_session.h"
 
 #include <chrono>
+#include <stdexcept>
+#include <string>
 
-#include "corridor/io/city_map.h"
+#include "corridor/problem/city_map.h"
 #include "corridor/search/risk.h"
 #include "corridor/smoothing/smoother.h"
 
@@ -57,15 +59,51 @@ void keep_raw_unless_smoothing_pays(const PlanningContext& context, const Planne
   if (keep_raw) plan.smoothed = plan.raw;
 }
 
+std::unique_ptr<SafetyTest> make_safety_test(const SessionOptions& options,
+                                             const OccupancyMap& map) {
+  if (!options.safety_test) return std::make_unique<DistanceFieldSafetyTest>(map);
+  std::unique_ptr<SafetyTest> test = options.safety_test(map);
+  // A programming error of the caller, not an input problem: the context needs an object.
+  if (!test) throw std::invalid_argument("SessionOptions::safety_test returned null");
+  return test;
+}
+
+std::unique_ptr<CostObjective> make_cost(const SessionOptions& options, const Scenario& s) {
+  if (!options.cost_objective) return std::make_unique<TubeVolumeCost>(s.vehicle.safety_distance);
+  std::unique_ptr<CostObjective> cost = options.cost_objective(s);
+  if (!cost) throw std::invalid_argument("SessionOptions::cost_objective returned null");
+  return cost;
+}
+
 }  // namespace
+
+Status SessionOptions::validate() const {
+  if (threads < 1) {
+    return make_error(
+        ErrorCode::kInvalidInput,
+        "SessionOptions::threads: expected an integer >= 1, got " + std::to_string(threads));
+  }
+  return Ok{};
+}
+
+Result<std::unique_ptr<PlanningSession>> PlanningSession::create(Scenario scenario,
+                                                                 const SessionOptions& options) {
+  if (Status valid = corridor::validate(scenario); !valid) return valid.error();
+  if (Status valid = options.validate(); !valid) return valid.error();
+  auto session = std::make_unique<PlanningSession>(std::move(scenario), options);
+  if (Status endpoints = check_endpoints(session->scenario(), session->map()); !endpoints) {
+    return endpoints.error();
+  }
+  return session;
+}
 
 PlanningSession::PlanningSession(Scenario scenario, const SessionOptions& options)
     : construction_start_ms_(now_ms()),
       scenario_(std::move(scenario)),
       map_(build_occupancy_map(scenario_)),
       availability_(compute_availability(scenario_, map_, options.threads)),
-      safety_(std::make_unique<DistanceFieldSafetyTest>(map_)),
-      cost_(std::make_unique<TubeVolumeCost>(scenario_.vehicle.safety_distance)),
+      safety_(make_safety_test(options, map_)),
+      cost_(make_cost(options, scenario_)),
       context_{scenario_, map_, availability_, *safety_, *cost_} {
   if (const auto goal = map_.geometry().nearest(scenario_.goal)) {
     cost_to_go_ = CostToGo::compute(context_, map_.geometry().id(*goal));
@@ -83,11 +121,12 @@ Plan plan_in_context(const PlanningContext& context, const PlannerOptions& optio
   Plan plan;
   plan.scenario = scenario.name;
   plan.modes = options.modes.name;
-  plan.execution_model = std::string(to_string(options.execution_model));
+  plan.execution_model = options.execution_model;
   if (scenario.georeference) plan.georeference = scenario.georeference;
 
   const SearchResult search = StrategyPlanner(context).solve(options);
   plan.status = search.status;
+  plan.reason = search.reason;
   plan.message = search.message;
   plan.stats = search.stats;
   if (search.path.empty()) return plan;
@@ -98,6 +137,7 @@ Plan plan_in_context(const PlanningContext& context, const PlannerOptions& optio
   PathEvaluation raw = evaluate_path(context, search.path, options.execution_model);
   if (!raw.valid) {
     plan.status = PlanStatus::kNoPath;
+    plan.reason = PlanReason::kReevaluationFailed;
     plan.message = "internal error: the searched path fails re-evaluation: " + raw.problem;
     return plan;
   }
@@ -107,13 +147,13 @@ Plan plan_in_context(const PlanningContext& context, const PlannerOptions& optio
       SmoothingResult smoothed =
           smooth_path(context, search.path, search.modes, options.execution_model);
       plan.smoothed = std::move(smoothed.evaluation.path);
-      keep_raw_unless_smoothing_pays(context_, options, search.path, smoothed.steps, plan);
+      keep_raw_unless_smoothing_pays(context, options, search.path, smoothed.steps, plan);
     } else {
       plan.smoothed = plan.raw;
     }
     if (options.risk) {
       const PathRisk flown =
-          path_risk_bound(context_, steps_of(plan.smoothed), options.execution_model);
+          path_risk_bound(context, steps_of(plan.smoothed), options.execution_model);
       plan.stats.risk_bound = flown.ok() ? flown.bound : 1.0;
     }
   }

@@ -6,7 +6,7 @@
 #include <limits>
 #include <utility>
 
-#include "safety/safety_internal.h"
+#include "safety_internal.h"
 
 namespace corridor {
 
