@@ -5,7 +5,7 @@
 #include <limits>
 
 #include "commands.h"
-#include "corridor/io/files.h"
+#include "corridor/core/files.h"
 #include "corridor/io/plan_io.h"
 #include "corridor/pipeline/replan.h"
 #include "flags.h"

@@ -8,6 +8,3 @@ corridor_add_library(io
     plan_io.cc
   DEPENDS corridor::problem corridor::search corridor::city corridor::geo yaml-cpp
           nlohmann_json::nlohmann_json)
-# The former plan-file library, now part of corridor::io; the old name is kept for code being
-# merged onto this layout (use corridor::io).
-add_library(corridor::plan_io ALIAS corridor_io)

@@ -1,3 +1,3 @@
 corridor_add_library(pipeline
   SOURCES planning_session.cc observation.cc replan.cc contingency.cc
-  DEPENDS corridor::smoothing corridor::search corridor::files nlohmann_json::nlohmann_json)
+  DEPENDS corridor::smoothing corridor::search nlohmann_json::nlohmann_json)

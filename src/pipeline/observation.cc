@@ -7,7 +7,7 @@
 #include <set>
 
 #include "corridor/core/text.h"
-#include "corridor/io/files.h"
+#include "corridor/core/files.h"
 
 namespace corridor {
 namespace {

@@ -10,7 +10,3 @@ corridor_add_library(report
 # The timing report names the build it measured (timing.h: MachineInfo::build_type).
 set_source_files_properties(timing.cc PROPERTIES
   COMPILE_DEFINITIONS "CORRIDOR_BUILD_TYPE=\"${CMAKE_BUILD_TYPE}\"")
-# The simulation's figures were the library corridor::simulation_figures (in src/simulation, linking
-# this one: a cycle); they are part of this library now. The old name is kept for code being
-# merged onto this layout (use corridor::report).
-add_library(corridor::simulation_figures ALIAS corridor_report)

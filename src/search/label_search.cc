@@ -1,4 +1,4 @@
-#include "search/label_search.h"
+#include "label_search.h"
 
 #include <Eigen/Cholesky>
 #include <algorithm>
@@ -9,11 +9,11 @@
 #include <vector>
 
 #include "corridor/search/risk.h"
-#include "search/edge_evaluator.h"
-#include "search/format.h"
-#include "search/moves.h"
-#include "search/open_list.h"
-#include "search/paged_storage.h"
+#include "corridor/search/edge_evaluator.h"
+#include "format.h"
+#include "moves.h"
+#include "open_list.h"
+#include "paged_storage.h"
 
 namespace corridor::internal {
 

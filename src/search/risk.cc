@@ -6,8 +6,8 @@
 #include <numbers>
 
 #include "corridor/safety/safety.h"
-#include "search/edge_evaluator.h"
-#include "search/format.h"
+#include "corridor/search/edge_evaluator.h"
+#include "format.h"
 
 namespace corridor {
 

@@ -1,6 +1,6 @@
 #include "corridor/search/start_state.h"
 
-#include "search/edge_evaluator.h"
+#include "corridor/search/edge_evaluator.h"
 
 namespace corridor {
 namespace {

@@ -12,6 +12,12 @@ in src/CMakeLists.txt (CORRIDOR_MODULE_ORDER, passed with --order):
   - apps/ (the command line) sits above every module: it may include any public header, no
     private one.
 
+Navigation modes are plug-ins (docs/extending.md): src/modes/<mode>/<layer>.cc is compiled into
+the library of its layer (cmake/CorridorModes.cmake: descriptor.cc into core, measurement.cc into
+navigation, availability.cc into availability, sensor.cc into simulation) and is checked as a
+source of that module; a header in src/modes/<mode>/ is private to that folder and is checked as
+the lowest layer (core), since every layer's file of the mode may include it.
+
 A file outside every module (include/corridor/<name>/ or src/<name>/ with <name> not in the
 order) is itself an error: the order must name every module. Prints one line per violation,
 "<file>:<line>: <what>", and exits 1 when there is any.
@@ -23,11 +29,21 @@ import sys
 
 INCLUDE = re.compile(r'^\s*#\s*include\s*"([^"]+)"')
 SOURCE_SUFFIXES = ('.h', '.hpp', '.cc', '.cpp')
+# The file of a navigation mode per layer, and the module it is compiled into
+# (cmake/CorridorModes.cmake, corridor_add_mode_sources).
+MODE_LAYERS = {'descriptor': 'core', 'measurement': 'navigation', 'availability': 'availability',
+               'sensor': 'simulation'}
 
 
-def module_of(relative, order):
+def module_of(relative, order, mode_layers=None):
     """(module, is_public) of a repository-relative path, or (None, _) when outside modules."""
     parts = relative.split('/')
+    layers = MODE_LAYERS if mode_layers is None else mode_layers
+    if len(parts) == 4 and parts[:2] == ['src', 'modes']:
+        stem, suffix = os.path.splitext(parts[3])
+        if suffix in ('.h', '.hpp'):
+            return min(layers.values(), key=order.index), False
+        return layers.get(stem, f'modes/{parts[2]}/{stem}'), False
     if parts[0] == 'apps':
         return 'apps', False
     if parts[0] == 'include' and len(parts) >= 4 and parts[1] == 'corridor':
@@ -37,8 +53,8 @@ def module_of(relative, order):
     return None, False
 
 
-def check_file(root, relative, order, problems):
-    module, public = module_of(relative, order)
+def check_file(root, relative, order, problems, mode_layers=None):
+    module, public = module_of(relative, order, mode_layers)
     if module is None:
         return  # a file directly under src/ or include/corridor/ (CMake lists, umbrella headers)
     rank = {name: index for index, name in enumerate(order)}
@@ -79,14 +95,14 @@ def check_file(root, relative, order, problems):
                                 f'{here}/ (private headers are included from their own folder)')
 
 
-def check_tree(root, order):
+def check_tree(root, order, mode_layers=None):
     problems = []
     for top in ('src', 'include', 'apps'):
         for folder, _, files in os.walk(os.path.join(root, top)):
             for name in sorted(files):
                 if name.endswith(SOURCE_SUFFIXES):
                     path = os.path.relpath(os.path.join(folder, name), root)
-                    check_file(root, path.replace(os.sep, '/'), order, problems)
+                    check_file(root, path.replace(os.sep, '/'), order, problems, mode_layers)
     return sorted(problems)
 
 

@@ -35,7 +35,8 @@ class Fixture:
                 stream.write(text)
 
     def problems(self):
-        return check_includes.check_tree(self.directory.name, ORDER)
+        return check_includes.check_tree(self.directory.name, ORDER,
+                                         {'model': 'low', 'sensor': 'high'})
 
 
 class CheckIncludesTest(unittest.TestCase):
@@ -52,6 +53,25 @@ class CheckIncludesTest(unittest.TestCase):
         self.assertEqual(len(problems), 1)
         self.assertIn('src/high/high.cc:1: includes "low/low_detail.h", a private header of low',
                       problems[0])
+
+    def test_mode_plugin_files_belong_to_their_layer(self):
+        clean = self.make(**{
+            'src/modes/m/m.h': '#pragma once\n#include "corridor/low/low.h"\n',
+            'src/modes/m/model.cc': '#include "corridor/low/low.h"\n#include "m.h"\n',
+            'src/modes/m/sensor.cc': '#include "corridor/high/high.h"\n#include "m.h"\n',
+        }).problems()
+        self.assertEqual(clean, [])
+        problems = self.make(**{
+            'src/modes/m/model.cc': '#include "corridor/high/high.h"\n',
+            'src/modes/m/m.h': '#pragma once\n#include "corridor/high/high.h"\n',
+            'src/modes/m/other.cc': '#include "corridor/low/low.h"\n',
+        }).problems()
+        self.assertEqual(len(problems), 3, problems)
+        self.assertIn('src/modes/m/m.h:2: upward include: low includes "corridor/high/high.h"',
+                      problems[0])
+        self.assertIn('src/modes/m/model.cc:1: upward include: low', problems[1])
+        self.assertIn('src/modes/m/other.cc:1: module "modes/m/other" is not in the module order',
+                      problems[2])
 
     def test_upward_include(self):
         problems = self.make(**{

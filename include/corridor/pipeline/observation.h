@@ -23,7 +23,7 @@
 #include "corridor/core/modes.h"
 #include "corridor/core/result.h"
 #include "corridor/core/types.h"
-#include "corridor/io/scenario.h"
+#include "corridor/problem/scenario.h"
 
 namespace corridor {
 
@@ -64,7 +64,7 @@ void apply_observation(const Observation& observation, const Scenario& scenario,
                        const Vec3& vehicle_m, AvailabilityMaps& maps);
 
 // The event file of `corridor simulate --events` (docs/replanning.md, corridor-events/1): read
-// strictly (io/files.h: regular files of at most 1 MiB; unknown or repeated keys, wrong types,
+// strictly (core/files.h: regular files of at most 1 MiB; unknown or repeated keys, wrong types,
 // non-finite numbers, negative times, empty boxes refused with one message naming the file and
 // the key). Events come back sorted by time (stable).
 inline constexpr const char* kEventsFormat = "corridor-events/1";
