@@ -6,6 +6,7 @@
 #include <string>
 
 #include "commands.h"
+#include "corridor/core/stop.h"
 #include "corridor/io/city_map.h"
 #include "corridor/pipeline/planning_session.h"
 #include "corridor/report/city_figure.h"
@@ -99,17 +100,22 @@ void print_city_import(const Scenario& s, std::FILE* out) {
 
 int run_check(const std::string& path, int threads, std::size_t max_nodes,
               const std::string& figure) {
-  auto scenario = load_scenario(path, {max_nodes});
+  // Ctrl-C ends the set-up within its polling interval (core/stop.h); check has no limits.
+  const StopCondition stop(&interrupted(), 0.0);
+  ScenarioLimits limits;
+  limits.max_nodes = max_nodes;
+  limits.stop = &stop;
+  auto scenario = load_scenario(path, limits);
   if (!scenario) {
     std::fprintf(stderr, "%s\n", scenario.error().message.c_str());
-    return kExitBadInput;
+    return stop.stopped() ? kExitInterrupted : kExitBadInput;
   }
   // check has no memory limit of its own (docs/cli.md: it never exits 3): a map that does not
   // fit is this file's problem, named as such.
   const std::size_t nodes = scenario->lattice.node_count();
   std::optional<PlanningSession> built;
   try {
-    built.emplace(std::move(*scenario), SessionOptions{threads});
+    built.emplace(std::move(*scenario), SessionOptions{threads, &stop});
   } catch (const std::bad_alloc&) {
     std::fprintf(stderr,
                  "%s: out of memory building the maps of its %zu nodes (about %s at ~%zu bytes "
@@ -121,6 +127,10 @@ int run_check(const std::string& path, int threads, std::size_t max_nodes,
     return kExitBadInput;
   }
   const PlanningSession& session = *built;
+  if (const Status& setup = session.setup_status(); !setup) {
+    std::fprintf(stderr, "%s: %s\n", path.c_str(), setup.error().message.c_str());
+    return kExitInterrupted;
+  }
   const Scenario& s = session.scenario();
   const OccupancyMap& map = session.map();
   const LatticeGeometry& g = map.geometry();

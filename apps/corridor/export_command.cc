@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "commands.h"
+#include "corridor/io/files.h"
 #include "corridor/io/plan_io.h"
 #include "corridor/mission/exports.h"
 
@@ -67,6 +68,10 @@ int run_export(const ExportFlags& flags) {
     options.source_sets = *table;
   }
 
+  if (Status s = refuse_overwriting_inputs(flags.output, {flags.plan}, "-o"); !s) {
+    std::fprintf(stderr, "%s\n", s.error().message.c_str());
+    return kExitBadInput;
+  }
   auto plan = read_plan(flags.plan);
   if (!plan) {
     std::fprintf(stderr, "%s\n", plan.error().message.c_str());

@@ -1,9 +1,13 @@
 // `corridor plan SCENARIO`: plans one mode set and writes the plan file.
+#include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <limits>
 #include <new>
+#include <optional>
 
 #include "commands.h"
+#include "corridor/core/stop.h"
 #include "corridor/io/files.h"
 #include "corridor/io/plan_io.h"
 #include "corridor/pipeline/planning_session.h"
@@ -13,6 +17,13 @@
 
 namespace corridor::app {
 namespace {
+
+// As the search writes a time limit ("%.3f").
+std::string format_seconds(double s) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3f", s);
+  return text;
+}
 
 struct PlanFlags {
   std::string scenario;
@@ -30,7 +41,34 @@ struct PlanFlags {
   std::size_t max_nodes = default_max_nodes();
 };
 
+// A plan with a status and no path: what a run writes when it ends before the search has one
+// (a set-up stopped by a limit, out of memory). The file is a valid corridor-plan/1 one.
+Plan status_plan(std::string scenario_name, const PlannerOptions& options, std::string message) {
+  Plan plan;
+  plan.scenario = std::move(scenario_name);
+  plan.modes = options.modes.name;
+  plan.execution_model = std::string(to_string(options.execution_model));
+  plan.status = PlanStatus::kBudgetExceeded;
+  plan.message = std::move(message);
+  return plan;
+}
+
+int write_status_plan(const Plan& plan, const std::string& output) {
+  std::fprintf(stderr, "corridor plan: %s\n", plan.message.c_str());
+  if (!output.empty()) {
+    if (Status written = write_plan(plan, output); !written) {
+      std::fprintf(stderr, "%s\n", written.error().message.c_str());
+      return written.error().code == ErrorCode::kInternal ? kExitInternal : kExitIo;
+    }
+    std::printf("wrote      %s\n", output.c_str());
+  }
+  return interrupted().load() ? kExitInterrupted : kExitBudget;
+}
+
 int run_plan(const PlanFlags& flags) {
+  // --time-limit, Ctrl-C and --memory-limit bound the whole run: reading a city map, the set-up
+  // and the search (core/stop.h); the search gets what the set-up left of the time.
+  const StopCondition stop(&interrupted(), flags.time_limit_s, flags.memory_limit_mib << 20);
   auto modes = parse_mode_set(flags.modes);
   if (!modes) {
     std::fprintf(stderr, "corridor plan: --modes: %s\n", modes.error().message.c_str());
@@ -40,7 +78,19 @@ int run_plan(const PlanFlags& flags) {
     std::fprintf(stderr, "%s\n", s.error().message.c_str());
     return kExitBadInput;
   }
-  auto scenario = load_scenario(flags.scenario, {flags.max_nodes});
+  ScenarioLimits limits;
+  limits.max_nodes = flags.max_nodes;
+  limits.stop = &stop;
+  auto scenario = load_scenario(flags.scenario, limits);
+  if (!scenario && scenario.error().code == ErrorCode::kBudgetExceeded) {
+    // Stopped while the city map was voxelized: the scenario's name is not known yet.
+    PlannerOptions unread;
+    unread.modes = *modes;
+    return write_status_plan(
+        status_plan(safe_file_name(std::filesystem::path(flags.scenario).stem().string()), unread,
+                    scenario.error().message + " (no search was run)"),
+        flags.output);
+  }
   if (!scenario) {
     std::fprintf(stderr, "%s\n", scenario.error().message.c_str());
     return kExitBadInput;
@@ -70,30 +120,36 @@ int run_plan(const PlanFlags& flags) {
     const std::uint64_t maps =
         std::uint64_t(scenario->lattice.node_count()) * kApproxSessionBytesPerNode;
     if (maps >= limit) {
-      Plan refused;
-      refused.scenario = scenario->name;
-      refused.modes = options.modes.name;
-      refused.execution_model = std::string(to_string(options.execution_model));
-      refused.status = PlanStatus::kBudgetExceeded;
-      refused.message = "memory limit of " + std::to_string(flags.memory_limit_mib) +
-                        " MiB reached before the search: the map's " +
-                        std::to_string(scenario->lattice.node_count()) + " nodes need about " +
-                        format_bytes(double(maps)) + " for the map, availability maps, distance " +
-                        "field and cost-to-go (~" + std::to_string(kApproxSessionBytesPerNode) +
-                        " bytes per node)";
-      std::fprintf(stderr, "corridor plan: %s\n", refused.message.c_str());
-      if (!flags.output.empty()) {
-        if (Status written = write_plan(refused, flags.output); !written) {
-          std::fprintf(stderr, "%s\n", written.error().message.c_str());
-          return written.error().code == ErrorCode::kInternal ? kExitInternal : kExitIo;
-        }
-      }
-      return kExitBudget;
+      return write_status_plan(
+          status_plan(scenario->name, options,
+                      "memory limit of " + std::to_string(flags.memory_limit_mib) +
+                          " MiB reached before the search: the map's " +
+                          std::to_string(scenario->lattice.node_count()) + " nodes need about " +
+                          format_bytes(double(maps)) +
+                          " for the map, availability maps, distance field and cost-to-go (~" +
+                          std::to_string(kApproxSessionBytesPerNode) + " bytes per node)"),
+          flags.output);
     }
     options.memory_limit_bytes = limit - maps;
   }
 
-  const PlanningSession session(std::move(*scenario), {flags.threads});
+  const std::string scenario_name = scenario->name;
+  std::optional<PlanningSession> built;
+  try {
+    built.emplace(std::move(*scenario), SessionOptions{flags.threads, &stop});
+  } catch (const std::bad_alloc&) {
+    return write_status_plan(
+        status_plan(scenario_name, options,
+                    "out of memory during the set-up (map, availability maps, distance field or "
+                    "cost-to-go), before any --memory-limit was reached; no search was run (try "
+                    "--memory-limit below the memory available, or a coarser map)"),
+        flags.output);
+  }
+  const PlanningSession& session = *built;
+  if (!session.setup_status()) {
+    return write_status_plan(session.plan(options), flags.output);
+  }
+  if (flags.time_limit_s > 0.0) options.time_limit_s = std::max(stop.remaining_s(), 1e-3);
   // An occupied start or goal: the planner reports no path; say where it is written.
   if (Status endpoints = check_endpoints(session.scenario(), session.map()); !endpoints) {
     std::fprintf(stderr, "%s\n", endpoints.error().message.c_str());
@@ -108,14 +164,18 @@ int run_plan(const PlanFlags& flags) {
   } catch (const std::bad_alloc&) {
     // The machine (or ulimit -v) ran out before --memory-limit did: still a budget, and still a
     // plan file that says so, without the path (the search's state is gone).
-    plan = Plan{};
-    plan.scenario = session.scenario().name;
-    plan.modes = options.modes.name;
-    plan.execution_model = std::string(to_string(options.execution_model));
-    plan.status = PlanStatus::kBudgetExceeded;
-    plan.message =
-        "out of memory during the search, before any --memory-limit was reached (set "
-        "--memory-limit below the memory available to get the path to the closest state)";
+    plan = status_plan(session.scenario().name, options,
+                       "out of memory during the search, before any --memory-limit was reached "
+                       "(set --memory-limit below the memory available to get the path to the "
+                       "closest state)");
+  }
+  // The search was given what the set-up left of --time-limit: name the whole.
+  if (const std::string search_limit =
+          "time limit of " + format_seconds(options.time_limit_s) + " s reached";
+      flags.time_limit_s > 0.0 && plan.message.rfind(search_limit, 0) == 0) {
+    plan.message = "time limit of " + format_seconds(flags.time_limit_s) + " s reached (" +
+                   format_seconds(session.setup_ms() / 1000.0) + " s of set-up, the rest for " +
+                   "the search)" + plan.message.substr(search_limit.size());
   }
   // The search states the limit it was given, the part left after the maps: name both.
   if (const std::string search_limit =
@@ -176,12 +236,14 @@ void add_plan_command(CLI::App& app) {
       ->check(CLI::Range(1.0, 1e6))
       ->capture_default_str();
   cmd->add_option("--time-limit", flags->time_limit_s,
-                  "Stop after this many seconds of search with budget_exceeded (0: no limit)")
+                  "Stop after this many seconds with budget_exceeded, the set-up (city map, "
+                  "availability maps, distance field, cost-to-go) included (0: no limit)")
       ->check(number_in(0.0, kMaxSeconds))
       ->capture_default_str();
   cmd->add_option("--memory-limit", flags->memory_limit_mib,
-                  "Stop when the maps (estimated at ~126 bytes per node) and the search hold "
-                  "more than this many MiB, with budget_exceeded (0: no limit)")
+                  "Stop when the maps (estimated at ~126 bytes per node; during the set-up: the "
+                  "resident memory) and the search hold more than this many MiB, with "
+                  "budget_exceeded (0: no limit)")
       ->check(integer_in(0, kMaxMemoryMib))
       ->capture_default_str();
   cmd->add_flag("--no-smooth", flags->no_smooth, "Skip the Theta*-like smoothing");

@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "commands.h"
+#include "corridor/core/stop.h"
 #include "corridor/io/files.h"
 #include "corridor/io/plan_io.h"
 #include "corridor/io/scenario.h"
@@ -136,7 +137,15 @@ int run_simulate(const SimulateFlags& flags) {
     options.simulation.memory_limit_bytes = limit - maps;
   }
 
-  const PlanningSession session(std::move(*scenario), {flags.threads});
+  // Ctrl-C, --time-limit and --memory-limit bound the set-up too (core/stop.h); the runs count
+  // their --time-limit from their own start (docs/cli.md).
+  const StopCondition stop(&interrupted(), flags.time_limit_s, flags.memory_limit_mib << 20);
+  const PlanningSession session(std::move(*scenario), {flags.threads, &stop});
+  if (const Status& setup = session.setup_status(); !setup) {
+    std::fprintf(stderr, "corridor simulate: %s (set-up; no run was flown)\n",
+                 setup.error().message.c_str());
+    return interrupted().load() ? kExitInterrupted : kExitBudget;
+  }
   if (Status endpoints = check_endpoints(session.scenario(), session.map()); !endpoints) {
     std::fprintf(stderr, "%s\n", endpoints.error().message.c_str());
     return kExitBadInput;

@@ -4,6 +4,8 @@
 
 #include "commands.h"
 #include "corridor/availability/availability_maps.h"
+#include "corridor/core/stop.h"
+#include "corridor/io/files.h"
 #include "corridor/io/plan_io.h"
 #include "corridor/io/scenario.h"
 #include "corridor/view/viewer_page.h"
@@ -24,6 +26,12 @@ struct ViewFlags {
 int run_view(const ViewFlags& flags) {
   if (!viewer_available()) {
     std::fprintf(stderr, "corridor view: %s\n", viewer_unavailable_reason().c_str());
+    return kExitBadInput;
+  }
+  if (Status s = refuse_overwriting_inputs(flags.output,
+                                           {flags.plan, flags.scenario, flags.simulation}, "-o");
+      !s) {
+    std::fprintf(stderr, "%s\n", s.error().message.c_str());
     return kExitBadInput;
   }
   auto plan = read_plan(flags.plan);
@@ -56,10 +64,15 @@ int run_view(const ViewFlags& flags) {
   std::optional<AvailabilityMaps> availability;
   std::optional<ViewerWorld> world;
   if (!flags.scenario.empty()) {
-    auto loaded = load_scenario(flags.scenario, {flags.max_nodes});
+    // Ctrl-C ends the map's set-up within its polling interval (core/stop.h).
+    const StopCondition stop(&interrupted(), 0.0);
+    ScenarioLimits limits;
+    limits.max_nodes = flags.max_nodes;
+    limits.stop = &stop;
+    auto loaded = load_scenario(flags.scenario, limits);
     if (!loaded) {
       std::fprintf(stderr, "%s\n", loaded.error().message.c_str());
-      return kExitBadInput;
+      return stop.stopped() ? kExitInterrupted : kExitBadInput;
     }
     if (plan->scenario != loaded->name) {
       std::fprintf(
@@ -68,9 +81,14 @@ int run_view(const ViewFlags& flags) {
       return kExitBadInput;
     }
     scenario = std::move(*loaded);
-    map.emplace(build_occupancy_map(*scenario));
+    map.emplace(build_occupancy_map(*scenario, /*with_limits=*/true, &stop));
     availability.emplace(AvailabilityMaps::compute(*map, scenario->landmarks,
-                                                   scenario->availability, flags.threads));
+                                                   scenario->availability, flags.threads, &stop));
+    if (stop.stopped()) {
+      std::fprintf(stderr, "corridor view: %s: %s; nothing written\n", flags.scenario.c_str(),
+                   stop.message().c_str());
+      return kExitInterrupted;
+    }
     world.emplace(ViewerWorld{*scenario, *map, *availability});
     input.world = &*world;
   }

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "corridor/core/stop.h"
 #include "corridor/core/types.h"
 #include "corridor/map/lattice.h"
 
@@ -28,7 +29,8 @@ class SkyViewField {
   explicit SkyViewField(const OccupancyMap& map);
   // Writes the sky view (radians) of every node of the columns (., j) into `sky` (indexed by
   // NodeId); occupied nodes get 0.
-  void compute_row(int j, std::vector<double>& sky) const;
+  // Ends early (the row's later nodes left as they were) when `stop` says so; polled per column.
+  void compute_row(int j, std::vector<double>& sky, const StopCondition* stop = nullptr) const;
 
  private:
   struct ObstacleColumn {

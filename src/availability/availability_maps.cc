@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <exception>
 #include <functional>
+#include <mutex>
 #include <numbers>
 #include <thread>
 
@@ -15,7 +17,10 @@ namespace {
 
 // Runs `task(t)` for t in [0, tasks) on `threads` threads. Tasks are handed out one at a time
 // (the low layers, among the buildings, cost more than the open sky above), and each task writes
-// only its own nodes, so the result does not depend on the thread count.
+// only its own nodes, so the result does not depend on the thread count. An exception in a
+// worker (std::bad_alloc on a map too large for the memory left) stops the others and is
+// rethrown here, on the caller's thread, where the command turns it into its exit code; escaping
+// a std::thread it would abort the program.
 void parallel_for(int tasks, int threads, const std::function<void(int)>& task) {
   const int count = std::clamp(threads, 1, std::max(tasks, 1));
   if (count == 1) {
@@ -23,20 +28,34 @@ void parallel_for(int tasks, int threads, const std::function<void(int)>& task) 
     return;
   }
   std::atomic<int> next{0};
-  std::vector<std::thread> pool;
-  pool.reserve(std::size_t(count));
-  for (int worker = 0; worker < count; ++worker) {
-    pool.emplace_back([&] {
+  std::mutex failure_mutex;
+  std::exception_ptr failure;
+  const auto work = [&] {
+    try {
       for (int i = next.fetch_add(1); i < tasks; i = next.fetch_add(1)) task(i);
-    });
+    } catch (...) {
+      next.store(tasks);  // no further task starts
+      const std::lock_guard lock(failure_mutex);
+      if (!failure) failure = std::current_exception();
+    }
+  };
+  std::vector<std::thread> pool;
+  try {
+    pool.reserve(std::size_t(count - 1));
+    for (int worker = 1; worker < count; ++worker) pool.emplace_back(work);
+  } catch (...) {
+    // No thread (or no memory for one): the threads started and this one do the work.
   }
+  work();
   for (std::thread& thread : pool) thread.join();
+  if (failure) std::rethrow_exception(failure);
 }
 
 }  // namespace
 
 AvailabilityMaps AvailabilityMaps::compute(const OccupancyMap& map, std::span<const Vec3> landmarks,
-                                           const AvailabilityParams& params, int threads) {
+                                           const AvailabilityParams& params, int threads,
+                                           const StopCondition* stop) {
   using namespace availability_detail;
   const LatticeGeometry& g = map.geometry();
   AvailabilityMaps out;
@@ -62,17 +81,23 @@ AvailabilityMaps AvailabilityMaps::compute(const OccupancyMap& map, std::span<co
 
   // The sky view runs by rows of columns (one obstacle look-up then serves every layer of a
   // column); everything else by layers.
-  parallel_for(g.size.j, threads, [&](int j) { sky.compute_row(j, out.sky_view_); });
+  // Polled per column (the sky view), per row of nodes and, with landmarks, per node (each tests
+  // every landmark): a stopped computation leaves nodes without any mode.
+  parallel_for(g.size.j, threads, [&](int j) { sky.compute_row(j, out.sky_view_, stop); });
   parallel_for(g.size.k, threads, [&](int k) {
+    if (stop_requested(stop, "availability maps (wall faces)")) return;
     const WallFaceLayer faces(map, k);
     std::vector<std::uint32_t>& counts = layer_counts[std::size_t(k)];
     std::vector<std::uint32_t>& indices = layer_indices[std::size_t(k)];
     counts.assign(layer_nodes, 0);
     for (int j = 0; j < g.size.j; ++j) {
+      if (stop_requested(stop, "availability maps (optical flow, landmarks, walls)")) return;
       for (int i = 0; i < g.size.i; ++i) {
         const NodeIndex n{i, j, k};
         const NodeId id = g.id(n);
         if (map.occupied(id)) continue;
+        if (!landmarks.empty() && stop_requested(stop, "availability maps (landmark visibility)"))
+          return;
         std::uint8_t mask = bit(NavigationMode::kIns);
         if (out.sky_view_[id] > gps_threshold) mask |= bit(NavigationMode::kGps);
         if (optical_flow.available(n)) mask |= bit(NavigationMode::kOpticalFlow);
@@ -105,6 +130,11 @@ AvailabilityMaps AvailabilityMaps::compute(const OccupancyMap& map, std::span<co
   });
 
   out.landmark_offsets_.assign(g.node_count() + 1, 0);
+  if (stop != nullptr && stop->stopped()) {
+    // Consistent if incomplete: no landmark and no wall anywhere, modes only where computed.
+    out.face_slot_.assign(g.node_count(), kNoFaces);
+    return out;
+  }
   std::uint32_t total = 0;
   for (int k = 0; k < g.size.k; ++k) {
     const std::vector<std::uint32_t>& counts = layer_counts[std::size_t(k)];

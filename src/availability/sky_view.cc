@@ -74,7 +74,7 @@ SkyViewField::SkyViewField(const OccupancyMap& map) : map_(map) {
   }
 }
 
-void SkyViewField::compute_row(int j, std::vector<double>& sky) const {
+void SkyViewField::compute_row(int j, std::vector<double>& sky, const StopCondition* stop) const {
   const LatticeGeometry& g = map_.geometry();
   const int nk = g.size.k;
   const double dz = g.resolution.z();
@@ -84,6 +84,8 @@ void SkyViewField::compute_row(int j, std::vector<double>& sky) const {
   std::vector<double> tangents(std::size_t(kSectorCount) * std::size_t(nk));
   std::array<double, kSectorCount> node_tangents;
   for (int i = 0; i < g.size.i; ++i) {
+    // One column costs a pass over every obstacle column of the map.
+    if (stop_requested(stop, "availability maps (GPS sky view)")) return;
     // An obstacle straight overhead (horizontal distance 0) is at 90 deg in every bearing: no sky
     // at all. One below in the own column is below the horizon and does not count.
     const int own_top = top_non_ground_[g.column(i, j)];

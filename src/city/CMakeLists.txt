@@ -1,6 +1,6 @@
 corridor_add_library(city
   SOURCES city_model.cc cityjson.cc shell_check.cc voxelize.cc
-  DEPENDS corridor::map nlohmann_json::nlohmann_json)
+  DEPENDS corridor::map corridor::files nlohmann_json::nlohmann_json)
 
 # OpenStreetMap (libosmium, header-only: XML through expat, .bz2/.gz through bzip2/zlib, PBF
 # through protozero + zlib) and OctoMap (liboctomap) readers (owned by the georeferencing part

@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <filesystem>
-#include <fstream>
 #include <map>
 #include <new>
 #include <nlohmann/json.hpp>
@@ -15,6 +13,7 @@
 #include <utility>
 
 #include "corridor/core/text.h"
+#include "corridor/io/files.h"
 #include "shell_check.h"
 
 namespace corridor::city {
@@ -715,22 +714,11 @@ Result<CityModel> parse_cityjson_seq(std::string_view text, const std::string& s
 }
 
 Result<CityModel> read_cityjson(const std::string& path, const CityReadOptions& options) {
-  std::error_code ec;
-  const std::uintmax_t bytes = std::filesystem::file_size(path, ec);
-  if (ec) return make_error(ErrorCode::kIo, path + ": cannot read: " + ec.message());
-  if (bytes > options.max_file_bytes) {
-    return make_error(ErrorCode::kInvalidInput, path + ": file of " + std::to_string(bytes) +
-                                                    " bytes is larger than the limit of " +
-                                                    std::to_string(options.max_file_bytes) +
-                                                    " bytes (CityReadOptions::max_file_bytes)");
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return make_error(ErrorCode::kIo, path + ": cannot open");
-  std::string text(std::size_t(bytes), '\0');
-  in.read(text.data(), std::streamsize(bytes));
-  if (in.gcount() != std::streamsize(bytes)) {
-    return make_error(ErrorCode::kIo, path + ": read fewer bytes than its size");
-  }
+  // A FIFO or a device is refused unread, a file above the cap unread (io/files.h).
+  const Result<std::string> read =
+      read_regular_file(path, std::size_t(options.max_file_bytes), "a CityJSON file");
+  if (!read) return read.error();
+  const std::string& text = *read;
   const bool seq = path.size() >= 6 && path.compare(path.size() - 6, 6, ".jsonl") == 0;
   return seq ? parse_cityjson_seq(text, path, options) : parse_cityjson(text, path, options);
 }

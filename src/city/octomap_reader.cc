@@ -10,6 +10,8 @@
 #include <sstream>
 #include <utility>
 
+#include "corridor/io/files.h"
+
 namespace corridor::city {
 namespace {
 
@@ -109,9 +111,9 @@ OctomapTree& OctomapTree::operator=(OctomapTree&&) noexcept = default;
 OctomapTree::~OctomapTree() = default;
 
 Result<OctomapTree> OctomapTree::read(const std::string& path) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) {
-    return make_error(ErrorCode::kIo, path + ": cannot open: not a readable file");
+  // liboctomap streams the file: it is checked, not read, here (io/files.h).
+  if (Status ok = check_regular_file(path, kMaxOctomapFileBytes, "an OctoMap file"); !ok) {
+    return ok.error();
   }
   const bool binary = std::filesystem::path(path).extension() == ".bt";
   std::ifstream in(path, std::ios::binary);
@@ -194,7 +196,9 @@ OccupancyMap OctomapTree::resample(const LatticeGeometry& g, const Vec3& tree_of
   const double threshold = options.occupancy_threshold.value_or(tree.getOccupancyThres());
   const Vec3 origin_tree = g.origin + tree_offset;  // node (0, 0, 0) in tree coordinates
   const std::array<int, 3> sizes = {g.size.i, g.size.j, g.size.k};
+  std::size_t leaves = 0;
   for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
+    if ((++leaves & 1023) == 0 && stop_requested(options.stop, "OctoMap resampling")) break;
     const double half = 0.5 * it.getSize();
     const Vec3 centre(it.getX(), it.getY(), it.getZ());
     std::array<int, 3> lo{}, hi{};

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
-#include <filesystem>
 #include <limits>
 #include <map>
 #include <osmium/area/assembler.hpp>
@@ -18,6 +17,8 @@
 #include <osmium/visitor.hpp>
 #include <set>
 #include <stdexcept>
+
+#include "corridor/io/files.h"
 
 namespace corridor::city {
 namespace {
@@ -39,6 +40,16 @@ std::vector<Vec3> ring_points(const osmium::NodeRefList& ring, double z) {
   return points;
 }
 
+// The OSM API refuses ways of more than 2,000 nodes; a building way ten times longer is not map
+// data, and the area assembler's work grows faster than linearly with a ring's self-crossings (a
+// 1,000,000-node way took minutes). Refused before the assembler sees it.
+constexpr std::size_t kMaxBuildingWayNodes = 20'000;
+
+// Thrown from a handler to end the read with a message (caught in read_osm_file).
+struct RefusedWay : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 // The first building way whose nodes are not all in the file.
 class MissingNodeCheck : public osmium::handler::Handler {
  public:
@@ -47,6 +58,12 @@ class MissingNodeCheck : public osmium::handler::Handler {
   void relation(const osmium::Relation&) { ++stats_.relations; }
   void way(const osmium::Way& way) {
     ++stats_.ways;
+    if (way.nodes().size() > kMaxBuildingWayNodes && is_building(way.tags())) {
+      throw RefusedWay("way " + std::to_string(way.id()) + " (a building) has " +
+                       std::to_string(way.nodes().size()) + " nodes, more than the " +
+                       std::to_string(kMaxBuildingWayNodes) +
+                       " a building outline may have (OpenStreetMap allows 2000 per way)");
+    }
     for (const osmium::NodeRef& n : way.nodes()) {
       if (n.location().valid()) continue;
       if (!is_building(way.tags())) {
@@ -297,6 +314,8 @@ Result<CityModel> read_osm_file(const osmium::io::File& file, const std::string&
     }
     manager.for_each_incomplete_relation(
         [&](const osmium::relations::RelationHandle&) { ++stats.incomplete_relations; });
+  } catch (const RefusedWay& e) {
+    return make_error(ErrorCode::kInvalidInput, path + ": " + e.what());
   } catch (const std::bad_alloc&) {
     return make_error(ErrorCode::kInvalidInput, path + ": out of memory while reading OSM data");
   } catch (const std::exception& e) {
@@ -319,9 +338,11 @@ Result<CityModel> read_osm_file(const osmium::io::File& file, const std::string&
 
 Result<CityModel> read_osm(const std::string& path, const OsmReadOptions& options,
                            OsmReadStats* stats) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) {
-    return make_error(ErrorCode::kIo, path + ": cannot open: not a readable file");
+  // libosmium streams the file (and decompresses it): it is checked, not read, here.
+  if (Status ok =
+          check_regular_file(path, std::size_t(options.max_file_bytes), "an OpenStreetMap file");
+      !ok) {
+    return ok.error();
   }
   try {
     return read_osm_file(osmium::io::File(path), path, options, stats);

@@ -270,6 +270,9 @@ Result<VoxelizeReport> voxelize(const CityModel& model, OccupancyMap& map,
   std::vector<double> ground(g.column_count(), kNaN);
   std::vector<double> building_ground(g.column_count(), kNaN);
   for (std::size_t n = 0; n < model.objects.size(); ++n) {
+    if (stop_requested(options.stop, "city map voxelization")) {
+      return make_error(ErrorCode::kBudgetExceeded, options.stop->message());
+    }
     const CityObject& o = model.objects[n];
     if (!overlaps_lattice(object_box(o), g)) continue;
     for (const CitySolid& s : o.solids) {

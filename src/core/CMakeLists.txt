@@ -1,3 +1,3 @@
 corridor_add_library(core
-  SOURCES modes.cc text.cc
+  SOURCES modes.cc stop.cc text.cc
   DEPENDS Eigen3::Eigen)

@@ -545,11 +545,11 @@ Result<city::CityModel> read_city_model(const std::string& path, const std::stri
   const bool seq_by_name = path.size() >= 6 && path.compare(path.size() - 6, 6, ".jsonl") == 0;
   if ((format == "cityjsonseq") == seq_by_name) return city::read_cityjson(path, options);
   // A format stated against the extension: read the text and parse it as stated.
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return make_error(ErrorCode::kIo, path + ": cannot open");
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  return format == "cityjsonseq" ? city::parse_cityjson_seq(text, path, options)
-                                 : city::parse_cityjson(text, path, options);
+  const Result<std::string> text =
+      read_regular_file(path, std::size_t(options.max_file_bytes), "a CityJSON file");
+  if (!text) return text.error();
+  return format == "cityjsonseq" ? city::parse_cityjson_seq(*text, path, options)
+                                 : city::parse_cityjson(*text, path, options);
 }
 
 }  // namespace
@@ -786,6 +786,7 @@ void CityScenarioReader::resolve_city(Scenario& s) {
     city::OctomapResampleOptions options;
     options.occupancy_threshold = spec_.occupancy_threshold;
     options.unknown_is_occupied = spec_.unknown == "occupied";
+    options.stop = stop_;
     std::map<std::string, long long> resampled;
     city->map = tree->resample(g, origin_source, options, &resampled);
     for (const auto& [k, v] : resampled) city->notes["nodes " + k] = v;
@@ -820,6 +821,7 @@ void CityScenarioReader::resolve_city(Scenario& s) {
     city->map = OccupancyMap(g);
     city::VoxelizeOptions options;
     options.default_ground_z = 0.0;  // the lowest ground in bounds
+    options.stop = stop_;
     const Result<city::VoxelizeReport> report = city::voxelize(city->model, city->map, options);
     if (!report) {
       reader_.fail(bounds_or_map, bounds_path, city->source_file + ": " + report.error().message);

@@ -22,8 +22,12 @@ bool names_city_file(const yaml::Fields& top);
 
 class CityScenarioReader {
  public:
-  CityScenarioReader(yaml::Reader& reader, std::string scenario_source, std::size_t max_nodes)
-      : reader_(reader), scenario_source_(std::move(scenario_source)), max_nodes_(max_nodes) {}
+  CityScenarioReader(yaml::Reader& reader, std::string scenario_source, std::size_t max_nodes,
+                     const StopCondition* stop = nullptr)
+      : reader_(reader),
+        scenario_source_(std::move(scenario_source)),
+        max_nodes_(max_nodes),
+        stop_(stop) {}
 
   // The `map:` section of a city scenario.
   void read_map(const yaml::Fields& top);
@@ -69,6 +73,7 @@ class CityScenarioReader {
   yaml::Reader& reader_;
   std::string scenario_source_;
   std::size_t max_nodes_;
+  const StopCondition* stop_;  // voxelization and resampling poll it
 
   bool city_ = false;
   YAML::Node map_node_;

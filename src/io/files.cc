@@ -41,6 +41,8 @@ class Descriptor {
     if (fd_ >= 0) ::close(fd_);
   }
   int get() const { return fd_; }
+  // Hands the descriptor over: the destructor no longer closes it.
+  void release() { fd_ = -1; }
   // Closes now and reports the error close() gives (a delayed write error on some systems).
   int close() {
     const int result = ::close(fd_);
@@ -97,8 +99,12 @@ std::string format_bytes(double bytes) {
   return text;
 }
 
-Result<std::string> read_regular_file(const std::string& path, std::size_t max_bytes,
-                                      std::string_view what) {
+namespace {
+
+// Opens `path` and refuses it unless it is a regular file of at most `max_bytes`; `info` gets its
+// status.
+Result<int> open_regular_file(const std::string& path, std::size_t max_bytes, std::string_view what,
+                              struct stat& info) {
   // O_NONBLOCK: opening a FIFO for reading would otherwise wait for a writer, forever.
   const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
   if (fd < 0) {
@@ -106,7 +112,6 @@ Result<std::string> read_regular_file(const std::string& path, std::size_t max_b
     return make_error(ErrorCode::kIo, path + ": cannot open: " + errno_text(error));
   }
   Descriptor file(fd);
-  struct stat info {};
   if (::fstat(fd, &info) != 0) {
     const int error = errno;
     return make_error(ErrorCode::kIo, path + ": cannot read: " + errno_text(error));
@@ -128,6 +133,32 @@ Result<std::string> read_regular_file(const std::string& path, std::size_t max_b
   if (info.st_size > 0 && std::uint64_t(info.st_size) > max_bytes) {
     return too_large(format_bytes(double(info.st_size)));
   }
+  file.release();
+  return fd;
+}
+
+}  // namespace
+
+Status check_regular_file(const std::string& path, std::size_t max_bytes, std::string_view what) {
+  struct stat info {};
+  const Result<int> fd = open_regular_file(path, max_bytes, what, info);
+  if (!fd) return fd.error();
+  ::close(*fd);
+  return Ok{};
+}
+
+Result<std::string> read_regular_file(const std::string& path, std::size_t max_bytes,
+                                      std::string_view what) {
+  struct stat info {};
+  const Result<int> opened = open_regular_file(path, max_bytes, what, info);
+  if (!opened) return opened.error();
+  const int fd = *opened;
+  Descriptor file(fd);
+  const auto too_large = [&](const std::string& size) {
+    return make_error(ErrorCode::kInvalidInput,
+                      path + ": the file is " + size + ", more than the " +
+                          format_bytes(double(max_bytes)) + " " + std::string(what) + " may have");
+  };
   // Read at most one byte past the cap: a file that grows while it is read is still bounded.
   std::string text;
   text.reserve(std::size_t(info.st_size));

@@ -133,7 +133,7 @@ class ScenarioParser {
       : reader_(source),
         source_(source),
         limits_(limits),
-        city_(reader_, source, limits.max_nodes) {}
+        city_(reader_, source, limits.max_nodes, limits.stop) {}
 
   Result<Scenario> parse(const YAML::Node& root) {
     Scenario s;
@@ -777,7 +777,12 @@ Result<Scenario> parse_scenario(const std::string& yaml_text, const std::string&
                                 const ScenarioLimits& limits) {
   // yaml-cpp reports errors by throwing; none of it may escape, whatever the input.
   try {
-    return parse_checked(yaml_text, source, limits);
+    Result<Scenario> scenario = parse_checked(yaml_text, source, limits);
+    // A stop while the city map was voxelized: the limit, not the file, is why it failed.
+    if (limits.stop != nullptr && limits.stop->stopped()) {
+      return make_error(ErrorCode::kBudgetExceeded, source + ": " + limits.stop->message());
+    }
+    return scenario;
   } catch (const YAML::Exception& e) {
     return syntax_error(source, e);
   } catch (const std::bad_alloc&) {
@@ -794,7 +799,8 @@ Result<Scenario> load_scenario(const std::string& path, const ScenarioLimits& li
   return parse_scenario(*text, path, limits);
 }
 
-OccupancyMap build_occupancy_map(const Scenario& scenario, bool with_limits) {
+OccupancyMap build_occupancy_map(const Scenario& scenario, bool with_limits,
+                                 const StopCondition* stop) {
   const LatticeGeometry& g = scenario.lattice;
   OccupancyMap map = scenario.city ? scenario.city->map : OccupancyMap(g);
   if (scenario.terrain_elevation && !scenario.city) {
@@ -810,6 +816,7 @@ OccupancyMap build_occupancy_map(const Scenario& scenario, bool with_limits) {
   }
   const std::array<int, 3> sizes = {g.size.i, g.size.j, g.size.k};
   for (BoxObstacle box : scenario.boxes) {
+    if (stop_requested(stop, "labelled map (box obstacles)")) return map;
     bool overlaps = true;
     for (int a = 0; a < 3; ++a) {
       overlaps = overlaps && clip_to_lattice(g, box.min[a], box.max[a], a, sizes[std::size_t(a)]);

@@ -8,5 +8,5 @@ corridor_add_library(mission
     qgc_writers.cc
     geo_writers.cc
     exports.cc
-  DEPENDS corridor::core Eigen3::Eigen nlohmann_json::nlohmann_json PROJ::proj
+  DEPENDS corridor::core corridor::files Eigen3::Eigen nlohmann_json::nlohmann_json PROJ::proj
           PkgConfig::GEOGRAPHICLIB)

@@ -1,14 +1,10 @@
 #include "corridor/mission/exports.h"
 
-#include <sys/stat.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <cctype>
-#include <cerrno>
-#include <cstdio>
-#include <cstring>
 #include <filesystem>
+
+#include "corridor/io/files.h"
 
 namespace corridor::mission {
 
@@ -77,38 +73,9 @@ Result<std::string> export_plan(const ExportInput& input, ExportFormat format) {
 }
 
 Status write_file_atomically(const std::string& path, const std::string& text) {
-  namespace fs = std::filesystem;
-  const fs::path target(path);
-  std::error_code ec;
-  if (fs::is_directory(target, ec)) {
-    return make_error(ErrorCode::kIo, path + ": is a folder, expected a file name");
-  }
-  const fs::path folder = target.has_parent_path() ? target.parent_path() : fs::path(".");
-  std::string temp = (folder / ("." + target.filename().string() + ".XXXXXX")).string();
-  const int fd = mkstemp(temp.data());
-  if (fd < 0) {
-    return make_error(ErrorCode::kIo, path + ": cannot write in " + folder.string() + " (" +
-                                          std::strerror(errno) + ")");
-  }
-  std::FILE* out = fdopen(fd, "wb");
-  bool ok = out != nullptr && std::fwrite(text.data(), 1, text.size(), out) == text.size();
-  ok = (out != nullptr && std::fflush(out) == 0 && fsync(fileno(out)) == 0) && ok;
-  const int saved_errno = errno;
-  if (out != nullptr) {
-    ok = std::fclose(out) == 0 && ok;
-  } else {
-    ::close(fd);
-  }
-  // mkstemp makes the file 0600; an export is an ordinary file (0666 less the umask).
-  const mode_t mask = umask(0);
-  umask(mask);
-  fs::permissions(temp, fs::perms(0666 & ~mask), ec);
-  if (!ok || std::rename(temp.c_str(), path.c_str()) != 0) {
-    const int error = ok ? errno : saved_errno;
-    std::remove(temp.c_str());
-    return make_error(ErrorCode::kIo, path + ": cannot write (" + std::strerror(error) + ")");
-  }
-  return Ok{};
+  // One writer for every file corridor writes (io/files.h): temporary file, fsync, rename, no
+  // links followed.
+  return corridor::write_file_atomically(path, std::string_view(text));
 }
 
 }  // namespace corridor::mission

@@ -16,10 +16,15 @@ double now_ms() {
 
 // Operating limits are airspace, not matter: the availability maps (GPS sky view, optical flow,
 // landmarks, walls) see the map without them.
-AvailabilityMaps compute_availability(const Scenario& s, const OccupancyMap& map, int threads) {
-  if (s.limits.empty()) return AvailabilityMaps::compute(map, s.landmarks, s.availability, threads);
-  const OccupancyMap physical = build_occupancy_map(s, /*with_limits=*/false);
-  return AvailabilityMaps::compute(physical, s.landmarks, s.availability, threads);
+AvailabilityMaps compute_availability(const Scenario& s, const OccupancyMap& map,
+                                      const SessionOptions& options) {
+  if (s.limits.empty()) {
+    return AvailabilityMaps::compute(map, s.landmarks, s.availability, options.threads,
+                                     options.stop);
+  }
+  const OccupancyMap physical = build_occupancy_map(s, /*with_limits=*/false, options.stop);
+  return AvailabilityMaps::compute(physical, s.landmarks, s.availability, options.threads,
+                                   options.stop);
 }
 
 // A georeferenced scenario's plan records its frame and every node's WGS84 position.
@@ -40,14 +45,20 @@ void georeference_plan(const Scenario& s, Plan& plan) {
 PlanningSession::PlanningSession(Scenario scenario, const SessionOptions& options)
     : construction_start_ms_(now_ms()),
       scenario_(std::move(scenario)),
-      map_(build_occupancy_map(scenario_)),
-      availability_(compute_availability(scenario_, map_, options.threads)),
-      safety_(std::make_unique<DistanceFieldSafetyTest>(map_)),
+      map_(build_occupancy_map(scenario_, /*with_limits=*/true, options.stop)),
+      availability_(compute_availability(scenario_, map_, options)),
+      safety_(std::make_unique<DistanceFieldSafetyTest>(map_, options.stop)),
       cost_(std::make_unique<TubeVolumeCost>(scenario_.vehicle.safety_distance)),
       context_{scenario_, map_, availability_, *safety_, *cost_} {
-  if (const auto goal = map_.geometry().nearest(scenario_.goal)) {
-    cost_to_go_ = CostToGo::compute(context_, map_.geometry().id(*goal));
+  const auto goal = map_.geometry().nearest(scenario_.goal);
+  if (goal && !stop_requested(options.stop, "set-up")) {
+    cost_to_go_ = CostToGo::compute(context_, map_.geometry().id(*goal), options.stop);
     context_.cost_to_go = &*cost_to_go_;
+  }
+  // Stages stop early but never run on: every stage after the one stopped saw the latched cause
+  // at its first poll.
+  if (options.stop != nullptr && options.stop->stopped()) {
+    setup_status_ = make_error(ErrorCode::kBudgetExceeded, options.stop->message());
   }
   setup_ms_ = now_ms() - construction_start_ms_;
 }
@@ -58,6 +69,11 @@ Plan PlanningSession::plan(const PlannerOptions& options) const {
   plan.modes = options.modes.name;
   plan.execution_model = std::string(to_string(options.execution_model));
   if (scenario_.georeference) plan.georeference = scenario_.georeference;
+  if (!setup_status_) {
+    plan.status = PlanStatus::kBudgetExceeded;
+    plan.message = setup_status_.error().message + " (set-up; no search was run)";
+    return plan;
+  }
 
   const SearchResult search = StrategyPlanner(context_).solve(options);
   plan.status = search.status;

@@ -106,7 +106,14 @@ Result<BenchmarkResult> run_benchmark(const BenchmarkOptions& options,
   for (const std::string& file : options.scenarios) {
     // Interrupted: no further scenario is set up (its runs would not start anyway).
     if (options.planner.cancel != nullptr && options.planner.cancel->load()) break;
-    auto scenario = load_scenario(file, {options.max_nodes});
+    // Ctrl-C during a scenario's set-up ends it within the stages' polling interval
+    // (core/stop.h); its runs then never start, like those of the scenarios after it.
+    const StopCondition stop(options.planner.cancel, 0.0);
+    ScenarioLimits limits;
+    limits.max_nodes = options.max_nodes;
+    limits.stop = &stop;
+    auto scenario = load_scenario(file, limits);
+    if (!scenario && stop.stopped()) break;
     if (!scenario) return scenario.error();
     const auto [seen, fresh] = file_of_name.emplace(safe_file_name(scenario->name), file);
     if (!fresh) {
@@ -116,7 +123,8 @@ Result<BenchmarkResult> run_benchmark(const BenchmarkOptions& options,
                             "'s scenario does; their plans would overwrite each other (give "
                             "each scenario its own name)");
     }
-    const PlanningSession session(std::move(*scenario));
+    const PlanningSession session(std::move(*scenario), SessionOptions{1, &stop});
+    if (!session.setup_status()) break;
     std::vector<BenchmarkRow> rows;
     std::vector<PlannerOptions> runs;
     for (ExecutionModelKind model : options.execution_models) {

@@ -71,7 +71,7 @@ float round_down(double x) {
 
 }  // namespace
 
-DistanceFieldSafetyTest::DistanceFieldSafetyTest(const OccupancyMap& map)
+DistanceFieldSafetyTest::DistanceFieldSafetyTest(const OccupancyMap& map, const StopCondition* stop)
     : map_(map), exact_(map), clearance_(map.geometry().node_count()) {
   const LatticeGeometry& g = map.geometry();
   const int size[3] = {g.size.i, g.size.j, g.size.k};
@@ -91,6 +91,7 @@ DistanceFieldSafetyTest::DistanceFieldSafetyTest(const OccupancyMap& map)
     const int other1 = (axis + 1) % 3;
     const int other2 = (axis + 2) % 3;
     for (int b = 0; b < size[other2]; ++b) {
+      if (stop_requested(stop, "distance field")) return;
       for (int a = 0; a < size[other1]; ++a) {
         const std::size_t start = std::size_t(a) * stride[other1] + std::size_t(b) * stride[other2];
         for (int q = 0; q < size[axis]; ++q) {

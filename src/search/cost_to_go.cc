@@ -7,7 +7,7 @@
 
 namespace corridor {
 
-CostToGo CostToGo::compute(const PlanningContext& context, NodeId goal) {
+CostToGo CostToGo::compute(const PlanningContext& context, NodeId goal, const StopCondition* stop) {
   const LatticeGeometry& g = context.geometry();
   const Mat3 S = safety_shape(context.scenario.vehicle.safety_distance);
   CostToGo table;
@@ -29,10 +29,15 @@ CostToGo CostToGo::compute(const PlanningContext& context, NodeId goal) {
   std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
   table.cost_[goal] = 0.0;
   open.push({0.0, goal});
+  std::uint32_t settled = 0;
   while (!open.empty()) {
     const auto [d, n] = open.top();
     open.pop();
     if (d > table.cost_[n]) continue;
+    if ((++settled & 4095) == 0 && stop_requested(stop, "cost-to-go table")) {
+      table.cost_.assign(g.node_count(), 0.0);
+      return table;
+    }
     const NodeIndex a = g.index(n);
     for (const internal::LatticeMove& move : moves) {
       const std::optional<NodeId> to = internal::neighbour(g, a, move);

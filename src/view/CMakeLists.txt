@@ -73,7 +73,7 @@ endif()
 corridor_add_library(view
   SOURCES viewer_page.cc simulation_tracks.cc ${CORRIDOR_VIEWER_ASSETS}
   DEPENDS corridor::report corridor::simulation corridor::availability corridor::io
-    nlohmann_json::nlohmann_json)
+    corridor::files nlohmann_json::nlohmann_json)
 target_include_directories(corridor_view PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # The embedded page is a few long string literals (split below 64 KiB each).
 set_source_files_properties(${CORRIDOR_VIEWER_ASSETS} PROPERTIES COMPILE_OPTIONS -Wno-overlength-strings)

@@ -2,10 +2,10 @@
 // corridor-sim/1 report, for the viewer.
 #include <array>
 #include <cmath>
-#include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "corridor/core/text.h"
+#include "corridor/io/files.h"
 #include "corridor/simulation/simulation_report.h"
 #include "corridor/view/viewer_page.h"
 
@@ -16,6 +16,8 @@ using Json = nlohmann::json;
 
 // A report with trajectories is a few MB; beyond this it is not one.
 constexpr std::size_t kMaxReportBytes = std::size_t(512) << 20;
+// A report nests 5 levels (runs, trajectories, points, coordinates).
+constexpr int kMaxReportNesting = 32;
 
 Result<Vec3> read_point(const Json& j, const std::string& where) {
   if (!j.is_array() || j.size() != 3) {
@@ -35,21 +37,16 @@ Result<Vec3> read_point(const Json& j, const std::string& where) {
 }  // namespace
 
 Result<SimulationTracks> read_simulation_tracks(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) {
-    return make_error(ErrorCode::kIo, path + ": cannot read: it is a directory");
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return make_error(ErrorCode::kIo, path + ": cannot open for reading");
-  std::string text;
-  std::array<char, 1 << 16> buffer{};
-  while (in && text.size() <= kMaxReportBytes) {
-    in.read(buffer.data(), std::streamsize(buffer.size()));
-    text.append(buffer.data(), std::size_t(in.gcount()));
-  }
-  if (in.bad()) return make_error(ErrorCode::kIo, path + ": read failed");
-  if (text.size() > kMaxReportBytes) {
-    return make_error(ErrorCode::kInvalidInput, path + ": larger than 512 MiB: not a report");
+  // A FIFO or device is refused unread, a file above the cap unread (io/files.h).
+  const Result<std::string> read = read_regular_file(path, kMaxReportBytes, "a simulation report");
+  if (!read) return read.error();
+  const std::string& text = *read;
+  // nlohmann-json recurses per level: a nesting bomb is refused before it is parsed.
+  if (const std::size_t deep = json_nesting_beyond(text, kMaxReportNesting);
+      deep != std::string::npos) {
+    return make_error(ErrorCode::kInvalidInput,
+                      path + ": nested deeper than " + std::to_string(kMaxReportNesting) +
+                          " levels at byte " + std::to_string(deep) + ": not a simulation report");
   }
   const Json j = Json::parse(text, nullptr, false);
   if (j.is_discarded() || !j.is_object()) {

@@ -4,12 +4,11 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <string_view>
 
 #include "corridor/core/text.h"
+#include "corridor/io/files.h"
 #include "corridor/report/benchmark.h"
 #include "corridor/report/figures.h"
 #include "corridor/safety/safety.h"
@@ -426,26 +425,8 @@ Result<std::string> viewer_page(const ViewerInput& input) {
 Status write_viewer_page(const ViewerInput& input, const std::string& path) {
   Result<std::string> page = viewer_page(input);
   if (!page) return page.error();
-  const std::string temporary = path + ".tmp";
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (!out) return make_error(ErrorCode::kIo, path + ": cannot open for writing");
-    out << *page;
-    out.close();
-    if (!out) {
-      std::error_code ignored;
-      std::filesystem::remove(temporary, ignored);
-      return make_error(ErrorCode::kIo, path + ": write failed");
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(temporary, path, ec);
-  if (ec) {
-    std::error_code ignored;
-    std::filesystem::remove(temporary, ignored);
-    return make_error(ErrorCode::kIo, path + ": cannot write: " + ec.message());
-  }
-  return Ok{};
+  // A temporary file renamed into place, never through a link (io/files.h).
+  return write_file_atomically(path, *page);
 }
 
 }  // namespace corridor

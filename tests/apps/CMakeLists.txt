@@ -25,6 +25,9 @@ set(CLI_CASES
   CliIssue12.EveryFlagIsRangeChecked
   CliIssue12.SetupLargeInputsAreCappedBeforeTheSetUp
   CliIssue12.BenchInterruptedLeavesWhatItDidNotProduce
+  CliIssue12.SetUpStopsAtTheTimeLimitAndCtrlC
+  CliIssue12.OutOfMemoryWritesTheStatus
+  CliIssue12.CityMissionAndViewFilesFollowTheFileRules
   CliView.BadInputsWriteNothing
   CliProgress.NothingWhenStderrIsNotATerminal
   CliProgress.OnATerminalRedrawnInPlace)

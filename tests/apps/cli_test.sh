@@ -524,6 +524,159 @@ CliIssue12.BenchInterruptedLeavesWhatItDidNotProduce() {
     fail "the interrupted run's partial plan is missing"
 }
 
+# downtown at 2 m x 2 m x 1 m with 100 landmarks: 2,393,209 nodes, about 28 s of set-up
+# (availability maps, distance field, cost-to-go) on the shared 2-core machine.
+big_setup_scenario() {
+  python3 - "$source_dir/scenarios/downtown.yaml" <<'PY' || fail "python3"
+import sys
+text = open(sys.argv[1]).read()
+text = text.replace("resolution: [4, 4, 3]", "resolution: [2, 2, 1]")
+text = text.replace("size: [111, 111, 17]", "size: [221, 221, 49]")
+print(text)
+print("landmarks:")
+for x in range(0, 400, 40):
+    for y in range(0, 400, 40):
+        print(f"  - [{x}, {y}, 2]")
+PY
+}
+
+now_ms() { echo $(($(date +%s%N) / 1000000)); }
+
+CliIssue12.SetUpStopsAtTheTimeLimitAndCtrlC() {
+  big_setup_scenario >big.yaml
+  local downtown=$source_dir/scenarios/downtown.yaml t0 ms code pid
+  # --time-limit bounds the set-up: stopped in the stage it reached, a plan file with the status.
+  t0=$(now_ms)
+  run 3 plan big.yaml --time-limit 0.5 -o time.json
+  ms=$(($(now_ms) - t0))
+  [ "$ms" -le 3000 ] || fail "--time-limit 0.5 ended the set-up after $ms ms"
+  stderr_is_one_line_with "time limit of 0.500 s reached during the" "(set-up; no search was run)"
+  file_has time.json '"status": "budget_exceeded"' '"message": "time limit of 0.500 s reached during the'
+  # corridor's own reader accepts it (simulate reads the plan, then refuses a plan not found).
+  run 1 simulate time.json --scenario "$downtown" --runs 10
+  stderr_is_one_line_with "budget_exceeded"
+  # Ctrl-C in the middle of the set-up: exit 130 within about a second, the file says where.
+  "$corridor" plan big.yaml -o interrupted.json >out.txt 2>err.txt &
+  pid=$!
+  sleep 2
+  t0=$(now_ms)
+  kill -INT "$pid"
+  wait "$pid"
+  code=$?
+  ms=$(($(now_ms) - t0))
+  [ "$code" -eq 130 ] || fail "plan after Ctrl-C in the set-up exited $code, expected 130"
+  [ "$ms" -le 1500 ] || fail "plan took $ms ms from Ctrl-C to exit"
+  echo "Ctrl-C to exit in the set-up: $ms ms" >&2
+  stderr_is_one_line_with "interrupted during the" "(set-up; no search was run)"
+  file_has interrupted.json '"status": "budget_exceeded"' '"message": "interrupted during the'
+  run 1 simulate interrupted.json --scenario "$downtown" --runs 10
+  stderr_is_one_line_with "budget_exceeded"
+  # check and simulate stop their set-up on Ctrl-C as well.
+  "$corridor" check big.yaml >out.txt 2>err.txt &
+  pid=$!
+  sleep 2
+  kill -INT "$pid"
+  wait "$pid"
+  code=$?
+  [ "$code" -eq 130 ] || fail "check after Ctrl-C in the set-up exited $code, expected 130"
+  stderr_is_one_line_with "big.yaml: interrupted during the"
+  run 3 simulate time.json --scenario big.yaml --runs 10 --time-limit 0.5
+  stderr_is_one_line_with "time limit of 0.500 s reached during the" "no run was flown"
+}
+
+CliIssue12.OutOfMemoryWritesTheStatus() {
+  # AddressSanitizer reserves terabytes of address space: no address-space cap under it.
+  [ -n "${ASAN_OPTIONS:-}" ] && return 0
+  # An open 500 x 500 x 100 map: 25,000,000 nodes, ~3 GB of maps, in 600 MB of address space.
+  minimal_scenario | sed 's/size: \[10, 10, 10\]/size: [500, 500, 100]/' >wide.yaml
+  local threads code
+  for threads in 1 2; do
+    (ulimit -v 600000; "$corridor" plan wide.yaml --threads $threads -o oom$threads.json \
+      >out.txt 2>err.txt)
+    code=$?
+    [ "$code" -eq 3 ] || fail "plan out of memory (--threads $threads) exited $code, expected 3"
+    stderr_is_one_line_with "out of memory during the set-up"
+    file_has oom$threads.json '"status": "budget_exceeded"' 'out of memory during the set-up'
+  done
+  # corridor's own reader accepts the file (simulate reads it, then refuses a plan not found).
+  minimal_scenario >t.yaml
+  run 1 simulate oom1.json --scenario t.yaml --runs 10
+  stderr_is_one_line_with "budget_exceeded"
+}
+
+# A city scenario on the file $1 (a CityJSON, OSM or OctoMap file), 4 m nodes.
+city_scenario_on() {
+  printf 'name: c\nmap:\n  source: %s\n  resolution: [4, 4, 3]\n  height: 24\nstart: [1, 1, 9]\ngoal: [9, 9, 9]\n' "$1"
+}
+
+CliIssue12.CityMissionAndViewFilesFollowTheFileRules() {
+  local wall=$source_dir/scenarios/wall.yaml cities=$source_dir/data/cities f
+  mkfifo fifo.json fifo.osm fifo.bt fifo_sim.json
+  ln -s /dev/zero zero.json
+  truncate -s 600M huge.json
+  for f in fifo.json fifo.osm fifo.bt zero.json huge.json; do city_scenario_on "$f" >"on_$f.yaml"; done
+  # City files: regular files only, refused at once; a file above its cap refused unread.
+  check_table <<TABLE
+1	fifo.json: is a FIFO (named pipe), not a regular file	check on_fifo.json.yaml
+1	fifo.osm: is a FIFO (named pipe), not a regular file	check on_fifo.osm.yaml
+1	fifo.bt: is a FIFO (named pipe), not a regular file	plan on_fifo.bt.yaml
+1	zero.json: is a character device	check on_zero.json.yaml
+1	huge.json: the file is 600.0 MiB, more than the 512.0 MiB a CityJSON file may have	check on_huge.json.yaml
+TABLE
+  # Hostile content of the city files: one message naming the file, exit 1.
+  python3 - "$cities/multi_lod.json" <<'PY' || fail "python3"
+import json, sys
+src = json.load(open(sys.argv[1]))
+for name, edit in [("scale", lambda j: j["transform"].__setitem__("scale", [1e308, 1e308, 1e308])),
+                   ("vertex", lambda j: j["vertices"].__setitem__(0, [10**308, 0, 0]))]:
+    j = json.loads(json.dumps(src))
+    edit(j)
+    json.dump(j, open(f"{name}.city.json", "w"))
+PY
+  python3 - <<'PY' || fail "python3"
+ring = "".join(f'<node id="{i + 1}" lat="{48.135 + 1e-9 * i}" lon="10.068"/>' for i in range(4))
+with open("nan_height.osm", "w") as f:
+    f.write('<osm version="0.6">' + ring + '<way id="7"><nd ref="1"/><nd ref="2"/><nd ref="3"/>'
+            '<nd ref="4"/><nd ref="1"/><tag k="building" v="yes"/><tag k="height" v="nan"/>'
+            '</way></osm>')
+with open("long_way.osm", "w") as f:
+    f.write('<osm version="0.6"><node id="1" lat="48.135" lon="10.068"/>'
+            '<node id="2" lat="48.136" lon="10.069"/><node id="3" lat="48.135" lon="10.069"/>'
+            '<way id="9">' + '<nd ref="1"/><nd ref="2"/><nd ref="3"/>' * 333334 +
+            '<nd ref="1"/><tag k="building" v="yes"/></way></osm>')
+PY
+  for f in scale.city.json vertex.city.json nan_height.osm long_way.osm; do
+    city_scenario_on "$f" >"on_$f.yaml"
+    timeout 30 "$corridor" check "on_$f.yaml" >out.txt 2>err.txt </dev/null
+    local code=$?
+    [ "$code" -eq 1 ] || fail "check on_$f.yaml exited $code, expected 1"
+    stderr_is_one_line_with "$f"
+  done
+  # The viewer's and the exports' inputs and outputs: the same rules as plan files.
+  run 0 plan "$wall" --modes TEST1 -o wall.json
+  cp wall.json wall.orig
+  run 1 view wall.json --simulation fifo_sim.json -o page.html
+  stderr_is_one_line_with "fifo_sim.json: is a FIFO"
+  run 1 view wall.json -o wall.json
+  stderr_is_one_line_with "refusing to write the output (-o) over the input file wall.json"
+  run 1 export wall.json --origin 52,4,0 --format geojson -o wall.json
+  stderr_is_one_line_with "refusing to write the output (-o) over the input file wall.json"
+  cmp wall.json wall.orig || fail "an input was overwritten"
+  echo precious >target.txt
+  ln -s target.txt page.html
+  ln -s target.txt mission.geojson
+  run 4 view wall.json -o page.html
+  stderr_is_one_line_with "page.html: is a symbolic link"
+  run 4 export wall.json --origin 52,4,0 -o mission.geojson
+  stderr_is_one_line_with "mission.geojson: is a symbolic link"
+  [ "$(cat target.txt)" = precious ] || fail "a link's target was overwritten"
+  # Written atomically: no temporary file left, the page and the export whole.
+  run 0 view wall.json -o real.html
+  run 0 export wall.json --origin 52,4,0 -o real.geojson
+  ls -A | grep -q '\.tmp' && fail "a temporary file was left: $(ls -A)"
+  return 0
+}
+
 # --- corridor view and the progress line (issue 14) ---
 
 # No carriage return or escape sequence in a file: no progress line was drawn there.

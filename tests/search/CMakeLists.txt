@@ -12,3 +12,7 @@ target_include_directories(search_open_list_test PRIVATE ${PROJECT_SOURCE_DIR}/s
 corridor_add_test(search_suboptimality_test
   SOURCES suboptimality_test.cc
   DEPENDS corridor::pipeline corridor::plan_io corridor::io)
+
+corridor_add_test(search_setup_stop_test
+  SOURCES setup_stop_test.cc
+  DEPENDS corridor::pipeline corridor::plan_io corridor::io)

@@ -36,6 +36,7 @@
 #include <vector>
 
 #include "corridor/core/modes.h"
+#include "corridor/core/stop.h"
 #include "corridor/core/types.h"
 #include "corridor/core/wall.h"
 #include "corridor/map/lattice.h"
@@ -53,9 +54,12 @@ struct AvailabilityParams {
 class AvailabilityMaps {
  public:
   // Computes every map; `threads` > 1 splits the work by layers (the sky view by rows of columns)
-  // over std::threads; the result is identical for any count (values < 1 mean 1).
+  // over std::threads; the result is identical for any count (values < 1 mean 1). When `stop`
+  // says so (polled per column, row and, with landmarks, per node), returns early with maps that
+  // are incomplete (nodes left without any mode): check stop->stopped() before using them.
   static AvailabilityMaps compute(const OccupancyMap& map, std::span<const Vec3> landmarks,
-                                  const AvailabilityParams& params, int threads = 1);
+                                  const AvailabilityParams& params, int threads = 1,
+                                  const StopCondition* stop = nullptr);
 
   // Bit mask over NavigationMode (see core/modes.h) of the modes available at `node`. Occupied
   // nodes have no mode.

@@ -15,6 +15,7 @@
 // count read (a truncated file is refused with both numbers), and the id must be OcTree.
 #pragma once
 
+#include <cstddef>
 #include <map>
 #include <memory>
 #include <optional>
@@ -22,13 +23,21 @@
 
 #include "corridor/city/city_model.h"
 #include "corridor/core/result.h"
+#include "corridor/core/stop.h"
 #include "corridor/map/lattice.h"
 
 namespace corridor::city {
 
+// OctomapTree::read refuses larger files unread: liboctomap holds ~40 bytes of tree per byte of
+// a .bt file, so 512 MiB is about 20 GB of memory already.
+inline constexpr std::size_t kMaxOctomapFileBytes = std::size_t(512) << 20;
+
 struct OctomapResampleOptions {
   std::optional<double> occupancy_threshold;  // probability in (0, 1); default: the tree's
   bool unknown_is_occupied = true;
+  // Polled every 1024 leaves; a stopped resampling returns the map as far as it got (check
+  // stop->stopped()).
+  const StopCondition* stop = nullptr;
 };
 
 class OctomapTree {

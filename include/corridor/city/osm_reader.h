@@ -25,6 +25,7 @@
 // (`outlines_as_drawn`): a building is never silently lost.
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -39,6 +40,8 @@ struct OsmReadOptions {
   double level_height_m = 3.0;
   double ground_z = 0.0;               // height of the (flat) ground, in the height datum
   std::optional<PlanarBounds> bounds;  // longitude / latitude box; objects are kept whole
+  // read_osm refuses larger files unread (and FIFOs, devices: io/files.h).
+  std::uint64_t max_file_bytes = std::uint64_t(512) << 20;  // 512 MiB
 };
 
 struct OsmReadStats {

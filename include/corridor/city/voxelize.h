@@ -29,6 +29,7 @@
 
 #include "corridor/city/city_model.h"
 #include "corridor/core/result.h"
+#include "corridor/core/stop.h"
 #include "corridor/map/lattice.h"
 
 namespace corridor::city {
@@ -36,6 +37,8 @@ namespace corridor::city {
 struct VoxelizeOptions {
   std::optional<double> default_ground_z;  // local frame, metres; see top
   bool mark_terrain = true;                // false: leave terrain and ground labels alone
+  // Polled per object; when it says stop, voxelize fails with kBudgetExceeded.
+  const StopCondition* stop = nullptr;
 };
 
 struct VoxelizeReport {

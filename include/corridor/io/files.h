@@ -29,6 +29,11 @@ namespace corridor {
 Result<std::string> read_regular_file(const std::string& path, std::size_t max_bytes,
                                       std::string_view what);
 
+// The checks of read_regular_file without the read, for readers that hand the path to a library
+// that streams it (libosmium, liboctomap): refuses what read_regular_file refuses (not a regular
+// file, more than `max_bytes`), with the same messages and codes.
+Status check_regular_file(const std::string& path, std::size_t max_bytes, std::string_view what);
+
 struct AtomicWriteOptions {
   // Write through a symbolic link at the destination (replace the link's target). Off: a link
   // there is refused, so that a link planted at an output path cannot redirect the write.

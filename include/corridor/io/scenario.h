@@ -39,6 +39,7 @@
 #include "corridor/core/georeference.h"
 #include "corridor/core/modes.h"
 #include "corridor/core/result.h"
+#include "corridor/core/stop.h"
 #include "corridor/core/types.h"
 #include "corridor/guidance/execution_model.h"
 #include "corridor/io/files.h"
@@ -132,6 +133,9 @@ struct ScenarioLimits {
   // Node x landmark pairs the landmark-visibility map tests (a view check each, a ray through
   // the lattice for those in view; ~25 ns a pair measured), and the lists it keeps.
   double max_landmark_pairs = 4e8;
+  // Polled while a city map is voxelized or resampled; when it stops the run, load_scenario
+  // fails with kBudgetExceeded and the condition's message (the file named).
+  const StopCondition* stop = nullptr;
 };
 
 // Approximate memory per lattice node of `corridor plan`, read from what is allocated per node
@@ -169,7 +173,9 @@ Result<Scenario> parse_scenario(const std::string& yaml_text, const std::string&
 // Builds the labelled lattice: terrain (or the city map) first, then the boxes in file order,
 // then the operating limits (unless `with_limits` is false: the physical map, which the
 // availability maps see).
-OccupancyMap build_occupancy_map(const Scenario& scenario, bool with_limits = true);
+// `stop` is polled per box; a stopped map lacks the later boxes (check stop->stopped()).
+OccupancyMap build_occupancy_map(const Scenario& scenario, bool with_limits = true,
+                                 const StopCondition* stop = nullptr);
 
 // Refuses a start or goal whose nearest node is outside the lattice or occupied, naming the
 // endpoint, the node and its label (with the file position of the key when known).

@@ -22,6 +22,10 @@ namespace corridor {
 
 struct SessionOptions {
   int threads = 1;  // for the availability maps
+  // Polled by every stage of the set-up (labelled map, availability maps, distance field,
+  // cost-to-go); when it says stop, the remaining stages are skipped and setup_status() says
+  // which limit ended which stage. Must outlive the constructor only.
+  const StopCondition* stop = nullptr;
 };
 
 class PlanningSession {
@@ -30,8 +34,14 @@ class PlanningSession {
   PlanningSession(const PlanningSession&) = delete;
   PlanningSession& operator=(const PlanningSession&) = delete;
 
-  // Search, re-evaluation, smoothing; never throws for a problem of the input.
+  // Search, re-evaluation, smoothing; never throws for a problem of the input. After a stopped
+  // set-up: a budget_exceeded plan without a path that says why (no search runs on incomplete
+  // maps).
   Plan plan(const PlannerOptions& options) const;
+
+  // Ok, or kBudgetExceeded naming the limit and the stage when SessionOptions::stop ended the
+  // set-up: the maps are then incomplete (conservative, but not the scenario's).
+  const Status& setup_status() const { return setup_status_; }
 
   const Scenario& scenario() const { return scenario_; }
   const OccupancyMap& map() const { return map_; }
@@ -50,6 +60,7 @@ class PlanningSession {
   std::optional<CostToGo> cost_to_go_;  // for the scenario's goal, shared by every run
   PlanningContext context_;
   double setup_ms_ = 0.0;
+  Status setup_status_ = Ok{};
 };
 
 }  // namespace corridor

@@ -16,6 +16,7 @@
 #include <optional>
 #include <vector>
 
+#include "corridor/core/stop.h"
 #include "corridor/core/types.h"
 #include "corridor/map/lattice.h"
 
@@ -132,7 +133,10 @@ class ExactSafetyTest final : public SafetyTest {
 // rounded toward zero so that it never overstates a clearance.
 class DistanceFieldSafetyTest final : public SafetyTest {
  public:
-  explicit DistanceFieldSafetyTest(const OccupancyMap& map);
+  // `stop` is polled per plane of lines of the transform; a stopped field keeps clearance 0 where
+  // it was not finished (conservative: the fast paths then prove nothing safe), and the caller must
+  // not plan with it (check stop->stopped()).
+  explicit DistanceFieldSafetyTest(const OccupancyMap& map, const StopCondition* stop = nullptr);
   bool posable(const Vec3& c, const Mat3& M) const override;
   bool traversable(const Vec3& a, const Mat3& M_a, const Vec3& b, const Mat3& M_b) const override;
   bool sweep_clear(const Vec3& a, const Mat3& M_a, const Vec3& b, const Mat3& M_b) const override;

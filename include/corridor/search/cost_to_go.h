@@ -14,6 +14,7 @@
 #include <limits>
 #include <vector>
 
+#include "corridor/core/stop.h"
 #include "corridor/map/lattice.h"
 #include "corridor/search/planning_context.h"
 
@@ -21,7 +22,10 @@ namespace corridor {
 
 class CostToGo {
  public:
-  static CostToGo compute(const PlanningContext& context, NodeId goal);
+  // `stop` is polled every 4096 nodes settled; a stopped table is all zeros (admissible, if
+  // useless), and the caller must not plan with it (check stop->stopped()).
+  static CostToGo compute(const PlanningContext& context, NodeId goal,
+                          const StopCondition* stop = nullptr);
 
   // Lower bound (m^3) of the cost from `node` to the goal; +infinity when even S alone cannot
   // reach the goal from there.
