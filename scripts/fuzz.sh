@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets with clang (CORRIDOR_FUZZ=ON) and runs each for a bounded time.
 #
-#   scripts/fuzz.sh [TARGET...]      TARGET: scenario, plan, cityjson (default: all)
+#   scripts/fuzz.sh [TARGET...]      TARGET: scenario, plan, cityjson, osm (default: all)
 #
 # Environment: FUZZ_BUILD (build-fuzz), FUZZ_SECONDS (60, per target), FUZZ_JOBS (build jobs,
 # nproc). The corpus a run grows is kept in $FUZZ_BUILD/corpus/<target>/ (not in the repository);
@@ -28,7 +28,8 @@ for t in "${targets[@]}"; do
     scenario) seeds=(fuzz/corpus/scenario scenarios); max_len=8192 ;;
     plan) seeds=(fuzz/corpus/plan); max_len=16384 ;;
     cityjson) seeds=(fuzz/corpus/cityjson); max_len=16384 ;;
-    *) echo "unknown fuzz target '$t' (scenario, plan, cityjson)" >&2; exit 2 ;;
+    osm) seeds=(fuzz/corpus/osm); max_len=16384 ;;
+    *) echo "unknown fuzz target '$t' (scenario, plan, cityjson, osm)" >&2; exit 2 ;;
   esac
   corpus="$build/corpus/$t"
   artifacts="$build/artifacts/$t"

@@ -15,6 +15,7 @@
 #include <osmium/relations/manager_util.hpp>
 #include <osmium/tags/tags_filter.hpp>
 #include <osmium/visitor.hpp>
+#include <cstdio>
 #include <set>
 #include <stdexcept>
 
@@ -44,6 +45,10 @@ std::vector<Vec3> ring_points(const osmium::NodeRefList& ring, double z) {
 // data, and the area assembler's work grows faster than linearly with a ring's self-crossings (a
 // 1,000,000-node way took minutes). Refused before the assembler sees it.
 constexpr std::size_t kMaxBuildingWayNodes = 20'000;
+
+// The tallest building stands 828 m: a taller top (height=1e308, building:levels=1e306) is not
+// a building, and extruded it would leave the building out of the map (its nodes free).
+constexpr double kMaxBuildingHeight_m = 1000.0;
 
 // Thrown from a handler to end the read with a message (caught in read_osm_file).
 struct RefusedWay : std::runtime_error {
@@ -259,6 +264,13 @@ Result<CityModel> read_osm_file(const osmium::io::File& file, const std::string&
     auto add_building = [&](const std::string& id, const auto& tags,
                             const std::vector<Polygon>& polygons) {
       const Heights h = building_heights(tags, options, stats);
+      if (!(h.top <= kMaxBuildingHeight_m)) {
+        char top[32];
+        std::snprintf(top, sizeof top, "%g", h.top);
+        throw RefusedWay(id + " (a building): its " + h.source + " tags give a top " + top +
+                         " m above the ground, more than the " +
+                         std::to_string(int(kMaxBuildingHeight_m)) + " m a building may have");
+      }
       CityObject object;
       object.id = id;
       object.type =

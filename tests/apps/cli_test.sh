@@ -634,18 +634,19 @@ for name, edit in [("scale", lambda j: j["transform"].__setitem__("scale", [1e30
     json.dump(j, open(f"{name}.city.json", "w"))
 PY
   python3 - <<'PY' || fail "python3"
-ring = "".join(f'<node id="{i + 1}" lat="{48.135 + 1e-9 * i}" lon="10.068"/>' for i in range(4))
-with open("nan_height.osm", "w") as f:
-    f.write('<osm version="0.6">' + ring + '<way id="7"><nd ref="1"/><nd ref="2"/><nd ref="3"/>'
-            '<nd ref="4"/><nd ref="1"/><tag k="building" v="yes"/><tag k="height" v="nan"/>'
-            '</way></osm>')
+corners = [(48.1350, 10.0680), (48.1352, 10.0680), (48.1352, 10.0683), (48.1350, 10.0683)]
+ring = "".join(f'<node id="{i + 1}" lat="{a}" lon="{b}"/>' for i, (a, b) in enumerate(corners))
+for name, tag in [("huge_height", 'k="height" v="1e308"'), ("huge_levels", 'k="building:levels" v="1e306"')]:
+    with open(f"{name}.osm", "w") as f:
+        f.write('<osm version="0.6">' + ring + '<way id="7"><nd ref="1"/><nd ref="2"/><nd ref="3"/>'
+                f'<nd ref="4"/><nd ref="1"/><tag k="building" v="yes"/><tag {tag}/></way></osm>')
 with open("long_way.osm", "w") as f:
     f.write('<osm version="0.6"><node id="1" lat="48.135" lon="10.068"/>'
             '<node id="2" lat="48.136" lon="10.069"/><node id="3" lat="48.135" lon="10.069"/>'
             '<way id="9">' + '<nd ref="1"/><nd ref="2"/><nd ref="3"/>' * 333334 +
             '<nd ref="1"/><tag k="building" v="yes"/></way></osm>')
 PY
-  for f in scale.city.json vertex.city.json nan_height.osm long_way.osm; do
+  for f in scale.city.json vertex.city.json huge_height.osm huge_levels.osm long_way.osm; do
     city_scenario_on "$f" >"on_$f.yaml"
     timeout 30 "$corridor" check "on_$f.yaml" >out.txt 2>err.txt </dev/null
     local code=$?
