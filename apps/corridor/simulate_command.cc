@@ -137,9 +137,9 @@ int run_simulate(const SimulateFlags& flags) {
     options.simulation.memory_limit_bytes = limit - maps;
   }
 
-  // Ctrl-C, --time-limit and --memory-limit bound the set-up too (core/stop.h); the runs count
-  // their --time-limit from their own start (docs/cli.md).
-  const StopCondition stop(&interrupted(), flags.time_limit_s, flags.memory_limit_mib << 20);
+  // Ctrl-C and --memory-limit bound the set-up too (core/stop.h); --time-limit counts from the
+  // first run (docs/cli.md).
+  const StopCondition stop(&interrupted(), 0.0, flags.memory_limit_mib << 20);
   const PlanningSession session(std::move(*scenario), {flags.threads, &stop});
   if (const Status& setup = session.setup_status(); !setup) {
     std::fprintf(stderr, "corridor simulate: %s (set-up; no run was flown)\n",
