@@ -6,9 +6,10 @@
 #include <string>
 
 #include "commands.h"
-#include "corridor/problem/city_map.h"
+#include "corridor/core/stop.h"
 #include "corridor/io/scenario.h"
 #include "corridor/pipeline/planning_session.h"
+#include "corridor/problem/city_map.h"
 #include "corridor/report/city_figure.h"
 #include "flags.h"
 #include "report_text.h"
@@ -100,10 +101,15 @@ void print_city_import(const Scenario& s, std::FILE* out) {
 
 int run_check(const std::string& path, int threads, std::size_t max_nodes,
               const std::string& figure) {
-  auto scenario = load_scenario(path, {max_nodes});
+  // Ctrl-C ends the set-up within its polling interval (core/stop.h); check has no limits.
+  const StopCondition stop(&interrupted(), 0.0);
+  ScenarioLimits limits;
+  limits.max_nodes = max_nodes;
+  limits.stop = &stop;
+  auto scenario = load_scenario(path, limits);
   if (!scenario) {
     std::fprintf(stderr, "%s\n", scenario.error().message.c_str());
-    return kExitBadInput;
+    return stop.stopped() ? kExitInterrupted : kExitBadInput;
   }
   // check has no memory limit of its own (docs/cli.md: it never exits 3): a map that does not
   // fit is this file's problem, named as such.
@@ -112,6 +118,7 @@ int run_check(const std::string& path, int threads, std::size_t max_nodes,
   try {
     SessionOptions session_options;
     session_options.threads = threads;
+    session_options.stop = &stop;
     built.emplace(std::move(*scenario), session_options);
   } catch (const std::bad_alloc&) {
     std::fprintf(stderr,
@@ -124,6 +131,10 @@ int run_check(const std::string& path, int threads, std::size_t max_nodes,
     return kExitBadInput;
   }
   const PlanningSession& session = *built;
+  if (const Status& setup = session.setup_status(); !setup) {
+    std::fprintf(stderr, "%s: %s\n", path.c_str(), setup.error().message.c_str());
+    return kExitInterrupted;
+  }
   const Scenario& s = session.scenario();
   const OccupancyMap& map = session.map();
   const LatticeGeometry& g = map.geometry();

@@ -1,13 +1,17 @@
 // `corridor plan SCENARIO`: plans one mode set and writes the plan file.
+#include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <limits>
 #include <new>
+#include <optional>
 
 #include "commands.h"
 #include "corridor/core/files.h"
+#include "corridor/core/stop.h"
 #include "corridor/io/plan_io.h"
-#include "corridor/pipeline/contingency.h"
 #include "corridor/io/scenario.h"
+#include "corridor/pipeline/contingency.h"
 #include "corridor/pipeline/planning_session.h"
 #include "flags.h"
 #include "progress_display.h"
@@ -15,6 +19,13 @@
 
 namespace corridor::app {
 namespace {
+
+// As the search writes a time limit ("%.3f").
+std::string format_seconds(double s) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3f", s);
+  return text;
+}
 
 struct PlanFlags {
   std::string scenario;
@@ -35,7 +46,36 @@ struct PlanFlags {
   SearchFlags search;
 };
 
+// A plan with a status and no path: what a run writes when it ends before the search has one
+// (a set-up stopped by a limit, out of memory). The file is a valid corridor-plan/1 one.
+Plan status_plan(std::string scenario_name, const PlannerOptions& options, PlanReason reason,
+                 std::string message) {
+  Plan plan;
+  plan.scenario = std::move(scenario_name);
+  plan.modes = options.modes.name;
+  plan.execution_model = options.execution_model;
+  plan.status = PlanStatus::kBudgetExceeded;
+  plan.reason = reason;
+  plan.message = std::move(message);
+  return plan;
+}
+
+int write_status_plan(const Plan& plan, const std::string& output) {
+  std::fprintf(stderr, "corridor plan: %s\n", plan.message.c_str());
+  if (!output.empty()) {
+    if (Status written = write_plan(plan, output); !written) {
+      std::fprintf(stderr, "%s\n", written.error().message.c_str());
+      return written.error().code == ErrorCode::kInternal ? kExitInternal : kExitIo;
+    }
+    std::printf("wrote      %s\n", output.c_str());
+  }
+  return interrupted().load() ? kExitInterrupted : kExitBudget;
+}
+
 int run_plan(const PlanFlags& flags) {
+  // --time-limit, Ctrl-C and --memory-limit bound the whole run: reading a city map, the set-up
+  // and the search (core/stop.h); the search gets what the set-up left of the time.
+  const StopCondition stop(&interrupted(), flags.time_limit_s, flags.memory_limit_mib << 20);
   auto modes = parse_mode_set(flags.modes);
   if (!modes) {
     std::fprintf(stderr, "corridor plan: --modes: %s\n", modes.error().message.c_str());
@@ -45,7 +85,19 @@ int run_plan(const PlanFlags& flags) {
     std::fprintf(stderr, "%s\n", s.error().message.c_str());
     return kExitBadInput;
   }
-  auto scenario = load_scenario(flags.scenario, {flags.max_nodes});
+  ScenarioLimits limits;
+  limits.max_nodes = flags.max_nodes;
+  limits.stop = &stop;
+  auto scenario = load_scenario(flags.scenario, limits);
+  if (!scenario && scenario.error().code == ErrorCode::kBudgetExceeded) {
+    // Stopped while the city map was voxelized: the scenario's name is not known yet.
+    PlannerOptions unread;
+    unread.modes = *modes;
+    return write_status_plan(
+        status_plan(safe_file_name(std::filesystem::path(flags.scenario).stem().string()), unread,
+                    budget_reason(stop.cause()), scenario.error().message + " (no search was run)"),
+        flags.output);
+  }
   if (!scenario) {
     std::fprintf(stderr, "%s\n", scenario.error().message.c_str());
     return kExitBadInput;
@@ -76,33 +128,39 @@ int run_plan(const PlanFlags& flags) {
     const std::uint64_t maps =
         std::uint64_t(scenario->lattice.node_count()) * kApproxSessionBytesPerNode;
     if (maps >= limit) {
-      Plan refused;
-      refused.scenario = scenario->name;
-      refused.modes = options.modes.name;
-      refused.execution_model = options.execution_model;
-      refused.status = PlanStatus::kBudgetExceeded;
-      refused.reason = PlanReason::kMemoryLimit;
-      refused.message = "memory limit of " + std::to_string(flags.memory_limit_mib) +
-                        " MiB reached before the search: the map's " +
-                        std::to_string(scenario->lattice.node_count()) + " nodes need about " +
-                        format_bytes(double(maps)) + " for the map, availability maps, distance " +
-                        "field and cost-to-go (~" + std::to_string(kApproxSessionBytesPerNode) +
-                        " bytes per node)";
-      std::fprintf(stderr, "corridor plan: %s\n", refused.message.c_str());
-      if (!flags.output.empty()) {
-        if (Status written = write_plan(refused, flags.output); !written) {
-          std::fprintf(stderr, "%s\n", written.error().message.c_str());
-          return written.error().code == ErrorCode::kInternal ? kExitInternal : kExitIo;
-        }
-      }
-      return kExitBudget;
+      return write_status_plan(
+          status_plan(scenario->name, options, PlanReason::kMemoryLimit,
+                      "memory limit of " + std::to_string(flags.memory_limit_mib) +
+                          " MiB reached before the search: the map's " +
+                          std::to_string(scenario->lattice.node_count()) + " nodes need about " +
+                          format_bytes(double(maps)) +
+                          " for the map, availability maps, distance field and cost-to-go (~" +
+                          std::to_string(kApproxSessionBytesPerNode) + " bytes per node)"),
+          flags.output);
     }
     options.memory_limit_bytes = limit - maps;
   }
 
-  SessionOptions session_options;
-  session_options.threads = flags.threads;
-  const PlanningSession session(std::move(*scenario), session_options);
+  const std::string scenario_name = scenario->name;
+  std::optional<PlanningSession> built;
+  try {
+    SessionOptions session_options;
+    session_options.threads = flags.threads;
+    session_options.stop = &stop;
+    built.emplace(std::move(*scenario), session_options);
+  } catch (const std::bad_alloc&) {
+    return write_status_plan(
+        status_plan(scenario_name, options, PlanReason::kOutOfMemory,
+                    "out of memory during the set-up (map, availability maps, distance field or "
+                    "cost-to-go), before any --memory-limit was reached; no search was run (try "
+                    "--memory-limit below the memory available, or a coarser map)"),
+        flags.output);
+  }
+  const PlanningSession& session = *built;
+  if (!session.setup_status()) {
+    return write_status_plan(session.plan(options), flags.output);
+  }
+  if (flags.time_limit_s > 0.0) options.time_limit_s = std::max(stop.remaining_s(), 1e-3);
   // An occupied start or goal: the planner reports no path; say where it is written.
   if (Status endpoints = check_endpoints(session.scenario(), session.map()); !endpoints) {
     std::fprintf(stderr, "%s\n", endpoints.error().message.c_str());
@@ -119,15 +177,18 @@ int run_plan(const PlanFlags& flags) {
   } catch (const std::bad_alloc&) {
     // The machine (or ulimit -v) ran out before --memory-limit did: still a budget, and still a
     // plan file that says so, without the path (the search's state is gone).
-    plan = Plan{};
-    plan.scenario = session.scenario().name;
-    plan.modes = options.modes.name;
-    plan.execution_model = options.execution_model;
-    plan.status = PlanStatus::kBudgetExceeded;
-    plan.reason = PlanReason::kOutOfMemory;
-    plan.message =
-        "out of memory during the search, before any --memory-limit was reached (set "
-        "--memory-limit below the memory available to get the path to the closest state)";
+    plan = status_plan(session.scenario().name, options, PlanReason::kOutOfMemory,
+                       "out of memory during the search, before any --memory-limit was reached "
+                       "(set --memory-limit below the memory available to get the path to the "
+                       "closest state)");
+  }
+  // The search was given what the set-up left of --time-limit: name the whole.
+  if (const std::string search_limit = budget_words(PlanReason::kTimeLimit, options);
+      flags.time_limit_s > 0.0 && plan.reason == PlanReason::kTimeLimit &&
+      plan.message.rfind(search_limit, 0) == 0) {
+    plan.message = "time limit of " + format_seconds(flags.time_limit_s) + " s reached (" +
+                   format_seconds(session.setup_ms() / 1000.0) + " s of set-up, the rest for " +
+                   "the search)" + plan.message.substr(search_limit.size());
   }
   // The search states the limit it was given, the part left after the maps: name both. Its
   // message starts with budget_words (planner.h), so the rest is cut after them.
@@ -140,10 +201,11 @@ int run_plan(const PlanFlags& flags) {
   }
   print_plan_summary(plan, stdout);
   if (plan.contingency) {
-    std::printf("contingency %.1f %% of the smoothed nodes keep a safe INS-only landing (best of "
-                "%zu plan(s) within %.0f %% of the cheapest)\n",
-                100.0 * plan.contingency->fallback_share, plan.contingency->candidates,
-                100.0 * plan.contingency->tolerance);
+    std::printf(
+        "contingency %.1f %% of the smoothed nodes keep a safe INS-only landing (best of "
+        "%zu plan(s) within %.0f %% of the cheapest)\n",
+        100.0 * plan.contingency->fallback_share, plan.contingency->candidates,
+        100.0 * plan.contingency->tolerance);
   }
   if (!flags.output.empty()) {
     if (Status written = write_plan(plan, flags.output, {.record_time = flags.record_time});
@@ -175,7 +237,8 @@ void add_plan_command(CLI::App& app) {
       app.add_subcommand("plan",
                          "Plan a path with its navigation and guidance modes and print a summary; "
                          "exit 0 found, 2 no path, 3 budget exceeded.");
-  cmd->add_option("scenario", flags->scenario, "Scenario file (YAML, see docs/formats.md)")->required();
+  cmd->add_option("scenario", flags->scenario, "Scenario file (YAML, see docs/formats.md)")
+      ->required();
   cmd->add_option("--modes", flags->modes,
                   "Mode set: TEST1 (ins,gps; waypoint), TEST2 (+optical_flow), TEST3 (TEST1 + "
                   "wall_following), TEST4 (all), or nav=ins,gps;guid=waypoint")
@@ -194,12 +257,14 @@ void add_plan_command(CLI::App& app) {
       ->check(CLI::Range(1.0, 1e6))
       ->capture_default_str();
   cmd->add_option("--time-limit", flags->time_limit_s,
-                  "Stop after this many seconds of search with budget_exceeded (0: no limit)")
+                  "Stop after this many seconds with budget_exceeded, the set-up (city map, "
+                  "availability maps, distance field, cost-to-go) included (0: no limit)")
       ->check(number_in(0.0, kMaxSeconds))
       ->capture_default_str();
   cmd->add_option("--memory-limit", flags->memory_limit_mib,
-                  "Stop when the maps (estimated at ~126 bytes per node) and the search hold "
-                  "more than this many MiB, with budget_exceeded (0: no limit)")
+                  "Stop when the maps (estimated at ~126 bytes per node; during the set-up: the "
+                  "resident memory) and the search hold more than this many MiB, with "
+                  "budget_exceeded (0: no limit)")
       ->check(integer_in(0, kMaxMemoryMib))
       ->capture_default_str();
   add_search_flags(*cmd, flags->search);

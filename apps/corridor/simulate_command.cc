@@ -8,6 +8,7 @@
 
 #include "commands.h"
 #include "corridor/core/files.h"
+#include "corridor/core/stop.h"
 #include "corridor/io/plan_io.h"
 #include "corridor/io/scenario.h"
 #include "corridor/pipeline/planning_session.h"
@@ -35,8 +36,8 @@ struct SimulateFlags {
   bool quiet = false;
   std::string filter = "nominal";
   std::size_t max_nodes = default_max_nodes();
-  double time_limit_s = 0.0;                                    // 0: no limit
-  std::string events;  // --events FILE: fly blind and replanning (docs/replanning.md)
+  double time_limit_s = 0.0;  // 0: no limit
+  std::string events;         // --events FILE: fly blind and replanning (docs/replanning.md)
   std::uint64_t memory_limit_mib = default_memory_limit_mib();  // 0: no limit
 };
 
@@ -99,28 +100,28 @@ int run_with_events(const SimulateFlags& flags, const PlanningSession& session, 
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!report) return refused(report.error());
-  std::printf("simulated  %s with %zu event(s) of %s (%zu after the goal, ignored), %zu runs, "
-              "seed %llu, %.2f s\n",
-              flags.plan.c_str(), report->events.size(), flags.events.c_str(),
-              report->ignored_events, report->blind.runs,
-              static_cast<unsigned long long>(options.seed), seconds);
+  std::printf(
+      "simulated  %s with %zu event(s) of %s (%zu after the goal, ignored), %zu runs, "
+      "seed %llu, %.2f s\n",
+      flags.plan.c_str(), report->events.size(), flags.events.c_str(), report->ignored_events,
+      report->blind.runs, static_cast<unsigned long long>(options.seed), seconds);
   for (const ReplanStep& step : report->replans) {
     std::printf("replan     at node %zu (t = %.1f s), %zu observation(s): %s, %.1f ms\n",
                 step.at_node, step.t_s, step.observations, step.outcome.c_str(), step.time_ms);
   }
   for (const FlownMission* m : {&report->blind, &report->replanned}) {
-    std::printf("%-10s %6.1f m, %5.1f s (%.1f s INS-only), cost %.6g m^3: %zu of %zu runs "
-                "touched an obstacle, %.2f %% [%.2f, %.2f] %%\n",
-                m->name.c_str(), m->flight.length_m(), m->flight.duration_s(),
-                m->flight.ins_only_time_s(), m->cost_m3, m->collisions, m->runs,
-                100.0 * m->collision_rate, 100.0 * m->collision_ci.low,
-                100.0 * m->collision_ci.high);
+    std::printf(
+        "%-10s %6.1f m, %5.1f s (%.1f s INS-only), cost %.6g m^3: %zu of %zu runs "
+        "touched an obstacle, %.2f %% [%.2f, %.2f] %%\n",
+        m->name.c_str(), m->flight.length_m(), m->flight.duration_s(), m->flight.ins_only_time_s(),
+        m->cost_m3, m->collisions, m->runs, 100.0 * m->collision_rate, 100.0 * m->collision_ci.low,
+        100.0 * m->collision_ci.high);
   }
   if (!flags.output.empty()) {
-    const std::string path = flags.output.size() > 5 &&
-                                     flags.output.compare(flags.output.size() - 5, 5, ".json") == 0
-                                 ? flags.output
-                                 : flags.output + ".json";
+    const std::string path =
+        flags.output.size() > 5 && flags.output.compare(flags.output.size() - 5, 5, ".json") == 0
+            ? flags.output
+            : flags.output + ".json";
     if (Status s = write_file_atomically(path, event_flight_report_json(*report)); !s) {
       std::fprintf(stderr, "%s\n", s.error().message.c_str());
       return kExitIo;
@@ -146,8 +147,8 @@ int run_simulate(const SimulateFlags& flags) {
     return kExitBadInput;
   }
   if (!flags.events.empty()) {
-    if (Status s = refuse_overwriting_inputs(flags.output, {flags.plan, flags.scenario,
-                                                            flags.events}, "-o");
+    if (Status s = refuse_overwriting_inputs(flags.output,
+                                             {flags.plan, flags.scenario, flags.events}, "-o");
         !s) {
       std::fprintf(stderr, "%s\n", s.error().message.c_str());
       return kExitBadInput;
@@ -202,9 +203,18 @@ int run_simulate(const SimulateFlags& flags) {
     options.simulation.memory_limit_bytes = limit - maps;
   }
 
+  // Ctrl-C and --memory-limit bound the set-up too (core/stop.h); --time-limit counts from the
+  // first run (docs/cli.md).
+  const StopCondition stop(&interrupted(), 0.0, flags.memory_limit_mib << 20);
   SessionOptions session_options;
   session_options.threads = flags.threads;
+  session_options.stop = &stop;
   const PlanningSession session(std::move(*scenario), session_options);
+  if (const Status& setup = session.setup_status(); !setup) {
+    std::fprintf(stderr, "corridor simulate: %s (set-up; no run was flown)\n",
+                 setup.error().message.c_str());
+    return interrupted().load() ? kExitInterrupted : kExitBudget;
+  }
   if (Status endpoints = check_endpoints(session.scenario(), session.map()); !endpoints) {
     std::fprintf(stderr, "%s\n", endpoints.error().message.c_str());
     return kExitBadInput;

@@ -42,7 +42,7 @@ class ScenarioParser {
       : reader_(source),
         source_(source),
         limits_(limits),
-        city_(reader_, source, limits.max_nodes) {}
+        city_(reader_, source, limits.max_nodes, limits.stop) {}
 
   Result<Scenario> parse(const YAML::Node& root) {
     Scenario s;
@@ -660,7 +660,12 @@ Result<Scenario> parse_scenario(const std::string& yaml_text, const std::string&
                                 const ScenarioLimits& limits) {
   // yaml-cpp reports errors by throwing; none of it may escape, whatever the input.
   try {
-    return parse_checked(yaml_text, source, limits);
+    Result<Scenario> scenario = parse_checked(yaml_text, source, limits);
+    // A stop while the city map was voxelized: the limit, not the file, is why it failed.
+    if (limits.stop != nullptr && limits.stop->stopped()) {
+      return make_error(ErrorCode::kBudgetExceeded, source + ": " + limits.stop->message());
+    }
+    return scenario;
   } catch (const YAML::Exception& e) {
     return syntax_error(source, e);
   } catch (const std::bad_alloc&) {

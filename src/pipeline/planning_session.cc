@@ -20,13 +20,16 @@ double now_ms() {
 // Operating limits are airspace, not matter: the availability maps (GPS sky view, optical flow,
 // landmarks, walls) see the map without them.
 // An extension mode the vehicle does not have is not computed (its rule may cost set-up time).
-AvailabilityMaps compute_availability(const Scenario& s, const OccupancyMap& map, int threads) {
+AvailabilityMaps compute_availability(const Scenario& s, const OccupancyMap& map,
+                                      const SessionOptions& options) {
   AvailabilityParams params = s.availability;
   params.computed_modes =
       std::uint8_t(params.computed_modes & (kPaperNavigationModes | s.modes.navigation));
-  if (s.limits.empty()) return AvailabilityMaps::compute(map, s.landmarks, params, threads);
-  const OccupancyMap physical = build_occupancy_map(s, /*with_limits=*/false);
-  return AvailabilityMaps::compute(physical, s.landmarks, params, threads);
+  if (s.limits.empty()) {
+    return AvailabilityMaps::compute(map, s.landmarks, params, options.threads, options.stop);
+  }
+  const OccupancyMap physical = build_occupancy_map(s, /*with_limits=*/false, options.stop);
+  return AvailabilityMaps::compute(physical, s.landmarks, params, options.threads, options.stop);
 }
 
 // A georeferenced scenario's plan records its frame and every node's WGS84 position.
@@ -61,7 +64,7 @@ void keep_raw_unless_smoothing_pays(const PlanningContext& context, const Planne
 
 std::unique_ptr<SafetyTest> make_safety_test(const SessionOptions& options,
                                              const OccupancyMap& map) {
-  if (!options.safety_test) return std::make_unique<DistanceFieldSafetyTest>(map);
+  if (!options.safety_test) return std::make_unique<DistanceFieldSafetyTest>(map, options.stop);
   std::unique_ptr<SafetyTest> test = options.safety_test(map);
   // A programming error of the caller, not an input problem: the context needs an object.
   if (!test) throw std::invalid_argument("SessionOptions::safety_test returned null");
@@ -100,19 +103,37 @@ Result<std::unique_ptr<PlanningSession>> PlanningSession::create(Scenario scenar
 PlanningSession::PlanningSession(Scenario scenario, const SessionOptions& options)
     : construction_start_ms_(now_ms()),
       scenario_(std::move(scenario)),
-      map_(build_occupancy_map(scenario_)),
-      availability_(compute_availability(scenario_, map_, options.threads)),
+      map_(build_occupancy_map(scenario_, /*with_limits=*/true, options.stop)),
+      availability_(compute_availability(scenario_, map_, options)),
       safety_(make_safety_test(options, map_)),
       cost_(make_cost(options, scenario_)),
       context_{scenario_, map_, availability_, *safety_, *cost_} {
-  if (const auto goal = map_.geometry().nearest(scenario_.goal)) {
-    cost_to_go_ = CostToGo::compute(context_, map_.geometry().id(*goal));
+  const auto goal = map_.geometry().nearest(scenario_.goal);
+  if (goal && !stop_requested(options.stop, "set-up")) {
+    cost_to_go_ = CostToGo::compute(context_, map_.geometry().id(*goal), options.stop);
     context_.cost_to_go = &*cost_to_go_;
+  }
+  // Stages stop early but never run on: every stage after the one stopped saw the latched cause
+  // at its first poll.
+  if (options.stop != nullptr && options.stop->stopped()) {
+    setup_status_ = make_error(ErrorCode::kBudgetExceeded, options.stop->message());
+    setup_reason_ = budget_reason(options.stop->cause());
   }
   setup_ms_ = now_ms() - construction_start_ms_;
 }
 
 Plan PlanningSession::plan(const PlannerOptions& options) const {
+  if (!setup_status_) {
+    Plan plan;
+    plan.scenario = scenario_.name;
+    plan.modes = options.modes.name;
+    plan.execution_model = options.execution_model;
+    if (scenario_.georeference) plan.georeference = scenario_.georeference;
+    plan.status = PlanStatus::kBudgetExceeded;
+    plan.reason = setup_reason_;
+    plan.message = setup_status_.error().message + " (set-up; no search was run)";
+    return plan;
+  }
   return plan_in_context(context_, options);
 }
 

@@ -297,7 +297,8 @@ Status validate(const Scenario& s) {
   return c.status();
 }
 
-OccupancyMap build_occupancy_map(const Scenario& scenario, bool with_limits) {
+OccupancyMap build_occupancy_map(const Scenario& scenario, bool with_limits,
+                                 const StopCondition* stop) {
   const LatticeGeometry& g = scenario.lattice;
   OccupancyMap map = scenario.city ? scenario.city->map : OccupancyMap(g);
   if (scenario.terrain_elevation && !scenario.city) {
@@ -313,6 +314,7 @@ OccupancyMap build_occupancy_map(const Scenario& scenario, bool with_limits) {
   }
   const std::array<int, 3> sizes = {g.size.i, g.size.j, g.size.k};
   for (BoxObstacle box : scenario.boxes) {
+    if (stop_requested(stop, "labelled map (box obstacles)")) return map;
     bool overlaps = true;
     for (int a = 0; a < 3; ++a) {
       overlaps = overlaps && clip_to_lattice(g, box.min[a], box.max[a], a, sizes[std::size_t(a)]);

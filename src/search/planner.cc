@@ -618,6 +618,16 @@ std::string_view to_string(PlanReason reason) {
   return "unknown";
 }
 
+PlanReason budget_reason(StopCause cause) {
+  switch (cause) {
+    case StopCause::kInterrupted: return PlanReason::kInterrupted;
+    case StopCause::kTimeLimit: return PlanReason::kTimeLimit;
+    case StopCause::kMemoryLimit: return PlanReason::kMemoryLimit;
+    case StopCause::kNone: break;
+  }
+  return PlanReason::kNotRun;
+}
+
 bool is_budget(PlanReason reason) {
   switch (reason) {
     case PlanReason::kExpansionLimit:

@@ -23,3 +23,7 @@ corridor_add_test(search_pareto_test
 corridor_add_test(search_risk_test
   SOURCES risk_test.cc
   DEPENDS corridor::pipeline corridor::io corridor::simulation)
+
+corridor_add_test(search_setup_stop_test
+  SOURCES setup_stop_test.cc
+  DEPENDS corridor::pipeline corridor::io)

@@ -28,6 +28,7 @@
 
 #include "corridor/core/files.h"
 #include "corridor/core/result.h"
+#include "corridor/core/stop.h"
 #include "corridor/problem/scenario.h"
 
 namespace corridor {
@@ -54,6 +55,9 @@ struct ScenarioLimits {
   // Node x landmark pairs the landmark-visibility map tests (a view check each, a ray through
   // the lattice for those in view; ~25 ns a pair measured), and the lists it keeps.
   double max_landmark_pairs = 4e8;
+  // Polled while a city map is voxelized or resampled; when it stops the run, load_scenario
+  // fails with kBudgetExceeded and the condition's message (the file named).
+  const StopCondition* stop = nullptr;
 };
 
 // Reads and validates a scenario file.

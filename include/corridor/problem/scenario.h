@@ -20,6 +20,7 @@
 #include "corridor/core/georeference.h"
 #include "corridor/core/modes.h"
 #include "corridor/core/result.h"
+#include "corridor/core/stop.h"
 #include "corridor/core/types.h"
 #include "corridor/guidance/execution_model.h"
 #include "corridor/map/lattice.h"
@@ -119,7 +120,9 @@ std::size_t default_max_nodes();
 // Builds the labelled lattice: terrain (or the city map) first, then the boxes in file order,
 // then the operating limits (unless `with_limits` is false: the physical map, which the
 // availability maps see).
-OccupancyMap build_occupancy_map(const Scenario& scenario, bool with_limits = true);
+// `stop` is polled per box; a stopped map lacks the later boxes (check stop->stopped()).
+OccupancyMap build_occupancy_map(const Scenario& scenario, bool with_limits = true,
+                                 const StopCondition* stop = nullptr);
 
 // Refuses a start or goal whose nearest node is outside the lattice or occupied, naming the
 // endpoint, the node and its label (with the file position of the key when known).

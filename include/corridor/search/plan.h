@@ -10,6 +10,7 @@
 
 #include "corridor/core/georeference.h"
 #include "corridor/core/modes.h"
+#include "corridor/core/stop.h"
 #include "corridor/core/types.h"
 #include "corridor/core/wall.h"
 #include "corridor/guidance/execution_model.h"
@@ -52,6 +53,9 @@ enum class PlanReason {
 std::string_view to_string(PlanReason reason);
 // Whether `reason` is one of the budget reasons (the status is then budget_exceeded).
 bool is_budget(PlanReason reason);
+// The budget reason of a stopped run (core/stop.h): kInterrupted, kTimeLimit or kMemoryLimit;
+// kNotRun for StopCause::kNone.
+PlanReason budget_reason(StopCause cause);
 
 struct PlanNode {
   NodeIndex index;
