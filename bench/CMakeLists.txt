@@ -13,12 +13,13 @@ corridor_add_benchmark(edge_propagation_benchmark SOURCES edge_propagation_bench
 corridor_add_benchmark(grid_astar_benchmark SOURCES grid_astar_benchmark.cc DEPENDS corridor::baseline)
 target_compile_definitions(grid_astar_benchmark PRIVATE CORRIDOR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 corridor_add_benchmark(planner_benchmark SOURCES planner_benchmark.cc
-  DEPENDS corridor::pipeline corridor::baseline)
+  DEPENDS corridor::pipeline corridor::io corridor::baseline)
 target_compile_definitions(planner_benchmark PRIVATE
   CORRIDOR_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 corridor_add_benchmark(city_import_benchmark SOURCES city_import_benchmark.cc DEPENDS corridor::city)
 target_compile_definitions(city_import_benchmark PRIVATE CORRIDOR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-corridor_add_benchmark(replan_benchmark SOURCES replan_benchmark.cc DEPENDS corridor::pipeline)
+corridor_add_benchmark(replan_benchmark SOURCES replan_benchmark.cc
+  DEPENDS corridor::pipeline corridor::io)
 target_compile_definitions(replan_benchmark PRIVATE
   CORRIDOR_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 # The scaling figure of docs/performance.md (not a benchmark: draws what scripts/scaling.sh measured).

@@ -7,6 +7,7 @@
 #include "commands.h"
 #include "corridor/core/files.h"
 #include "corridor/io/plan_io.h"
+#include "corridor/io/scenario.h"
 #include "corridor/pipeline/replan.h"
 #include "flags.h"
 #include "report_text.h"
@@ -52,7 +53,9 @@ int run_replan(const ReplanFlags& flags) {
     std::fprintf(stderr, "%s\n", plan.error().message.c_str());
     return kExitBadInput;
   }
-  auto scenario = load_scenario(flags.scenario, {flags.max_nodes});
+  ScenarioLimits limits;
+  limits.max_nodes = flags.max_nodes;
+  auto scenario = load_scenario(flags.scenario, limits);
   if (!scenario) {
     std::fprintf(stderr, "%s\n", scenario.error().message.c_str());
     return kExitBadInput;
@@ -83,7 +86,9 @@ int run_replan(const ReplanFlags& flags) {
   const double t0 =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now().time_since_epoch())
           .count();
-  const PlanningSession session(std::move(*scenario), {flags.threads});
+  SessionOptions session_options;
+  session_options.threads = flags.threads;
+  const PlanningSession session(std::move(*scenario), session_options);
   const double setup_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now().time_since_epoch())
           .count() -

@@ -55,7 +55,7 @@ int main() {
   const corridor::Plan plan = session.plan(options);
 
   std::printf("scenario  %s, modes %s, execution model %s\n", plan.scenario.c_str(),
-              plan.modes.c_str(), plan.execution_model.c_str());
+              plan.modes.c_str(), std::string(corridor::to_string(plan.execution_model)).c_str());
   std::printf("status    %s\n", std::string(corridor::to_string(plan.status)).c_str());
   if (plan.status != corridor::PlanStatus::kFound) {
     std::printf("reason    %s\n", plan.message.c_str());

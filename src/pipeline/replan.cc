@@ -56,12 +56,7 @@ std::optional<StartState> start_state_of(const Plan& plan) {
 
 Result<PlannerOptions> planner_options_of(const Plan& plan) {
   PlannerOptions options;
-  const auto model = parse_execution_model(plan.execution_model);
-  if (!model) {
-    return invalid("the plan's execution_model '" + plan.execution_model +
-                   "' is not paper or joint");
-  }
-  options.execution_model = *model;
+  options.execution_model = plan.execution_model;  // the plan reader refuses an unknown model
   Result<ModeSet> modes = parse_mode_set(plan.modes);
   if (!modes) return invalid("the plan's modes: " + modes.error().message);
   options.modes = *modes;

@@ -120,8 +120,9 @@ Result<BenchmarkResult> run_benchmark(const BenchmarkOptions& options,
                             "'s scenario does; their plans would overwrite each other (give "
                             "each scenario its own name)");
     }
-    const PlanningSession session(std::move(*scenario),
-                                  SessionOptions{.threads = 1, .stop = &stop});
+    SessionOptions session_options;
+    session_options.stop = &stop;
+    const PlanningSession session(std::move(*scenario), session_options);
     if (!session.setup_status()) break;
     std::vector<BenchmarkRow> rows;
     std::vector<PlannerOptions> runs;

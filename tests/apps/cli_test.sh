@@ -500,13 +500,17 @@ CliIssue12.BenchInterruptedLeavesWhatItDidNotProduce() {
   # Earlier plans of every run (cut at 2000 expansions: quick, and different from a full run).
   # TEST4 first: planning it takes longer than the 3 s before Ctrl-C (CliPlan.CtrlC...).
   local flags=(--modes TEST4,TEST1 --execution-model joint --jobs 1 -o out)
+  local started=$(date +%s.%N)
   run 3 bench "$downtown" "${flags[@]}" --max-expansions 2000
+  # That run is about one set-up: Ctrl-C goes in at 1.5 times it, after the set-up and early in
+  # the TEST4 search (about 4 s alone), on a quiet machine as on a loaded one.
+  local wait_s
+  wait_s=$(python3 -c 'import sys, time; print(round(1.5 * (time.time() - float(sys.argv[1])) + 0.5, 2))' "$started")
   mkdir before && cp out/plans/*.json before/ || fail "no earlier plans"
   [ "$(ls before | wc -l)" -eq 2 ] || fail "expected 2 earlier plans: $(ls before)"
   "$corridor" bench "$downtown" "${flags[@]}" >out.txt 2>err.txt &
   local pid=$!
-  # After the set-up (about 1 s, more on a loaded machine), inside the TEST4 search.
-  sleep 6
+  sleep "$wait_s"
   kill -INT "$pid"
   wait "$pid"
   local code=$?

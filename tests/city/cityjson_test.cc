@@ -276,7 +276,8 @@ TEST(CityJsonHostile, SizeAndNestingCaps) {
   tiny.max_file_bytes = 1000;
   const Result<CityModel> m = read_cityjson(city_file("delft.json"), tiny);
   ASSERT_FALSE(m.ok());
-  expect_has(m.error().message, "delft.json: file of 1464527 bytes is larger than the limit");
+  expect_has(m.error().message,
+             "delft.json: the file is 1.4 MiB, more than the 1000 bytes a CityJSON file may have");
   const Result<CityModel> missing = read_cityjson(city_file("no_such_file.json"));
   ASSERT_FALSE(missing.ok());
   EXPECT_EQ(missing.error().code, ErrorCode::kIo);

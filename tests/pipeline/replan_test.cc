@@ -279,18 +279,9 @@ TEST(Contingency, FallbackShareAndChoiceWithinTolerance) {
   }
   const Plan zero = plan_with_contingency(canyon(), options, {0.0, 3});
   ASSERT_TRUE(zero.contingency);
-  EXPECT_EQ(plan_to_json(Plan{zero.scenario,
-                              zero.modes,
-                              zero.execution_model,
-                              zero.status,
-                              zero.message,
-                              zero.raw,
-                              zero.smoothed,
-                              zero.stats,
-                              zero.georeference,
-                              {},
-                              {}}),
-            plan_to_json(plan));
+  Plan without_contingency = zero;
+  without_contingency.contingency.reset();
+  EXPECT_EQ(plan_to_json(without_contingency), plan_to_json(plan));
   EXPECT_DOUBLE_EQ(zero.contingency->fallback_share, fallback_share(fallback));
   const Plan chosen = plan_with_contingency(canyon(), options, {0.25, 3});
   ASSERT_TRUE(chosen.contingency);

@@ -4,7 +4,7 @@ corridor_add_test(report_test
 
 corridor_add_test(experiment_test
   SOURCES experiment_test.cc
-  DEPENDS corridor::pipeline)
+  DEPENDS corridor::pipeline corridor::io)
 
 corridor_add_test(timing_test
   SOURCES timing_test.cc

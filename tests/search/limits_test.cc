@@ -16,6 +16,14 @@
 namespace corridor {
 namespace {
 
+// SessionOptions with `threads` and `stop` set, the injection points left empty.
+SessionOptions session_options(int threads, const StopCondition* stop = nullptr) {
+  SessionOptions options;
+  options.threads = threads;
+  options.stop = stop;
+  return options;
+}
+
 std::string block_city_yaml() {
   std::ostringstream y;
   y << "name: limits-city\n"
@@ -40,7 +48,7 @@ const PlanningSession& session() {
       ADD_FAILURE() << scenario.error().message;
       std::abort();
     }
-    return PlanningSession(std::move(*scenario), {2});
+    return PlanningSession(std::move(*scenario), session_options(2));
   }();
   return s;
 }

@@ -16,6 +16,14 @@
 namespace corridor {
 namespace {
 
+// SessionOptions with `threads` and `stop` set, the injection points left empty.
+SessionOptions session_options(int threads, const StopCondition* stop = nullptr) {
+  SessionOptions options;
+  options.threads = threads;
+  options.stop = stop;
+  return options;
+}
+
 // 60 x 60 x 12 = 43,200 nodes: two buildings, landmarks, open sky.
 Scenario test_scenario() {
   const std::string text = R"(name: stops
@@ -45,7 +53,7 @@ PlannerOptions test1() {
 TEST(SetupStop, CtrlCBeforeTheSetUpEndsEveryStageWithABudgetPlan) {
   std::atomic<bool> cancel{true};
   const StopCondition stop(&cancel, 0.0);
-  const PlanningSession session(test_scenario(), {1, &stop});
+  const PlanningSession session(test_scenario(), session_options(1, &stop));
   ASSERT_FALSE(session.setup_status());
   EXPECT_EQ(session.setup_status().error().code, ErrorCode::kBudgetExceeded);
   // The first stage polled is the labelled map's first box.
@@ -108,8 +116,8 @@ TEST(SetupStop, EachStageStopsConservatively) {
 TEST(SetupStop, AConditionThatNeverFiresChangesNoByte) {
   std::atomic<bool> cancel{false};
   const StopCondition stop(&cancel, 1e6, std::uint64_t(1) << 40);
-  const PlanningSession with(test_scenario(), {2, &stop});
-  const PlanningSession without(test_scenario(), {2});
+  const PlanningSession with(test_scenario(), session_options(2, &stop));
+  const PlanningSession without(test_scenario(), session_options(2));
   ASSERT_TRUE(with.setup_status());
   const Plan a = with.plan(test1());
   const Plan b = without.plan(test1());

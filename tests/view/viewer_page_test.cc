@@ -168,13 +168,16 @@ TEST(ViewerScene, CarriesWhatThePlannerSaw) {
   const std::vector<std::uint8_t> bytes =
       decode_base64(scene["availability"]["nodes"].get<std::string>());
   ASSERT_EQ(bytes.size(), w.map.geometry().node_count());
+  // The wall bit follows the navigation modes' bits (one per registered mode).
+  const unsigned wall_bit = 1u << unsigned(kNavigationModeCount);
+  EXPECT_EQ(scene["availability"]["bits"]["wall"].get<unsigned>(), wall_bit);
   std::size_t gps_denied_free = 0;
   for (std::size_t id = 0; id < bytes.size(); ++id) {
     const NodeId n = NodeId(id);
-    const std::uint8_t expected = w.map.occupied(n)
-                                      ? 0
-                                      : std::uint8_t(w.availability.navigation_mask(n) |
-                                                     (w.availability.wall_in_range(n) ? 16 : 0));
+    const std::uint8_t expected =
+        w.map.occupied(n) ? 0
+                          : std::uint8_t(w.availability.navigation_mask(n) |
+                                         (w.availability.wall_in_range(n) ? wall_bit : 0u));
     ASSERT_EQ(bytes[id], expected) << "node " << id;
     if (!w.map.occupied(n) && !w.availability.available(n, NavigationMode::kGps)) {
       ++gps_denied_free;
@@ -284,7 +287,7 @@ SimulationReport report_with_tracks() {
   SimulationReport report;
   report.scenario = "test-canyon";
   report.plan_modes = "TEST4";
-  report.plan.execution_model = ExecutionModelKind::kJoint;
+  report.plan_execution_model = "joint";
   report.runs = 2;
   report.requested_runs = 2;
   report.json_trajectories = 5;
