@@ -206,6 +206,7 @@ Result<EventFlightReport> fly_with_events(const PlanningSession& session, const 
   }
   append(current.smoothed, flown.empty() ? 0 : 1, current.smoothed.nodes.size(), flown);
   std::vector<PathStep> steps;
+  steps.reserve(flown.size());
   for (const FlownStep& s : flown) steps.push_back(s.step);
   Result<Flight> replanned = flight_from_steps(session, steps, "replanned");
   if (!replanned) return replanned.error();

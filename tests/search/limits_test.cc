@@ -12,17 +12,12 @@
 
 #include "corridor/io/scenario.h"
 #include "corridor/pipeline/planning_session.h"
+#include "support/session_options.h"
 
 namespace corridor {
 namespace {
 
-// SessionOptions with `threads` and `stop` set, the injection points left empty.
-SessionOptions session_options(int threads, const StopCondition* stop = nullptr) {
-  SessionOptions options;
-  options.threads = threads;
-  options.stop = stop;
-  return options;
-}
+using testing::session_options;
 
 std::string block_city_yaml() {
   std::ostringstream y;

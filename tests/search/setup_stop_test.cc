@@ -12,17 +12,12 @@
 #include "corridor/pipeline/planning_session.h"
 #include "corridor/safety/safety.h"
 #include "corridor/search/cost_to_go.h"
+#include "support/session_options.h"
 
 namespace corridor {
 namespace {
 
-// SessionOptions with `threads` and `stop` set, the injection points left empty.
-SessionOptions session_options(int threads, const StopCondition* stop = nullptr) {
-  SessionOptions options;
-  options.threads = threads;
-  options.stop = stop;
-  return options;
-}
+using testing::session_options;
 
 // 60 x 60 x 12 = 43,200 nodes: two buildings, landmarks, open sky.
 Scenario test_scenario() {
