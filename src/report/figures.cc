@@ -981,8 +981,10 @@ AvailabilityFigureLayout availability_figure_layout(const PlanningSession& sessi
   layout.kinds = availability_panels(session.scenario());
   layout.panels.resize(layout.kinds.size());
   for (std::size_t panel = 0; panel < layout.kinds.size(); ++panel) {
+    // Two panels a row: the row is the whole part of panel / 2.
+    const std::size_t row_index = panel / 2;
     const double column = double(panel % 2);
-    const double row = double(panel / 2);
+    const double row = double(row_index);
     const double top = kFigureHeaderPx + kTitlePx + row * (kTitlePx + height + kAxisMarginPx);
     layout.panels[panel] = {column * kPanelWidthPx + kPlotLeftPx,
                             top,
