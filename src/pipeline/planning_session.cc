@@ -1,21 +1,15 @@
 #include "corridor/pipeline/planning_session.h"
 
-#include <chrono>
 #include <stdexcept>
 #include <string>
 
+#include "clock.h"
 #include "corridor/problem/city_map.h"
 #include "corridor/search/risk.h"
 #include "corridor/smoothing/smoother.h"
 
 namespace corridor {
 namespace {
-
-double now_ms() {
-  return std::chrono::duration<double, std::milli>(
-             std::chrono::steady_clock::now().time_since_epoch())
-      .count();
-}
 
 // Operating limits are airspace, not matter: the availability maps (GPS sky view, optical flow,
 // landmarks, walls) see the map without them.

@@ -1,17 +1,12 @@
 #include "corridor/pipeline/replan.h"
 
-#include <chrono>
 #include <cmath>
 #include <string>
 
+#include "clock.h"
+
 namespace corridor {
 namespace {
-
-double now_ms() {
-  return std::chrono::duration<double, std::milli>(
-             std::chrono::steady_clock::now().time_since_epoch())
-      .count();
-}
 
 Error invalid(std::string message) {
   return make_error(ErrorCode::kInvalidInput, std::move(message));
