@@ -56,12 +56,11 @@ test: build
 # up to ~10 times their Release time, so the per-test timeout is 900 s here (the slowest took
 # 224 s, docs/reliability.md). -g1 (line tables only) keeps file:line in the stack traces and
 # compiles faster than -g (planner.cc: 67 s against 92 to 134 s, objects 8 MB against 22 MB).
-# SANITIZE_EXCLUDE is a ctest -E regex; by default the two tests whose code under test is not
-# corridor's: the viewer's browser test (chromium drives the page; the C++ that writes it runs
-# sanitized in CliView.* and ViewerPage.*) and the install-and-consume test (cmake --install and a
-# rebuild of the example; the in-tree example runs sanitized).
+# SANITIZE_EXCLUDE is a ctest -E regex, by default the tests named in tests/sanitize-exclude.txt
+# (with the reason for each: the code they run is run sanitized by smaller tests too).
 SANITIZE_BUILD ?= build-sanitize
-SANITIZE_EXCLUDE ?= ^(view_browser|Package\.InstallAndBuildExampleAgainstIt)$$
+SANITIZE_EXCLUDE ?= ^($(shell sed -e 's/\#.*//' -e 's/[[:space:]]*$$//' -e '/^$$/d' \
+  tests/sanitize-exclude.txt | paste -sd '|'))$$
 test-sanitize: deps
 	@cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo \
 	  "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1" -DCORRIDOR_SANITIZE=ON \

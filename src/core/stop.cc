@@ -4,8 +4,27 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cstddef>
 #include <cstdio>
 #include <limits>
+
+// AddressSanitizer's resident set is mostly its own: shadow memory (an eighth of the heap and
+// stack), redzones around every block and a quarantine of freed blocks (256 MB by default) that
+// grows with every free. A ceiling on that would stop the sanitized runs of the tests long
+// before the program's own memory reaches it, so under ASan the figure is the heap the program
+// holds (what the allocator handed out and was not given back).
+#if defined(__SANITIZE_ADDRESS__)
+#define CORRIDOR_MEMORY_IS_HEAP_BYTES 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define CORRIDOR_MEMORY_IS_HEAP_BYTES 1
+#endif
+#endif
+#if defined(CORRIDOR_MEMORY_IS_HEAP_BYTES)
+// Declared here: clang ships <sanitizer/allocator_interface.h>, gcc 12 does not, and both
+// runtimes export the function.
+extern "C" std::size_t __sanitizer_get_current_allocated_bytes();
+#endif
 
 namespace corridor {
 namespace {
@@ -25,6 +44,9 @@ std::string mib_text(std::uint64_t bytes) { return std::to_string(bytes >> 20); 
 }  // namespace
 
 std::uint64_t resident_memory_bytes() {
+#if defined(CORRIDOR_MEMORY_IS_HEAP_BYTES)
+  return std::uint64_t(__sanitizer_get_current_allocated_bytes());
+#else
   const int fd = ::open("/proc/self/statm", O_RDONLY | O_CLOEXEC);
   if (fd < 0) return 0;
   char text[128];
@@ -37,6 +59,7 @@ std::uint64_t resident_memory_bytes() {
   if (std::sscanf(text, "%llu %llu", &size_pages, &resident_pages) != 2) return 0;
   const long page = ::sysconf(_SC_PAGESIZE);
   return page > 0 ? std::uint64_t(resident_pages) * std::uint64_t(page) : 0;
+#endif
 }
 
 StopCondition::StopCondition(const std::atomic<bool>* cancel, double time_limit_s,

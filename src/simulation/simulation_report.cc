@@ -86,6 +86,9 @@ Result<SimulationReport> simulate_plan(const PlanningSession& session, const Pla
       case SimulationStop::kCancelled:
         why = "interrupted";
         break;
+      case SimulationStop::kOutOfMemory:
+        why = "out of memory";
+        break;
       case SimulationStop::kNone:
         break;
     }

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <memory>
+#include <new>
 #include <span>
 #include <thread>
 
@@ -299,6 +300,8 @@ std::string_view to_string(SimulationStop stop) {
       return "memory limit";
     case SimulationStop::kCancelled:
       return "interrupted";
+    case SimulationStop::kOutOfMemory:
+      return "out of memory";
   }
   return "none";
 }
@@ -397,6 +400,7 @@ Result<MonteCarloResult> simulate_flight(const PlanningContext& context, const F
   // `--runs 3000000 --time-limit 1` allocated (and zeroed) 2.6 GB before the first run (issue
   // 12). Each batch is sized by one thread before the workers start on it.
   std::size_t batch_end = 0;
+  std::atomic<std::size_t> first_unfinished_run{runs};
   // A run is taken from the counter only after the checks, and once taken it is flown: the runs
   // flown are always 0 .. next_run - 1.
   const auto worker = [&] {
@@ -418,16 +422,32 @@ Result<MonteCarloResult> simulate_flight(const PlanningContext& context, const F
       } while (!next_run.compare_exchange_weak(run, run + 1));
       std::vector<Vec3>* trajectory =
           run < result.trajectories.size() ? &result.trajectories[run] : nullptr;
-      loop.fly(run, &result.errors[run * result.node_count], result.outcomes[run], trajectory);
+      try {
+        loop.fly(run, &result.errors[run * result.node_count], result.outcomes[run], trajectory);
+      } catch (const std::bad_alloc&) {
+        // An exception leaving a std::thread would terminate the program and lose every run
+        // flown: this run is unfinished, so the runs kept end before it.
+        std::size_t first = first_unfinished_run.load();
+        while (run < first && !first_unfinished_run.compare_exchange_weak(first, run)) {
+        }
+        stop_with(SimulationStop::kOutOfMemory);
+        return;
+      }
       if (progress.active()) progress.report({flight.name, ++runs_flown, runs});
     }
   };
   const int threads = std::max(1, options.threads);
   constexpr std::size_t kFirstBatch = 256;
   while (batch_end < runs && stop.load() == int(SimulationStop::kNone)) {
-    batch_end = std::min(runs, batch_end == 0 ? kFirstBatch : 2 * batch_end);
-    result.errors.resize(batch_end * result.node_count);
-    result.outcomes.resize(batch_end);
+    const std::size_t next_batch_end = std::min(runs, batch_end == 0 ? kFirstBatch : 2 * batch_end);
+    try {
+      result.errors.resize(next_batch_end * result.node_count);
+      result.outcomes.resize(next_batch_end);
+    } catch (const std::bad_alloc&) {
+      stop_with(SimulationStop::kOutOfMemory);  // the records of the runs flown are intact
+      break;
+    }
+    batch_end = next_batch_end;
     if (threads == 1) {
       worker();
     } else {
@@ -442,10 +462,12 @@ Result<MonteCarloResult> simulate_flight(const PlanningContext& context, const F
       return make_error(ErrorCode::kBudgetExceeded,
                         why == SimulationStop::kCancelled
                             ? std::string("simulation interrupted")
+                        : why == SimulationStop::kOutOfMemory
+                            ? std::string("simulation stopped: out of memory")
                             : "simulation stopped: " + std::string(to_string(why)) + " reached");
     }
     result.stop = why;
-    result.keep_first(std::min(next_run.load(), runs));
+    result.keep_first(std::min({next_run.load(), first_unfinished_run.load(), runs}));
   }
   return result;
 }

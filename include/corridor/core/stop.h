@@ -83,6 +83,8 @@ inline bool stop_requested(const StopCondition* stop, std::string_view stage) {
 }
 
 // Resident memory of this process in bytes, from /proc/self/statm (0 where it cannot be read).
+// Under AddressSanitizer, whose shadow memory and quarantine make up most of the resident set,
+// it is the heap the program holds instead (src/core/stop.cc says why).
 std::uint64_t resident_memory_bytes();
 
 }  // namespace corridor

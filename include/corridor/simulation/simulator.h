@@ -73,6 +73,7 @@ enum class SimulationStop {
   kTimeLimit,    // SimulationOptions::time_limit_s ran out
   kMemoryLimit,  // the run records of every run would not fit memory_limit_bytes
   kCancelled,    // *cancel became true (Ctrl-C)
+  kOutOfMemory,  // an allocation failed before any limit: the runs completed before it are kept
 };
 std::string_view to_string(SimulationStop stop);  // "none", "time limit", "memory limit", ...
 
