@@ -3,7 +3,8 @@ if(NOT CORRIDOR_BUILD_FIGURES)
   return()
 endif()
 corridor_add_library(report
-  SOURCES drawing.cc figures.cc benchmark.cc benchmark_report.cc timing.cc city_figure.cc
+  SOURCES drawing.cc figure_style.cc figure_legend.cc plan_figure.cc availability_figure.cc
+          benchmark.cc benchmark_report.cc timing.cc city_figure.cc
           simulation_figure.cc
   DEPENDS corridor::pipeline corridor::io corridor::simulation corridor::baseline
     PkgConfig::CAIRO)

@@ -41,14 +41,7 @@ bool is_vertical(const city::CitySurface& s) {
 }
 
 void ring_path(cairo_t* cr, const ViewBox& box, const std::vector<Vec3>& ring) {
-  for (std::size_t a = 0; a < ring.size(); ++a) {
-    const Vec2 p = box.to_pixel(ring[a].x(), ring[a].y());
-    if (a == 0) {
-      cairo_move_to(cr, p.x(), p.y());
-    } else {
-      cairo_line_to(cr, p.x(), p.y());
-    }
-  }
+  report_detail::append_polyline(cr, box, ring);
   cairo_close_path(cr);
 }
 

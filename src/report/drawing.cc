@@ -210,6 +210,17 @@ double nice_step(double px_per_m, double min_px) {
   }
 }
 
+void append_polyline(cairo_t* cr, const ViewBox& box, const std::vector<Vec3>& points) {
+  for (std::size_t a = 0; a < points.size(); ++a) {
+    const Vec2 p = box.to_pixel(points[a].x(), points[a].y());
+    if (a == 0) {
+      cairo_move_to(cr, p.x(), p.y());
+    } else {
+      cairo_line_to(cr, p.x(), p.y());
+    }
+  }
+}
+
 void draw_axes(cairo_t* cr, const ViewBox& box, std::string_view h_label,
                std::string_view v_label) {
   constexpr double kTickPx = 5.0;

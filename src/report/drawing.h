@@ -58,6 +58,9 @@ bool append_ellipse(cairo_t* cr, const Vec2& centre_px, const Mat2& shape_px,
 // The shape of an ellipse of world shape `shape_m` (h, v axes, metres^2) in pixels of `box`.
 Mat2 to_pixel_shape(const ViewBox& box, const Mat2& shape_m);
 
+// Appends the top view (x, y) of `points` as an open subpath (the caller closes or strokes it).
+void append_polyline(cairo_t* cr, const ViewBox& box, const std::vector<Vec3>& points);
+
 // Tick marks with labels in metres on the bottom (h) and left (v) sides of `box`, the frame
 // around it, and the axis labels.
 void draw_axes(cairo_t* cr, const ViewBox& box, std::string_view h_label, std::string_view v_label);

@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <string>
 
 #include "corridor/report/figures.h"
 #include "drawing.h"
+#include "figure_style.h"
 
 // The simulation figure: one top view per flight with the predicted corridors and the true paths.
 
@@ -14,20 +16,21 @@ namespace {
 
 using report_detail::Align;
 using report_detail::draw_text;
+using report_detail::kAxisMarginPx;
+using report_detail::kInk;
 using report_detail::set_colour;
 
+// The plan figure's margins and inks (figure_style.h); the plots fit each flight's extent.
 constexpr double kMaxPlotWidthPx = 560.0;
 constexpr double kMinPlotWidthPx = 330.0;
 constexpr double kMaxPlotHeightPx = 760.0;
-constexpr double kPanelLeftPx = 74.0;
+constexpr double kPanelLeftPx = report_detail::kPlotLeftPx;
 constexpr double kPanelRightPx = 24.0;
 constexpr double kHeaderPx = 50.0;
 constexpr double kPanelTitlePx = 50.0;
-constexpr double kAxisMarginPx = 52.0;
 constexpr double kLegendPx = 120.0;
 constexpr double kMarginM = 10.0;
 
-constexpr Rgb kInk{0, 0, 0};
 constexpr Rgb kTrajectory{40, 40, 40};
 constexpr Rgb kCollided{200, 20, 20};
 constexpr Rgb kPaperCorridor{215, 110, 0};
@@ -106,24 +109,24 @@ void draw_obstacles(cairo_t* cr, const PlanningSession& session, const PanelGeom
   const int columns = p.cells.i1 - p.cells.i0 + 1;
   const int rows = p.cells.j1 - p.cells.j0 + 1;
   report_detail::Raster raster(columns, rows);
-  const double k_span = std::max(1, g.size.k - 1);
   for (int j = p.cells.j0; j <= p.cells.j1; ++j) {
     for (int i = p.cells.i0; i <= p.cells.i1; ++i) {
-      for (int k = g.size.k - 1; k >= 0; --k) {
-        const Label label = map.label(NodeIndex{i, j, k});
-        if (is_occupied(label) && label != Label::kGround) {
-          raster.set(i - p.cells.i0, p.cells.j1 - j, obstacle_top_colour(k / k_span));
-          break;
-        }
+      const int top = report_detail::highest_obstacle_layer(map, i, j);
+      if (top >= 0) {
+        raster.set(i - p.cells.i0, p.cells.j1 - j, report_detail::obstacle_colour_of_layer(g, top));
       }
     }
   }
   raster.draw(cr, p.box);
 }
 
+// Which predicted covariance of a corridor sample a drawing shows.
+enum class CorridorModel { kJoint, kPaper };
+
 // Left and right edges of a corridor: the 2-sigma half-width of the horizontal position
 // covariance across the leg direction.
-void stroke_corridor_edges(cairo_t* cr, const ViewBox& box, const FlightReport& f, bool paper) {
+void stroke_corridor_edges(cairo_t* cr, const ViewBox& box, const FlightReport& f,
+                           CorridorModel model) {
   for (const double side : {-1.0, 1.0}) {
     bool drawing = false;
     for (const CorridorSample& s : f.corridor) {
@@ -133,7 +136,7 @@ void stroke_corridor_edges(cairo_t* cr, const ViewBox& box, const FlightReport& 
         continue;
       }
       const Vec2 normal = Vec2(-along.y(), along.x()).normalized();
-      const Mat2 e = (paper ? s.E_paper : s.E_joint).topLeftCorner<2, 2>();
+      const Mat2 e = (model == CorridorModel::kPaper ? s.E_paper : s.E_joint).topLeftCorner<2, 2>();
       const double half_width = 2.0 * std::sqrt(std::max(0.0, normal.dot(e * normal)));
       const Vec2 point = s.position.head<2>() + side * half_width * normal;
       const Vec2 px = box.to_pixel(point.x(), point.y());
@@ -163,8 +166,7 @@ void draw_panel(cairo_t* cr, const PlanningSession& session, const SimulationRep
             report_detail::fitted_size(cr, subtitle, 12.0, box.width_px));
 
   cairo_save(cr);
-  cairo_rectangle(cr, box.left_px, box.top_px, box.width_px, box.height_px);
-  cairo_clip(cr);
+  report_detail::clip_to(cr, box);
   draw_obstacles(cr, session, p);
 
   // Joint 2-sigma corridor: the union of the 2-sigma ellipses of E_X's horizontal block.
@@ -179,11 +181,11 @@ void draw_panel(cairo_t* cr, const PlanningSession& session, const SimulationRep
 
   cairo_set_line_width(cr, 1.2);
   set_colour(cr, palette::kAugmentedOutline);
-  stroke_corridor_edges(cr, box, f, false);
+  stroke_corridor_edges(cr, box, f, CorridorModel::kJoint);
   const double dash[] = {6.0, 4.0};
   cairo_set_dash(cr, dash, 2, 0.0);
   set_colour(cr, kPaperCorridor);
-  stroke_corridor_edges(cr, box, f, true);
+  stroke_corridor_edges(cr, box, f, CorridorModel::kPaper);
   cairo_set_dash(cr, nullptr, 0, 0.0);
 
   // True paths, the collided ones last so that they stay visible.
@@ -191,15 +193,7 @@ void draw_panel(cairo_t* cr, const PlanningSession& session, const SimulationRep
   for (const bool collided : {false, true}) {
     for (std::size_t r = 0; r < f.trajectories.size(); ++r) {
       if (f.trajectory_collided[r] != collided) continue;
-      const auto& path = f.trajectories[r];
-      for (std::size_t k = 0; k < path.size(); ++k) {
-        const Vec2 px = box.to_pixel(path[k].x(), path[k].y());
-        if (k == 0) {
-          cairo_move_to(cr, px.x(), px.y());
-        } else {
-          cairo_line_to(cr, px.x(), px.y());
-        }
-      }
+      report_detail::append_polyline(cr, box, f.trajectories[r]);
       cairo_set_line_width(cr, collided ? 1.2 : 0.7);
       set_colour(cr, collided ? kCollided : kTrajectory, collided ? 0.85 : 0.35);
       cairo_stroke(cr);
@@ -223,7 +217,7 @@ void draw_panel(cairo_t* cr, const PlanningSession& session, const SimulationRep
   if (!f.nodes.empty()) {
     for (const NodeConsistency* n : {&f.nodes.front(), &f.nodes.back()}) {
       const Vec2 px = box.to_pixel(n->prediction.position.x(), n->prediction.position.y());
-      cairo_arc(cr, px.x(), px.y(), 5.0, 0.0, 2.0 * 3.14159265358979323846);
+      cairo_arc(cr, px.x(), px.y(), 5.0, 0.0, 2.0 * std::numbers::pi);
       set_colour(cr, kInk);
       cairo_fill(cr);
     }
@@ -232,8 +226,8 @@ void draw_panel(cairo_t* cr, const PlanningSession& session, const SimulationRep
   report_detail::draw_axes(cr, box, "x (m)", "y (m)");
 }
 
-// One legend entry: a 34 px stroke in the item's style, then its text.
-struct LegendItem {
+// One legend entry of the simulation figures: a 34 px stroke in the item's style, then its text.
+struct StrokeLegendItem {
   Rgb colour;
   double alpha;
   bool dashed;
@@ -241,7 +235,7 @@ struct LegendItem {
   std::string text;
 };
 
-void draw_legend_item(cairo_t* cr, const LegendItem& item, double x, double y) {
+void draw_legend_item(cairo_t* cr, const StrokeLegendItem& item, double x, double y) {
   const double dash[] = {6.0, 4.0};
   cairo_set_dash(cr, dash, item.dashed ? 2 : 0, 0.0);
   cairo_set_line_width(cr, item.width);
@@ -255,7 +249,7 @@ void draw_legend_item(cairo_t* cr, const LegendItem& item, double x, double y) {
 }
 
 void draw_legend(cairo_t* cr, double left_px, double top_px) {
-  const LegendItem items[] = {
+  const StrokeLegendItem items[] = {
       {palette::kCorridorFill, 0.5, false, 8.0, "predicted 2-sigma corridor, joint model"},
       {kPaperCorridor, 1.0, true, 1.2, "its edges under the paper model"},
       {kTrajectory, 0.6, false, 1.0, "true path of a sampled run"},
@@ -264,7 +258,7 @@ void draw_legend(cairo_t* cr, double left_px, double top_px) {
        "nominal path: ins red, gps blue, optical flow green, landmark purple; dashed: wall"},
   };
   double y = top_px;
-  for (const LegendItem& item : items) {
+  for (const StrokeLegendItem& item : items) {
     draw_legend_item(cr, item, left_px, y);
     y += 20.0;
   }
@@ -311,8 +305,7 @@ Status render_sigma_figure(const FlightReport& flight, const std::string& title,
   const Interval band = mean_nees_bounds(3, std::max<std::size_t>(runs, 1), 0.95);
   const double low = std::sqrt(band.low / 3.0), high = std::sqrt(band.high / 3.0);
   cairo_save(cr);
-  cairo_rectangle(cr, box.left_px, box.top_px, box.width_px, box.height_px);
-  cairo_clip(cr);
+  report_detail::clip_to(cr, box);
   for (std::size_t k = 0; k < flight.nodes.size(); ++k) {
     const NodeConsistency& n = flight.nodes[k];
     const Vec2 px = box.to_pixel(n.prediction.t_s, high * model_sigma(n.prediction.E_joint));
@@ -345,31 +338,30 @@ Status render_sigma_figure(const FlightReport& flight, const std::string& title,
   stroke_series(rms_position, kInk, false, 1.0);
   for (const NodeConsistency& n : flight.nodes) {
     const Vec2 px = box.to_pixel(n.prediction.t_s, rms_position(n));
-    cairo_arc(cr, px.x(), px.y(), 3.2, 0.0, 2.0 * 3.14159265358979323846);
+    cairo_arc(cr, px.x(), px.y(), 3.2, 0.0, 2.0 * std::numbers::pi);
     set_colour(cr, kInk);
     cairo_fill(cr);
   }
   cairo_restore(cr);
   report_detail::draw_axes(cr, box, "nominal time (s)", "position error (m)");
 
-  const LegendItem items[] = {
-      {kInk, 1.0, false, 1.0,
-       "Monte Carlo: RMS position error of " + std::to_string(runs) + " runs"},
-      {palette::kAugmentedOutline, 1.0, false, 2.2, "joint model: sqrt(tr E_X)"},
-      {palette::kCorridorFill, 0.5, false, 8.0,
-       "where the Monte Carlo falls (95 %) if joint is right"},
-      {kPaperCorridor, 1.0, true, 2.2, "paper model: sqrt(tr E_X)"},
+  // Two columns of two: the measurement and the joint model, its band and the paper model.
+  const StrokeLegendItem columns[2][2] = {
+      {{kInk, 1.0, false, 1.0,
+        "Monte Carlo: RMS position error of " + std::to_string(runs) + " runs"},
+       {palette::kAugmentedOutline, 1.0, false, 2.2, "joint model: sqrt(tr E_X)"}},
+      {{palette::kCorridorFill, 0.5, false, 8.0,
+        "where the Monte Carlo falls (95 %) if joint is right"},
+       {kPaperCorridor, 1.0, true, 2.2, "paper model: sqrt(tr E_X)"}},
   };
-  double y = box.top_px + box.height_px + 64.0;
-  double x = box.left_px;
-  for (std::size_t k = 0; k < std::size(items); ++k) {
-    const LegendItem& item = items[k];
-    if (k == 2) {
-      x = box.left_px + 380.0;
-      y = box.top_px + box.height_px + 64.0;
+  constexpr double kLegendColumnPx = 380.0;
+  for (std::size_t c = 0; c < std::size(columns); ++c) {
+    const double x = box.left_px + double(c) * kLegendColumnPx;
+    double y = box.top_px + box.height_px + 64.0;
+    for (const StrokeLegendItem& item : columns[c]) {
+      draw_legend_item(cr, item, x, y);
+      y += 22.0;
     }
-    draw_legend_item(cr, item, x, y);
-    y += 22.0;
   }
   return report_detail::write_png(*canvas, png_path);
 }
