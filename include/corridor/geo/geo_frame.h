@@ -1,4 +1,5 @@
-// The planner's local frame on the Earth (docs/formats.md, "City maps and georeferenced scenarios").
+// The planner's local frame on the Earth (docs/formats.md, "City maps and georeferenced
+// scenarios").
 //
 // Node (0, 0, 0) of a city scenario's lattice sits at `origin_crs`: the lattice's min corner on
 // the lowest ground, in the source CRS (x, y, height in the source's height datum).
@@ -32,6 +33,14 @@ class GeoFrame {
   // `origin_crs`: source-CRS (x, y, height); for a geographic CRS x is longitude and y latitude.
   static Result<GeoFrame> create(std::shared_ptr<const CrsConverter> crs, const Vec3& origin_crs,
                                  std::string height_datum);
+  // The frame a plan's georeference states (docs/formats.md, "Exports"): the CRS by its name, an
+  // ENU frame's origin at origin_lat_lon_h as written. Refused: a CRS PROJ does not know, a `crs`
+  // local frame whose CRS is not projected, origin_crs and origin_lat_lon_h more than 1 m apart.
+  static Result<GeoFrame> from_georeference(const Georeference& georeference);
+  // East-north-up at a WGS84 point (`corridor export --origin`): the source CRS is WGS84 itself
+  // (EPSG:4326, x longitude, y latitude) and heights are in `height_datum`.
+  static Result<GeoFrame> enu_at(double lat_deg, double lon_deg, double height,
+                                 std::string height_datum);
 
   const Georeference& georeference() const { return georeference_; }
   const CrsConverter& crs() const { return *crs_; }
@@ -43,6 +52,8 @@ class GeoFrame {
   // WGS84 (latitude, longitude) degrees and a height in the height datum to local, and back.
   Result<Vec3> lat_lon_to_local(const Vec2& lat_lon_deg, double height) const;
   Result<Vec2> local_to_lat_lon(const Vec3& p_local) const;
+  // The same with the point's height in the height datum: (latitude, longitude, height).
+  Result<Vec3> local_to_lat_lon_h(const Vec3& p_local) const;
 
  private:
   GeoFrame() = default;

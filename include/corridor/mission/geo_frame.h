@@ -1,4 +1,5 @@
-// A plan placed on the Earth (docs/formats.md, "City maps and georeferenced scenarios" and "Exports").
+// A plan placed on the Earth (docs/formats.md, "City maps and georeferenced scenarios" and
+// "Exports").
 //
 // A `GeoFrame` maps the planner's local frame to WGS84 latitude and longitude and back, and says
 // in which datum every height is:
@@ -34,6 +35,7 @@
 #include "corridor/core/georeference.h"
 #include "corridor/core/result.h"
 #include "corridor/core/types.h"
+#include "corridor/geo/geo_frame.h"
 
 namespace corridor::mission {
 
@@ -54,6 +56,8 @@ struct GeoPoint {
   double height_m = 0.0;  // in GeoFrame::height_datum()
 };
 
+// The position part is geo::GeoFrame's (the planner's own local frame); this adds the height
+// datums, the geoid and the description the exports print.
 class GeoFrame {
  public:
   // From a plan's georeference; checks that origin_crs and origin_lat_lon_h agree (1 m).
@@ -72,7 +76,7 @@ class GeoFrame {
   HeightDatum height_datum() const { return datum_; }
   // The datum's name as the plan states it ("NAP", "WGS84", "ground" ...).
   const std::string& height_datum_name() const { return datum_name_; }
-  LocalFrame local_frame() const { return frame_; }
+  LocalFrame local_frame() const { return frame_.local_frame(); }
   // "EPSG:7415 (RD New + NAP), local frame crs" or "--origin 51.9,4.45,0 (WGS84 ellipsoid), enu".
   const std::string& description() const { return description_; }
 
@@ -87,15 +91,14 @@ class GeoFrame {
   const char* mean_sea_level_datum() const;
 
  private:
-  struct Impl;
-  explicit GeoFrame(std::unique_ptr<Impl> impl, std::string datum_name, LocalFrame frame,
-                    std::string description);
+  struct Geoid;
+  explicit GeoFrame(geo::GeoFrame frame, std::string datum_name, std::string description);
   // An error naming the datum when its heights relate to neither the ellipsoid nor sea level.
   Status related_heights() const;
-  std::unique_ptr<Impl> impl_;
+  geo::GeoFrame frame_;
+  std::unique_ptr<Geoid> geoid_;
   HeightDatum datum_ = HeightDatum::kWgs84Ellipsoid;
   std::string datum_name_;
-  LocalFrame frame_ = LocalFrame::kEnu;
   std::string description_;
 };
 
