@@ -15,8 +15,9 @@
 #include <string_view>
 #include <vector>
 
-#include "corridor/core/text.h"
 #include "corridor/core/files.h"
+#include "corridor/core/strict_json.h"
+#include "corridor/core/text.h"
 
 namespace corridor {
 namespace {
@@ -197,84 +198,10 @@ class RepeatedKeyFinder final : public nlohmann::json_sax<Json> {
   std::string repeated_;
 };
 
-// Strict reading: each accessor checks the type and reports the key path.
-class Reader {
+// Strict reading (core/strict_json.h) of the plan's own values.
+class Reader : public StrictJsonReader<Json> {
  public:
-  explicit Reader(std::string source) : source_(std::move(source)) {}
-
-  [[nodiscard]] bool failed() const { return !error_.empty(); }
-  const std::string& error() const { return error_; }
-
-  void fail(const std::string& key, const std::string& expected) {
-    if (error_.empty()) error_ = source_ + ": key '" + key + "': expected " + expected;
-  }
-
-  // Refuses keys of `object` outside `allowed`.
-  void only_keys(const Json& object, const std::string& where,
-                 std::initializer_list<std::string_view> allowed) {
-    for (const auto& item : object.items()) {
-      bool known = false;
-      for (std::string_view a : allowed) known = known || item.key() == a;
-      if (!known) fail(join(where, item.key()), "no such key (unknown key)");
-    }
-  }
-
-  const Json* member(const Json& object, const std::string& where, const char* key,
-                     bool required = true) {
-    const auto it = object.find(key);
-    if (it == object.end()) {
-      if (required) fail(join(where, key), "a value (missing required key)");
-      return nullptr;
-    }
-    return &*it;
-  }
-
-  double number(const Json* v, const std::string& key) {
-    if (v == nullptr) return 0.0;
-    if (!v->is_number()) {
-      fail(key, "a number");
-      return 0.0;
-    }
-    const double x = v->get<double>();
-    if (!std::isfinite(x)) fail(key, "a finite number");
-    return x;
-  }
-
-  std::uint64_t count(const Json* v, const std::string& key) {
-    if (v == nullptr) return 0;
-    if (!v->is_number_unsigned()) {
-      fail(key, "a non-negative integer");
-      return 0;
-    }
-    return v->get<std::uint64_t>();
-  }
-
-  std::string text(const Json* v, const std::string& key) {
-    if (v == nullptr) return {};
-    if (!v->is_string()) {
-      fail(key, "a string");
-      return {};
-    }
-    std::string out = v->get<std::string>();
-    // The writer never writes control characters; echoed to a terminal, an ESC could rewrite it.
-    if (std::any_of(out.begin(), out.end(),
-                    [](char c) { return (unsigned char)(c) < 0x20 || c == 0x7f; })) {
-      fail(key, "text without control characters, got \"" + escaped_excerpt(out, 40) + "\"");
-    }
-    return out;
-  }
-
-  Vec3 vec3(const Json* v, const std::string& key) {
-    Vec3 out = Vec3::Zero();
-    if (v == nullptr) return out;
-    if (!v->is_array() || v->size() != 3) {
-      fail(key, "a list of 3 numbers");
-      return out;
-    }
-    for (int i = 0; i < 3; ++i)
-      out[i] = number(&(*v)[std::size_t(i)], key + "[" + std::to_string(i) + "]");
-    return out;
-  }
+  using StrictJsonReader::StrictJsonReader;
 
   Mat6 matrix(const Json* v, const std::string& key) {
     Mat6 out = Mat6::Zero();
@@ -483,14 +410,6 @@ class Reader {
         std::size_t(count(member(j, "contingency", "candidates"), "contingency.candidates"));
     return c;
   }
-
-  static std::string join(const std::string& where, const std::string& key) {
-    return where.empty() ? key : where + "." + key;
-  }
-
- private:
-  std::string source_;
-  std::string error_;
 };
 
 }  // namespace

@@ -6,8 +6,9 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
-#include "corridor/core/text.h"
 #include "corridor/core/files.h"
+#include "corridor/core/strict_json.h"
+#include "corridor/core/text.h"
 
 namespace corridor {
 namespace {
@@ -264,58 +265,12 @@ void apply_observation(const Observation& o, const Scenario& scenario, const Vec
 
 namespace {
 
-// Strict JSON accessors for the event file; the first failure wins.
-class EventReader {
+// Strict reading (core/strict_json.h) of the event file's events.
+class EventReader : public StrictJsonReader<Json> {
  public:
-  explicit EventReader(std::string source) : source_(std::move(source)) {}
-  bool failed() const { return !error_.empty(); }
-  const std::string& error() const { return error_; }
-  void fail(const std::string& key, const std::string& expected) {
-    const std::string name = !key.empty() && key.front() == '.' ? key.substr(1) : key;
-    if (error_.empty()) error_ = source_ + ": key '" + name + "': expected " + expected;
-  }
-  void only_keys(const Json& j, const std::string& where,
-                 std::initializer_list<std::string_view> allowed) {
-    for (const auto& item : j.items()) {
-      if (std::find(allowed.begin(), allowed.end(), item.key()) == allowed.end()) {
-        fail(where + "." + escaped_excerpt(item.key(), 40), "no such key (unknown key)");
-      }
-    }
-  }
-  const Json* member(const Json& j, const std::string& where, const char* key, bool required) {
-    const auto it = j.find(key);
-    if (it != j.end()) return &*it;
-    if (required) fail(where + "." + key, "a value (missing required key)");
-    return nullptr;
-  }
-  double number(const Json* v, const std::string& key) {
-    if (v == nullptr) return 0.0;
-    if (!v->is_number()) {
-      fail(key, "a number");
-      return 0.0;
-    }
-    const double x = v->get<double>();
-    if (!std::isfinite(x)) fail(key, "a finite number");
-    return x;
-  }
-  Vec3 vec3(const Json* v, const std::string& key) {
-    Vec3 out = Vec3::Zero();
-    if (v == nullptr) return out;
-    if (!v->is_array() || v->size() != 3) {
-      fail(key, "a list of 3 numbers (metres)");
-      return out;
-    }
-    for (int i = 0; i < 3; ++i) out[i] = number(&(*v)[std::size_t(i)], key);
-    return out;
-  }
-  std::string text(const Json* v, const std::string& key) {
-    if (v == nullptr) return {};
-    if (!v->is_string()) {
-      fail(key, "a string");
-      return {};
-    }
-    return v->get<std::string>();
-  }
+  using StrictJsonReader::StrictJsonReader;
+
+  static constexpr const char* kMetres = "a list of 3 numbers (metres)";
 
   Observation event(const Json& j, const std::string& where) {
     Observation o;
@@ -353,8 +308,8 @@ class EventReader {
       } else {
         only_keys(*box, where + ".box", {"min", "max"});
         ObservationBox b;
-        b.min_m = vec3(member(*box, where + ".box", "min", true), where + ".box.min");
-        b.max_m = vec3(member(*box, where + ".box", "max", true), where + ".box.max");
+        b.min_m = vec3(member(*box, where + ".box", "min", true), where + ".box.min", kMetres);
+        b.max_m = vec3(member(*box, where + ".box", "max", true), where + ".box.max", kMetres);
         if (const std::string problem = box_problem(b); !problem.empty() && !failed()) {
           fail(where + ".box", problem);
         }
@@ -370,7 +325,8 @@ class EventReader {
       }
     }
     if (o.kind == ObservationKind::kWallMissing) {
-      if (const Json* n = member(j, where, "near", false)) o.near_m = vec3(n, where + ".near");
+      if (const Json* n = member(j, where, "near", false))
+        o.near_m = vec3(n, where + ".near", kMetres);
       if (const Json* r = member(j, where, "radius_m", false)) {
         o.radius_m = number(r, where + ".radius_m");
         if (!failed() && !(o.radius_m > 0.0)) fail(where + ".radius_m", "a radius > 0 m");
@@ -385,10 +341,6 @@ class EventReader {
     }
     return o;
   }
-
- private:
-  std::string source_;
-  std::string error_;
 };
 
 // The first repeated key of any object, as "events[2].t_s"-like text; empty when none. A JSON

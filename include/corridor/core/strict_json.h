@@ -1,0 +1,119 @@
+// Strict reading of a parsed JSON document (docs/cli.md, "Messages"): every accessor checks the
+// value's type, and the first failure becomes the reader's one message
+// "SOURCE: key 'PATH': expected WHAT" (later failures are dropped, so a caller may read on and
+// check `failed()` once). The plan reader (io/plan_io.h) and the event-file reader
+// (pipeline/observation.h) share it, so both name keys and expectations in the same words.
+//
+// `Json` is any nlohmann::basic_json (json, ordered_json): the template asks only for its
+// interface, so core itself does not depend on nlohmann-json.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <initializer_list>
+#include <string>
+#include <string_view>
+#include <utility>
+
+#include "corridor/core/text.h"
+#include "corridor/core/types.h"
+
+namespace corridor {
+
+template <class Json>
+class StrictJsonReader {
+ public:
+  // `source` starts every message: the file's path, or the name a caller gives a text.
+  explicit StrictJsonReader(std::string source) : source_(std::move(source)) {}
+
+  [[nodiscard]] bool failed() const { return !error_.empty(); }
+  const std::string& error() const { return error_; }
+
+  // Records "SOURCE: key 'KEY': expected EXPECTED" unless a failure came first.
+  void fail(const std::string& key, const std::string& expected) {
+    if (error_.empty()) error_ = source_ + ": key '" + key + "': expected " + expected;
+  }
+
+  // "where.key", or "key" at the top level (`where` empty).
+  static std::string join(const std::string& where, std::string_view key) {
+    return where.empty() ? std::string(key) : where + "." + std::string(key);
+  }
+
+  // Refuses the keys of `object` outside `allowed` (named escaped: a key is the file's text).
+  void only_keys(const Json& object, const std::string& where,
+                 std::initializer_list<std::string_view> allowed) {
+    for (const auto& item : object.items()) {
+      if (std::find(allowed.begin(), allowed.end(), item.key()) == allowed.end()) {
+        fail(join(where, escaped_excerpt(item.key(), 40)), "no such key (unknown key)");
+      }
+    }
+  }
+
+  // The value of `key` in `object`, or null (a failure when `required`).
+  const Json* member(const Json& object, const std::string& where, const char* key,
+                     bool required = true) {
+    const auto it = object.find(key);
+    if (it != object.end()) return &*it;
+    if (required) fail(join(where, key), "a value (missing required key)");
+    return nullptr;
+  }
+
+  // The accessors take the value (null: nothing to read, no failure) and its key path for the
+  // message, and return a zero value after a failure.
+  double number(const Json* v, const std::string& key) {
+    if (v == nullptr) return 0.0;
+    if (!v->is_number()) {
+      fail(key, "a number");
+      return 0.0;
+    }
+    const double x = v->template get<double>();
+    if (!std::isfinite(x)) fail(key, "a finite number");
+    return x;
+  }
+
+  std::uint64_t count(const Json* v, const std::string& key) {
+    if (v == nullptr) return 0;
+    if (!v->is_number_unsigned()) {
+      fail(key, "a non-negative integer");
+      return 0;
+    }
+    return v->template get<std::uint64_t>();
+  }
+
+  // A string without control characters: echoed to a terminal, an ESC could rewrite it.
+  std::string text(const Json* v, const std::string& key) {
+    if (v == nullptr) return {};
+    if (!v->is_string()) {
+      fail(key, "a string");
+      return {};
+    }
+    std::string out = v->template get<std::string>();
+    if (std::any_of(out.begin(), out.end(),
+                    [](char c) { return static_cast<unsigned char>(c) < 0x20 || c == 0x7f; })) {
+      fail(key, "text without control characters, got \"" + escaped_excerpt(out, 40) + "\"");
+    }
+    return out;
+  }
+
+  // [x, y, z]; `expected` says what the list is ("a list of 3 numbers (metres)").
+  Vec3 vec3(const Json* v, const std::string& key,
+            const std::string& expected = "a list of 3 numbers") {
+    Vec3 out = Vec3::Zero();
+    if (v == nullptr) return out;
+    if (!v->is_array() || v->size() != 3) {
+      fail(key, expected);
+      return out;
+    }
+    for (int i = 0; i < 3; ++i) {
+      out[i] = number(&(*v)[std::size_t(i)], key + "[" + std::to_string(i) + "]");
+    }
+    return out;
+  }
+
+ private:
+  std::string source_;
+  std::string error_;
+};
+
+}  // namespace corridor
