@@ -4,6 +4,8 @@
 #include <cmath>
 #include <memory>
 
+#include "corridor/core/symmetrize.h"
+
 // The measurement models and the EKF of MODEL.md section 4, on the nominal trajectory of an edge.
 //
 // Every measurement row is linearized on the edge's nominal trajectory (SubStep), never on an
@@ -36,17 +38,6 @@ std::unique_ptr<MeasurementModel> make_measurement_model(NavigationMode mode,
 }
 
 namespace {
-
-template <int N>
-void symmetrize(NavMatrix<N>& P) {
-  for (int r = 0; r < N; ++r) {
-    for (int c = r + 1; c < N; ++c) {
-      const double mean = 0.5 * (P(r, c) + P(c, r));
-      P(r, c) = mean;
-      P(c, r) = mean;
-    }
-  }
-}
 
 // M <- Phi M with Phi = [I hI 0; 0 I -hI; 0 0 I] (the last block row/column only when N = 9).
 // The position rows read the old velocity rows, so they are updated first.
@@ -90,7 +81,7 @@ void NavigationFilter<N>::predict(double h, NavMatrix<N>& P, FilterTransfer<N>* 
     apply_phi_transpose_cols<N>(h, P);
     const double walk_variance = params_.bias_walk_std * params_.bias_walk_std * h;
     P.template block<3, 3>(6, 6).diagonal().array() += walk_variance;
-    symmetrize<N>(P);
+    symmetrize(P);
   }
   P.template block<3, 3>(3, 3).diagonal().array() += accel_variance;
   if (transfer != nullptr) {
@@ -189,7 +180,7 @@ void NavigationFilter<N>::update(std::span<const ScalarMeasurement> measurements
         break;
     }
   }
-  if (!measurements.empty()) symmetrize<N>(P);
+  if (!measurements.empty()) symmetrize(P);
 }
 
 template <int N>
