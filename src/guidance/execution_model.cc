@@ -23,19 +23,8 @@ namespace {
 // direction, so the safety test would no longer be conservative. At the end of every paper
 // edge E is therefore replaced, when (and only when) it is not positive definite, by its nearest
 // positive semi-definite matrix in the Frobenius norm: negative eigenvalues set to zero. With
-// the benchmark's noise this never triggers, so the paper model is unchanged there. Returns
-// whether E was changed.
-bool nearest_psd(Mat6& E) {
-  if (Eigen::LLT<Mat6>(E).info() == Eigen::Success) return false;
-  const Eigen::SelfAdjointEigenSolver<Mat6> eigen(E);
-  if (eigen.info() != Eigen::Success) return false;  // not finite: left for the caller to see
-  if (eigen.eigenvalues().minCoeff() >= 0.0) return false;
-  const Vec6 clamped = eigen.eigenvalues().cwiseMax(0.0);
-  Mat6 psd = eigen.eigenvectors() * clamped.asDiagonal() * eigen.eigenvectors().transpose();
-  symmetrize(psd);
-  E = psd;
-  return true;
-}
+// the benchmark's noise this never triggers, so the paper model is unchanged there
+// (core/symmetrize.h: nearest_psd, at the end of EdgePropagator::propagate).
 
 // Whether m is (blocks kron I3) exactly, filling `blocks` when it is.
 template <int C>

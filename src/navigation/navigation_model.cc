@@ -1,5 +1,6 @@
 #include "corridor/navigation/navigation_model.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <memory>
@@ -96,9 +97,11 @@ namespace {
 // (one entry for GPS, two for optical flow and landmarks) and zero over the bias: products with
 // them are sums over their non-zero entries, the same numbers a dense product forms, and with the
 // count known at compile time those sums are unrolled.
+// Returns R / (h P h^T + R), the share of the innovation variance the measurement's own noise
+// is (1 when the update is skipped).
 template <int N, int Count>
-void joseph_update(const ScalarMeasurement& m, const std::array<int, 6>& support, NavMatrix<N>& P,
-                   FilterTransfer<N>* transfer) {
+double joseph_update(const ScalarMeasurement& m, const std::array<int, 6>& support, NavMatrix<N>& P,
+                     FilterTransfer<N>* transfer) {
   using Vec = Eigen::Matrix<double, N, 1>;
   Vec p_ht = Vec::Zero();  // P h^T
   for (int t = 0; t < Count; ++t) {
@@ -111,7 +114,7 @@ void joseph_update(const ScalarMeasurement& m, const std::array<int, 6>& support
     innovation_variance += m.h(j) * p_ht(j);
   }
   // Only reachable with a non-positive variance, which the MeasurementModel contract forbids.
-  if (!(innovation_variance > 0.0) || !std::isfinite(innovation_variance)) return;
+  if (!(innovation_variance > 0.0) || !std::isfinite(innovation_variance)) return 1.0;
   const Vec k = p_ht * (1.0 / innovation_variance);
   // Joseph form (I - k h) P (I - k h)^T + r k k^T as two products, with h P = (P h^T)^T:
   //   Q = (I - k h) P = P - k p^T,  then  Q (I - k h)^T + r k k^T = Q + (r k - Q h^T) k^T.
@@ -130,7 +133,8 @@ void joseph_update(const ScalarMeasurement& m, const std::array<int, 6>& support
   }
   const Vec correction = m.variance * k - q_ht;
   for (int c = 0; c < N; ++c) P.col(c) = (P.col(c) - p_ht(c) * k) + k(c) * correction;
-  if (transfer == nullptr) return;
+  const double noise_share = m.variance / innovation_variance;
+  if (transfer == nullptr) return noise_share;
   if (transfer->track_transition) {
     const Eigen::Matrix<double, 1, N> h_t = m.h * transfer->transition.template topRows<6>();
     transfer->transition.noalias() -= k * h_t;
@@ -144,43 +148,59 @@ void joseph_update(const ScalarMeasurement& m, const std::array<int, 6>& support
     }
     for (int c = 0; c < N; ++c) cross.col(c) -= k(c) * cross_ht;
   }
+  return noise_share;
 }
+
+// Below this R / (h P h^T + R) an update can leave P indefinite by rounding alone: it shrinks
+// the measured direction from the prior's scale to R's, while every entry it forms keeps an
+// error of ~1e-16 of the prior's scale. Cross terms with that error break Cauchy-Schwarz
+// against the tiny posterior variances, and the next measurement of a correlated state turns
+// them into a negative variance (gps_std 1e-6 after accel_std 1e3, with vio's velocity fix:
+// P_zz = -1.7e-10 where R = 1e-12; tests/guidance/covariance_robustness_test.cc). Such an update
+// is followed by a check, and P by its nearest positive semi-definite matrix when it failed.
+// Measurements a prediction does not dwarf by eight orders of magnitude (every suite scenario)
+// never reach it, so their plans keep the plain Joseph update's bytes.
+constexpr double kRoundingDominatedNoiseShare = 1e-8;
 
 }  // namespace
 
 template <int N>
 void NavigationFilter<N>::update(std::span<const ScalarMeasurement> measurements, NavMatrix<N>& P,
                                  FilterTransfer<N>* transfer) const {
+  double smallest_noise_share = 1.0;
   for (const ScalarMeasurement& m : measurements) {
     std::array<int, 6> support{};
     int count = 0;
     for (int j = 0; j < 6; ++j) {
       if (m.h(j) != 0.0) support[std::size_t(count++)] = j;
     }
+    double share = 1.0;
     switch (count) {
       case 0:
         break;  // a zero row carries no information
       case 1:
-        joseph_update<N, 1>(m, support, P, transfer);
+        share = joseph_update<N, 1>(m, support, P, transfer);
         break;
       case 2:
-        joseph_update<N, 2>(m, support, P, transfer);
+        share = joseph_update<N, 2>(m, support, P, transfer);
         break;
       case 3:
-        joseph_update<N, 3>(m, support, P, transfer);
+        share = joseph_update<N, 3>(m, support, P, transfer);
         break;
       case 4:
-        joseph_update<N, 4>(m, support, P, transfer);
+        share = joseph_update<N, 4>(m, support, P, transfer);
         break;
       case 5:
-        joseph_update<N, 5>(m, support, P, transfer);
+        share = joseph_update<N, 5>(m, support, P, transfer);
         break;
       default:
-        joseph_update<N, 6>(m, support, P, transfer);
+        share = joseph_update<N, 6>(m, support, P, transfer);
         break;
     }
+    smallest_noise_share = std::min(smallest_noise_share, share);
   }
   if (!measurements.empty()) symmetrize(P);
+  if (smallest_noise_share < kRoundingDominatedNoiseShare) nearest_psd(P);
 }
 
 template <int N>

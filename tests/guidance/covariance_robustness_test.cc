@@ -171,14 +171,13 @@ std::vector<Case> extreme_cases() {
 const std::vector<Vec3> kLandmarks = {Vec3(20, 6, 0), Vec3(60, -4, 0), Vec3(140, 3, 0),
                                       Vec3(300, 0, 0), Vec3(700, 8, 0)};
 
-// Every navigation mode of the paper under waypoint, then under wall following, five edges each.
-// The extensions (vio) are left out: with vio edges in the cycle, gps_std 1e-6 after accel_std
-// 1e3 leaves P indefinite at the 1e-10 level (session 5, open; the search refuses such an edge).
+// Every registered navigation mode (the extensions such as vio included) under waypoint, then
+// under wall following, five edges each.
 std::pair<NavigationMode, GuidanceMode> mode_cycle(int edge) {
   const int block = edge / 5;
-  return {NavigationMode(block % kPaperNavigationModeCount),
-          (block / kPaperNavigationModeCount) % 2 == 0 ? GuidanceMode::kWaypoint
-                                                       : GuidanceMode::kWallFollowing};
+  return {NavigationMode(block % kNavigationModeCount),
+          (block / kNavigationModeCount) % 2 == 0 ? GuidanceMode::kWaypoint
+                                                  : GuidanceMode::kWallFollowing};
 }
 
 std::pair<NavigationMode, GuidanceMode> ins_waypoint(int) {
@@ -257,6 +256,12 @@ TEST(CovarianceRobustness, PaperModelKeepsPAndEPsdWithTheBenchmarkNoise) {
 // following; N = 6, joint model) P was [[-1.95e-23, -1.33e-18], [-1.33e-18, -1.95e-23]] in its
 // x-y block instead of ~1e-12 I. NavigationFilter::update now forms the product
 // (I - k h) P (I - k h)^T + R k k^T in two steps, which keeps R.
+// With vio in the cycle the same case still failed (session 6): after edge 30 (GPS, wall
+// following) P_zz was -1.7e-10 with R = 1e-12, because the position fix leaves cross terms with a
+// rounding error of ~1e-16 of the prior (~1e6 m^2), far above the posterior's scale, and the
+// velocity fix then subtracts their square over a tiny variance. An update whose R is below 1e-8
+// of its innovation variance is now followed by a PSD check and, when it fails, the nearest PSD
+// matrix (navigation_model.cc, kRoundingDominatedNoiseShare).
 TEST(CovarianceRobustness, GpsFarMorePreciseThanThePriorKeepsPPsd) {
   expect_psd_with_extreme_noise<6>(unchanged, ExecutionModelKind::kJoint,
                                    named("gps_std 1e-6 every sub-step, accel_std 1e3"));
