@@ -501,12 +501,7 @@ Result<Plan> parse_plan(const std::string& json_text, const std::string& source)
   } catch (const Json::exception& e) {
     // A number beyond a double's range ("1e400") is thrown as out_of_range (406), not as
     // parse_error; found by fuzzing (docs/reliability.md). e.what() is "[json.exception...] why".
-    const std::string what = e.what();
-    const std::size_t why = what.find("] ");
-    return make_error(
-        ErrorCode::kInvalidInput,
-        source + ": not valid JSON: " +
-            escaped_excerpt(why == std::string::npos ? what : what.substr(why + 2), 200));
+    return make_error(ErrorCode::kInvalidInput, not_valid_json(source, e.what()));
   }
   RepeatedKeyFinder repeated;
   try {

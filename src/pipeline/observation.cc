@@ -385,12 +385,7 @@ Result<std::vector<Observation>> parse_event_file(const std::string& json_text,
   try {
     j = Json::parse(json_text);
   } catch (const Json::exception& e) {
-    const std::string what = e.what();
-    const std::size_t why = what.find("] ");
-    return make_error(
-        ErrorCode::kInvalidInput,
-        source + ": not valid JSON: " +
-            escaped_excerpt(why == std::string::npos ? what : what.substr(why + 2), 200));
+    return make_error(ErrorCode::kInvalidInput, not_valid_json(source, e.what()));
   }
   if (const std::string key = repeated_key(json_text); !key.empty()) {
     return make_error(ErrorCode::kInvalidInput, source + ": key '" + escaped_excerpt(key, 40) +

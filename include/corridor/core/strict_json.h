@@ -21,6 +21,14 @@
 
 namespace corridor {
 
+// The message of a document nlohmann-json cannot parse ("[json.exception.out_of_range.406]
+// number overflow ..."): "SOURCE: not valid JSON: WHY", the library's bracketed name dropped.
+inline std::string not_valid_json(const std::string& source, std::string_view what) {
+  const std::size_t why = what.find("] ");
+  return source + ": not valid JSON: " +
+         escaped_excerpt(why == std::string_view::npos ? what : what.substr(why + 2), 200);
+}
+
 template <class Json>
 class StrictJsonReader {
  public:
