@@ -6,8 +6,9 @@
 //   Scratch/<scenario>/<event>: the same replan by a planner that has nothing: a new session
 //     (map, availability maps, distance field, cost-to-go), then the replan.
 // Events: `none` (the rest of the plan still flies: kept, no search) and `gps-lost` (GPS lost
-// everywhere from the node on: a search). Medians of repetitions are what docs/replanning.md
-// reports.
+// everywhere from the node on: a search), exact and weighted (`/w=2`: the search from K with
+// PlannerOptions::suboptimality 2, a plan costing at most twice the exact one's). Medians of
+// repetitions are what docs/replanning.md reports.
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
@@ -45,10 +46,14 @@ const Prepared* prepared(const std::string& name) {
   return slot.get();
 }
 
+// `event` is `none`, or an event text with an optional `/w=W` for a weighted search from K.
 ReplanRequest request_for(const Plan& plan, const std::string& event) {
   ReplanRequest request;
   request.at_node = plan.smoothed.nodes.size() / 3;
-  if (event != "none") request.observations = *parse_observations(event);
+  const std::size_t slash = event.find("/w=");
+  const std::string text = event.substr(0, slash);
+  if (slash != std::string::npos) request.search.suboptimality = std::stod(event.substr(slash + 3));
+  if (text != "none") request.observations = *parse_observations(text);
   return request;
 }
 
@@ -95,7 +100,7 @@ const bool registered = [] {
   for (const char* scenario : {"wall", "gap", "canyon", "field", "downtown"}) {
     const std::string name = scenario;
     const bool large = name == "downtown";
-    for (const char* event : {"none", "gps-lost"}) {
+    for (const char* event : {"none", "gps-lost", "gps-lost/w=2"}) {
       for (const bool scratch : {false, true}) {
         auto* b = benchmark::RegisterBenchmark(
             ((scratch ? "Scratch/" : "Replan/") + name + "/" + event).c_str(),

@@ -25,6 +25,7 @@ struct ReplanFlags {
   bool always_search = false;
   bool record_time = false;
   double time_limit_s = 0.0;
+  double suboptimality = 1.0;
   int threads = default_map_threads();
   std::size_t max_nodes = default_max_nodes();
 };
@@ -81,6 +82,7 @@ int run_replan(const ReplanFlags& flags) {
   request.observations = std::move(observations);
   request.keep_valid_remainder = !flags.always_search;
   request.search.time_limit_s = flags.time_limit_s;
+  request.search.suboptimality = flags.suboptimality;
   request.search.cancel = &interrupted();
 
   const double t0 =
@@ -155,6 +157,11 @@ void add_replan_command(CLI::App& app) {
   cmd->add_option("--time-limit", flags->time_limit_s,
                   "Stop the search after this many seconds with budget_exceeded (0: no limit)")
       ->check(number_in(0.0, kMaxSeconds))
+      ->capture_default_str();
+  cmd->add_option("--suboptimality", flags->suboptimality,
+                  "Weighted A* for the search from K: the new plan costs at most this factor "
+                  "times the exact replan's (1: exact; docs/replanning.md)")
+      ->check(CLI::Range(1.0, 1e6))
       ->capture_default_str();
   cmd->add_flag("--record-time", flags->record_time,
                 "Write the replanning time into the plan file (stats.time_ms)");

@@ -1,6 +1,7 @@
 #include "corridor/pipeline/contingency.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "corridor/safety/safety.h"
 #include "corridor/search/start_state.h"
@@ -57,10 +58,59 @@ double fallback_share(const std::vector<bool>& fallback) {
   return double(std::count(fallback.begin(), fallback.end(), true)) / double(fallback.size());
 }
 
+namespace {
+
+// Whether `a` is `b` or one of its 26 neighbours.
+bool adjacent(const NodeIndex& a, const NodeIndex& b) {
+  return std::abs(a.i - b.i) <= 1 && std::abs(a.j - b.j) <= 1 && std::abs(a.k - b.k) <= 1;
+}
+
+// Blocks (no mode) the smoothed nodes of `path` without a fallback and the lattice nodes along the
+// segments joining two of them, within `radius` lattice steps, except next to `start` and `goal`
+// (the search must still leave the one and reach the other). Returns whether a node that had a
+// mode was blocked.
+bool block_unsafe(const LatticeGeometry& g, const PlanPath& path, const std::vector<bool>& fallback,
+                  int radius, const NodeIndex& start, const NodeIndex& goal,
+                  AvailabilityMaps& maps) {
+  bool blocked_any = false;
+  const auto block_around = [&](const NodeIndex& c) {
+    for (int dk = -radius; dk <= radius; ++dk) {
+      for (int dj = -radius; dj <= radius; ++dj) {
+        for (int di = -radius; di <= radius; ++di) {
+          const NodeIndex n{c.i + di, c.j + dj, c.k + dk};
+          if (!g.contains(n) || adjacent(n, start) || adjacent(n, goal)) continue;
+          if (maps.navigation_mask(g.id(n)) != 0) blocked_any = true;
+          maps.block(g.id(n));
+        }
+      }
+    }
+  };
+  const double step_m = g.resolution.minCoeff() / 2.0;
+  for (std::size_t i = 0; i < path.nodes.size(); ++i) {
+    if (fallback[i]) continue;
+    block_around(path.nodes[i].index);
+    if (i + 1 == path.nodes.size() || fallback[i + 1]) continue;
+    const Vec3 a = path.nodes[i].position;
+    const Vec3 b = path.nodes[i + 1].position;
+    const int samples = int(std::ceil((b - a).norm() / step_m));
+    for (int s = 1; s < samples; ++s) {
+      if (const auto n = g.nearest(a + (b - a) * (double(s) / double(samples)))) block_around(*n);
+    }
+  }
+  return blocked_any;
+}
+
+}  // namespace
+
 Plan plan_with_contingency(const PlanningSession& session, const PlannerOptions& options,
                            const ContingencyOptions& contingency) {
+  return choose_contingency_plan(session, options, session.plan(options), contingency);
+}
+
+Plan choose_contingency_plan(const PlanningSession& session, const PlannerOptions& options,
+                             Plan first, const ContingencyOptions& contingency) {
   const PlanningContext& base = session.context();
-  Plan best = session.plan(options);
+  Plan best = std::move(first);
   if (best.status != PlanStatus::kFound) return best;
   std::vector<bool> fallback = fallback_nodes(base, best.smoothed, options.execution_model);
   double best_share = fallback_share(fallback);
@@ -72,23 +122,15 @@ Plan plan_with_contingency(const PlanningSession& session, const PlannerOptions&
   const NodeIndex start = best.smoothed.nodes.front().index;
   const NodeIndex goal = best.smoothed.nodes.back().index;
   Plan last = best;
+  // The blocks accumulate: each round pushes the path off the nodes the last candidate could not
+  // leave safely, by one more lattice step when that candidate went back to them.
+  int radius = 0;
   for (int round = 0; round < contingency.rounds && contingency.tolerance > 0.0; ++round) {
-    bool blocked_any = false;
-    for (std::size_t i = 0; i < fallback.size(); ++i) {
-      if (fallback[i]) continue;
-      const NodeIndex& c = last.smoothed.nodes[i].index;
-      for (int dk = -1; dk <= 1; ++dk) {
-        for (int dj = -1; dj <= 1; ++dj) {
-          for (int di = -1; di <= 1; ++di) {
-            const NodeIndex n{c.i + di, c.j + dj, c.k + dk};
-            if (!g.contains(n) || n == start || n == goal) continue;
-            if (maps.navigation_mask(g.id(n)) != 0) blocked_any = true;
-            maps.block(g.id(n));
-          }
-        }
-      }
+    if (!block_unsafe(g, last.smoothed, fallback, radius, start, goal, maps)) {
+      if (++radius > 2) break;
+      --round;  // no search this round: widen the block and try again
+      continue;
     }
-    if (!blocked_any) break;
     const PlanningContext context{base.scenario, base.map,        maps,   base.safety,
                                   base.cost,     base.cost_to_go, nullptr};
     Plan candidate = plan_in_context(context, options);

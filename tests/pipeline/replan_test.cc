@@ -277,16 +277,22 @@ TEST(Contingency, FallbackShareAndChoiceWithinTolerance) {
     ASSERT_EQ(down.size(), 1u);
     EXPECT_EQ(down[0], variance < 1.0) << "variance " << variance;
   }
-  const Plan zero = plan_with_contingency(canyon(), options, {0.0, 3});
+  const Plan zero = choose_contingency_plan(canyon(), options, plan, {0.0, 3});
   ASSERT_TRUE(zero.contingency);
   Plan without_contingency = zero;
   without_contingency.contingency.reset();
   EXPECT_EQ(plan_to_json(without_contingency), plan_to_json(plan));
   EXPECT_DOUBLE_EQ(zero.contingency->fallback_share, fallback_share(fallback));
-  const Plan chosen = plan_with_contingency(canyon(), options, {0.25, 3});
+  // On the canyon the cheapest plan keeps a fallback at 2 of its 10 nodes; within the default
+  // 10 % the contingency search finds a different plan with more than twice that share.
+  const Plan chosen = choose_contingency_plan(canyon(), options, plan, {0.10, 4});
   ASSERT_TRUE(chosen.contingency);
-  EXPECT_GE(chosen.contingency->fallback_share, zero.contingency->fallback_share);
-  EXPECT_LE(chosen.smoothed.cost_m3, 1.25 * plan.smoothed.cost_m3 * (1 + 1e-12));
+  EXPECT_EQ(chosen.contingency->candidates, 5u);
+  EXPECT_NEAR(zero.contingency->fallback_share, 0.2, 1e-12);
+  EXPECT_GT(chosen.contingency->fallback_share, 2.0 * zero.contingency->fallback_share);
+  EXPECT_NE(plan_to_json(chosen), plan_to_json(zero));
+  EXPECT_GT(chosen.smoothed.cost_m3, plan.smoothed.cost_m3);
+  EXPECT_LE(chosen.smoothed.cost_m3, 1.10 * plan.smoothed.cost_m3 * (1 + 1e-12));
   EXPECT_DOUBLE_EQ(chosen.contingency->fallback_share,
                    fallback_share(fallback_nodes(canyon().context(), chosen.smoothed,
                                                  ExecutionModelKind::kJoint)));

@@ -12,11 +12,14 @@
 // autopilot's failsafe needs to take over on barometer and rangefinder) also counts. A node
 // already at its approach height has the fallback when it is posable with its belief.
 //
-// The choice: the plan of the session (candidate 0, cost c0); then, for a few rounds, the nodes of
-// the last candidate without a fallback and their 26 neighbours are blocked (no mode there) and
-// the search runs again. Among the candidates whose cost is at most (1 + tolerance) c0 the one with
-// the largest share of nodes with a fallback wins (ties: the cheaper). With tolerance 0 the plan is
-// the session's plan, with its share reported.
+// The choice: the plan of the session (candidate 0, cost c0); then, for up to `rounds` rounds, the
+// smoothed nodes of the last candidate without a fallback, and the lattice nodes along the legs
+// joining two such nodes, are blocked (no mode there; never the start's and the goal's 26
+// neighbours, and the blocks accumulate from round to round) and the search runs again; a round
+// that has nothing new to block widens the blocks by a lattice step (up to two). Among the
+// candidates whose cost is at most (1 + tolerance) c0 the one with the largest share of nodes with
+// a fallback wins (ties: the cheaper). With tolerance 0 the plan is the session's plan, with its
+// share reported.
 #pragma once
 
 #include <vector>
@@ -27,7 +30,7 @@ namespace corridor {
 
 struct ContingencyOptions {
   double tolerance = 0.10;  // relative cost a fallback may buy
-  int rounds = 3;           // re-searches at most
+  int rounds = 6;           // re-searches at most
 };
 
 // Per smoothed node of `path`: whether its INS-only landing is safe (see above).
@@ -40,5 +43,9 @@ double fallback_share(const std::vector<bool>& fallback);
 // The plan chosen as above, with Plan::contingency filled in.
 Plan plan_with_contingency(const PlanningSession& session, const PlannerOptions& options,
                            const ContingencyOptions& contingency = {});
+
+// The same choice from `first`, the plan `session.plan(options)` made (candidate 0).
+Plan choose_contingency_plan(const PlanningSession& session, const PlannerOptions& options,
+                             Plan first, const ContingencyOptions& contingency = {});
 
 }  // namespace corridor
