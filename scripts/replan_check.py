@@ -34,10 +34,13 @@ def main():
     for scenario in scenarios:
         name = Path(scenario).stem
         plan, contingency = out / f"{name}-plan.json", out / f"{name}-contingency.json"
-        run([corridor, "plan", scenario, "--modes", "TEST4", "-q", "-o", plan])
+        run([corridor, "plan", scenario, "--modes", "TEST4", "-q", "--contingency",
+             "--contingency-tolerance", "0", "-o", plan])
         run([corridor, "plan", scenario, "--modes", "TEST4", "-q", "--contingency",
                     "-o", contingency])
         share = json.load(open(contingency))["contingency"]["fallback_share"]
+        plan_share = json.load(open(plan))["contingency"]["fallback_share"]
+        cost = {p: json.load(open(p))["smoothed"]["cost_m3"] for p in (plan, contingency)}
         duration = json.load(open(plan))["smoothed"]["nodes"][-1]["t_s"]
         events = out / f"{name}-events.json"
         events.write_text(json.dumps({"format": "corridor-events/1", "events": [
@@ -49,16 +52,19 @@ def main():
                  "--runs", runs, "--threads", "2", "-o", report])
             reports[label] = json.load(open(report))
         a, b = reports["plan"]["blind"], reports["plan"]["replanned"]
-        c = reports["contingency"]["replanned"]
+        c_blind, c = reports["contingency"]["blind"], reports["contingency"]["replanned"]
         outcome = ", ".join(r["outcome"] for r in reports["plan"]["replans"]) or "none"
-        rows.append(f"| {name} | {round(0.25 * duration, 1)} s | {rate(a)} | {a['cost_m3']:.0f} | "
-                    f"{rate(b)} | {b['cost_m3']:.0f} | {outcome} | {rate(c)} | {c['cost_m3']:.0f} | "
-                    f"{100 * share:.0f} % |")
+        rows.append(f"| {name} | {round(0.25 * duration, 1)} s | {cost[plan]:.0f} | "
+                    f"{100 * plan_share:.0f} % | {rate(a)} | {a['cost_m3']:.0f} | "
+                    f"{rate(b)} | {b['cost_m3']:.0f} | {outcome} | {cost[contingency]:.0f} | "
+                    f"{100 * share:.0f} % | {rate(c_blind)} | {rate(c)} | {c['cost_m3']:.0f} |")
         print(rows[-1], flush=True)
-    table = ["| scenario | GPS lost at | (a) blind: collisions | (a) cost m^3 | "
-             "(b) replanned: collisions | (b) cost m^3 | replan | (c) contingency + replan: "
-             "collisions | (c) cost m^3 | (c) nodes with a fallback |",
-             "|---|---|---|---|---|---|---|---|---|---|"] + rows
+    table = ["| scenario | GPS lost at | plan cost m^3 | plan: nodes with a fallback | "
+             "(a) blind: collisions | (a) cost m^3 | (b) replanned: collisions | (b) cost m^3 | "
+             "replan | contingency plan cost m^3 | its nodes with a fallback | "
+             "(c) contingency, blind: collisions | (c) contingency + replan: collisions | "
+             "(c) cost m^3 |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"] + rows
     text = (f"{runs} Monte Carlo runs per flight, seed 1; {time.time() - started:.0f} s.\n\n" +
             "\n".join(table) + "\n")
     (out / "replan-check.md").write_text(text)

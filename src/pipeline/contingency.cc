@@ -85,10 +85,11 @@ bool block_unsafe(const LatticeGeometry& g, const PlanPath& path, const std::vec
       }
     }
   };
-  const double step_m = g.resolution.minCoeff() / 2.0;
+  const double step_m = g.resolution.minCoeff() / 2.0;  // no lattice node along a leg is skipped
   for (std::size_t i = 0; i < path.nodes.size(); ++i) {
     if (fallback[i]) continue;
-    block_around(path.nodes[i].index);
+    // The start and the goal themselves cannot be avoided; the legs from and to them can.
+    if (i > 0 && i + 1 < path.nodes.size()) block_around(path.nodes[i].index);
     if (i + 1 == path.nodes.size() || fallback[i + 1]) continue;
     const Vec3 a = path.nodes[i].position;
     const Vec3 b = path.nodes[i + 1].position;
@@ -122,15 +123,17 @@ Plan choose_contingency_plan(const PlanningSession& session, const PlannerOption
   const NodeIndex start = best.smoothed.nodes.front().index;
   const NodeIndex goal = best.smoothed.nodes.back().index;
   Plan last = best;
-  // The blocks accumulate: each round pushes the path off the nodes the last candidate could not
-  // leave safely, by one more lattice step when that candidate went back to them.
+  // The blocks accumulate from round to round; when the last candidate has nothing left to block
+  // (its unsafe nodes are blocked already, or next to the start or the goal) they widen.
+  constexpr int kMaxBlockRadius = 2;
   int radius = 0;
-  for (int round = 0; round < contingency.rounds && contingency.tolerance > 0.0; ++round) {
+  int searches = 0;
+  while (searches < contingency.rounds && contingency.tolerance > 0.0) {
     if (!block_unsafe(g, last.smoothed, fallback, radius, start, goal, maps)) {
-      if (++radius > 2) break;
-      --round;  // no search this round: widen the block and try again
+      if (++radius > kMaxBlockRadius) break;
       continue;
     }
+    ++searches;
     const PlanningContext context{base.scenario, base.map,        maps,   base.safety,
                                   base.cost,     base.cost_to_go, nullptr};
     Plan candidate = plan_in_context(context, options);
