@@ -5,6 +5,7 @@
 //     distance field, cost-to-go, run-transfer tables kept; availability maps copied and edited).
 //   Scratch/<scenario>/<event>: the same replan by a planner that has nothing: a new session
 //     (map, availability maps, distance field, cost-to-go), then the replan.
+//   Prepared/<scenario>/gps-lost: the replan given the same replan prepared ahead of the event.
 // Events: `none` (the rest of the plan still flies: kept, no search) and `gps-lost` (GPS lost
 // everywhere from the node on: a search), exact and weighted (`/w=2`: the search from K with
 // PlannerOptions::suboptimality 2, a plan costing at most twice the exact one's). Medians of
@@ -78,6 +79,35 @@ void BM_Replan(benchmark::State& state, const std::string& name, const std::stri
   state.counters["kept"] = kept ? 1 : 0;
 }
 
+// The replan with the same replan prepared ahead of the event (ReplanRequest::prepared, made once
+// outside the timing): its re-evaluation from the belief at K replaces the search.
+void BM_Prepared(benchmark::State& state, const std::string& name, const std::string& event) {
+  const Prepared* p = prepared(name);
+  if (p == nullptr || p->plan.status != PlanStatus::kFound) {
+    state.SkipWithError("no plan");
+    return;
+  }
+  const ReplanSession replanner(*p->session);
+  ReplanRequest request = request_for(p->plan, event);
+  Result<ReplanResult> ahead = replanner.replan(p->plan, request);
+  if (!ahead) {
+    state.SkipWithError(ahead.error().message.c_str());
+    return;
+  }
+  request.prepared = &ahead->plan;
+  bool used = false;
+  for (auto _ : state) {
+    Result<ReplanResult> result = replanner.replan(p->plan, request);
+    if (!result) {
+      state.SkipWithError(result.error().message.c_str());
+      return;
+    }
+    used = result->prepared;
+    benchmark::DoNotOptimize(result->plan.smoothed.cost_m3);
+  }
+  state.counters["prepared"] = used ? 1 : 0;
+}
+
 void BM_Scratch(benchmark::State& state, const std::string& name, const std::string& event) {
   const Prepared* p = prepared(name);
   if (p == nullptr || p->plan.status != PlanStatus::kFound) {
@@ -109,6 +139,11 @@ const bool registered = [] {
         if (large) b->Iterations(1);
       }
     }
+    benchmark::RegisterBenchmark(("Prepared/" + name + "/gps-lost").c_str(), BM_Prepared, name,
+                                 std::string("gps-lost"))
+        ->Unit(benchmark::kMillisecond)
+        ->Repetitions(5)
+        ->ReportAggregatesOnly(true);
   }
   return true;
 }();

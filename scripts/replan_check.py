@@ -53,7 +53,9 @@ def main():
             reports[label] = json.load(open(report))
         a, b = reports["plan"]["blind"], reports["plan"]["replanned"]
         c_blind, c = reports["contingency"]["blind"], reports["contingency"]["replanned"]
-        outcome = ", ".join(r["outcome"] for r in reports["plan"]["replans"]) or "none"
+        # The outcome's first words (a no_path outcome carries the whole search message).
+        outcome = ", ".join(r["outcome"].split(":")[0]
+                            for r in reports["plan"]["replans"]) or "none"
         rows.append(f"| {name} | {round(0.25 * duration, 1)} s | {cost[plan]:.0f} | "
                     f"{100 * plan_share:.0f} % | {rate(a)} | {a['cost_m3']:.0f} | "
                     f"{rate(b)} | {b['cost_m3']:.0f} | {outcome} | {cost[contingency]:.0f} | "

@@ -22,6 +22,7 @@ struct ReplanFlags {
   std::optional<double> at_time_s;
   std::vector<std::string> events;
   std::string output;
+  std::string prepared;
   bool always_search = false;
   bool record_time = false;
   double time_limit_s = 0.0;
@@ -39,7 +40,9 @@ int run_replan(const ReplanFlags& flags) {
   if (flags.at_node.has_value() == flags.at_time_s.has_value()) {
     return fail("give exactly one of --at-node K and --at-time T");
   }
-  if (Status s = refuse_overwriting_inputs(flags.output, {flags.plan, flags.scenario}, "-o"); !s) {
+  if (Status s = refuse_overwriting_inputs(flags.output,
+                                           {flags.plan, flags.scenario, flags.prepared}, "-o");
+      !s) {
     std::fprintf(stderr, "%s\n", s.error().message.c_str());
     return kExitBadInput;
   }
@@ -53,6 +56,15 @@ int run_replan(const ReplanFlags& flags) {
   if (!plan) {
     std::fprintf(stderr, "%s\n", plan.error().message.c_str());
     return kExitBadInput;
+  }
+  std::optional<Plan> prepared;
+  if (!flags.prepared.empty()) {
+    auto read = read_plan(flags.prepared);
+    if (!read) {
+      std::fprintf(stderr, "%s\n", read.error().message.c_str());
+      return kExitBadInput;
+    }
+    prepared = std::move(*read);
   }
   ScenarioLimits limits;
   limits.max_nodes = flags.max_nodes;
@@ -81,6 +93,7 @@ int run_replan(const ReplanFlags& flags) {
   }
   request.observations = std::move(observations);
   request.keep_valid_remainder = !flags.always_search;
+  if (prepared) request.prepared = &*prepared;
   request.search.time_limit_s = flags.time_limit_s;
   request.search.suboptimality = flags.suboptimality;
   request.search.cancel = &interrupted();
@@ -105,8 +118,10 @@ int run_replan(const ReplanFlags& flags) {
       "replan %.1f ms (maps %.1f ms)\n",
       request.at_node, out.replan ? out.replan->from_t_s : 0.0,
       out.replan ? out.replan->observations.size() : 0,
-      result->kept ? "the rest of the plan still flies, kept" : "searched again", setup_ms,
-      result->total_ms, result->maps_ms);
+      result->kept       ? "the rest of the plan still flies, kept"
+      : result->prepared ? "the prepared replan still holds, no search"
+                         : "searched again",
+      setup_ms, result->total_ms, result->maps_ms);
   print_plan_summary(out, stdout);
   if (!flags.output.empty()) {
     if (Status written = write_plan(out, flags.output, {.record_time = flags.record_time});
@@ -152,6 +167,10 @@ void add_replan_command(CLI::App& app) {
                   "Y1/Z1], landmark-missing:ID, wall-missing[:near=X/Y/Z][:radius=R], "
                   "mode-failed:MODE[:box=...] (docs/replanning.md)");
   cmd->add_option("-o,--output", flags->output, "Write the new plan (corridor-plan/1 JSON) here");
+  cmd->add_option("--prepared", flags->prepared,
+                  "A replan made ahead of the event (corridor replan of the same plan, node and "
+                  "events): returned without a search when it still re-evaluates from the belief "
+                  "at K");
   cmd->add_flag("--always-search", flags->always_search,
                 "Search even when the rest of the plan still flies under the observations");
   cmd->add_option("--time-limit", flags->time_limit_s,

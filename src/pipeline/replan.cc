@@ -100,6 +100,26 @@ Result<StartState> belief_over(const PlanningSession& session, const Availabilit
   return beliefs.back();
 }
 
+// Whether `prepared`, a replan from node `k` under the observations `observed`, is what a search
+// from the context's start would return: same K and observations, and its smoothed path
+// re-evaluated from this belief gives its own cost and final P and E (relative 1e-9).
+bool prepared_still_holds(const PlanningContext& context, const Plan& prepared, std::size_t k,
+                          const std::vector<std::string>& observed,
+                          ExecutionModelKind execution_model) {
+  if (prepared.status != PlanStatus::kFound || !prepared.replan || prepared.smoothed.empty() ||
+      prepared.replan->from_node != k || prepared.replan->observations != observed ||
+      prepared.smoothed.nodes.front().index != context.start->node) {
+    return false;
+  }
+  const PathEvaluation again = evaluate_path(context, steps_of(prepared.smoothed), execution_model);
+  if (!again.valid || again.path.nodes.size() != prepared.smoothed.nodes.size()) return false;
+  const PlanNode& a = again.path.nodes.back();
+  const PlanNode& b = prepared.smoothed.nodes.back();
+  return std::abs(again.path.cost_m3 - prepared.smoothed.cost_m3) <=
+             1e-9 * prepared.smoothed.cost_m3 &&
+         close(a.P, b.P, 1e-9) && close(a.E, b.E, 1e-9);
+}
+
 }  // namespace
 
 Result<StartState> ReplanSession::belief_at(const Plan& plan, std::size_t node) const {
@@ -207,15 +227,25 @@ Result<ReplanResult> ReplanSession::replan(const Plan& plan, const ReplanRequest
       }
     }
   }
-  if (!result.kept) out = plan_in_context(context, options);
+  std::vector<std::string> observed;
+  for (const Observation& o : *previous) observed.push_back(observation_text(o));
+  for (const Observation& o : fresh) observed.push_back(observation_text(o));
   const double t_k = plan.smoothed.nodes[k].t_s;
-  shift_times(out.raw, t_k);
-  shift_times(out.smoothed, t_k);
+  if (!result.kept && request.prepared != nullptr &&
+      prepared_still_holds(context, *request.prepared, k, observed, options.execution_model)) {
+    out = *request.prepared;  // its times continue the mission clock already
+    result.prepared = true;
+  } else if (!result.kept) {
+    out = plan_in_context(context, options);
+  }
+  if (!result.prepared) {
+    shift_times(out.raw, t_k);
+    shift_times(out.smoothed, t_k);
+  }
   ReplanOrigin origin;
   origin.from_node = k;
   origin.from_t_s = t_k;
-  for (const Observation& o : *previous) origin.observations.push_back(observation_text(o));
-  for (const Observation& o : fresh) origin.observations.push_back(observation_text(o));
+  origin.observations = std::move(observed);
   if (start.C.rows() == 6 && start.C.cols() >= 6) origin.C = start.C.leftCols<6>();
   origin.kept = result.kept ? "kept" : "replanned";
   out.replan = std::move(origin);

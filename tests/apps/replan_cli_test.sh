@@ -61,6 +61,11 @@ assert b[0]["t_s"] == a[1]["t_s"] and b[0]["navigation"] is None
 assert n["replan"]["from_node"] == 1 and n["replan"]["observations"] == ["mode-failed:optical_flow"]
 assert all(x["navigation"] != "optical_flow" for x in b[1:])
 PY
+  # The same replan prepared ahead: returned as it is (same bytes), without a search.
+  run 0 replan wall.json --scenario "$wall" --at-node 1 --event mode-failed:optical_flow \
+    --prepared new.json -o again.json
+  grep -q "prepared replan still holds\|still flies" out.txt || fail "prepared replan not used"
+  cmp -s new.json again.json || fail "the prepared replan's bytes differ"
   run 0 simulate new.json --scenario "$wall" --runs 50 --no-baseline
   run 0 export new.json --format csv -o new.csv --origin 52,4,0
   run 0 view new.json --scenario "$wall" -o new.html

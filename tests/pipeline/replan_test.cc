@@ -145,6 +145,48 @@ TEST(Replan, GpsLostInTheCanyonSwitchesToWallFollowingOrVision) {
   EXPECT_NEAR(again.path.cost_m3, out.smoothed.cost_m3, 1e-9 * out.smoothed.cost_m3);
 }
 
+TEST(Replan, PreparedReplanIsReturnedOnlyForItsNodeAndObservations) {
+  const Plan& plan = canyon_plan();
+  const ReplanSession replanner(canyon());
+  ReplanRequest request;
+  request.at_node = 1;
+  request.observations = *parse_observations("gps-lost");
+  Result<ReplanResult> ahead = replanner.replan(plan, request);
+  ASSERT_TRUE(ahead) << ahead.error().message;
+  ASSERT_FALSE(ahead->kept || ahead->prepared);
+  request.prepared = &ahead->plan;
+  Result<ReplanResult> used = replanner.replan(plan, request);
+  ASSERT_TRUE(used);
+  EXPECT_TRUE(used->prepared);
+  EXPECT_EQ(used->plan.stats.expanded, ahead->plan.stats.expanded);  // no search of its own
+  Plan a = ahead->plan, b = used->plan;
+  a.stats.time_ms = b.stats.time_ms = 0.0;
+  EXPECT_EQ(plan_to_json(a), plan_to_json(b));
+  // Another observation, another node, another belief: searched (or kept), never the prepared.
+  ReplanRequest other = request;
+  other.observations = *parse_observations("gps-lost,mode-failed:optical_flow");
+  Result<ReplanResult> searched = replanner.replan(plan, other);
+  ASSERT_TRUE(searched);
+  EXPECT_FALSE(searched->prepared);
+  EXPECT_FALSE(uses_gps(searched->plan.smoothed, 0));
+  for (std::size_t i = 1; i < searched->plan.smoothed.nodes.size(); ++i) {
+    EXPECT_NE(searched->plan.smoothed.nodes[i].navigation, NavigationMode::kOpticalFlow);
+  }
+  other = request;
+  other.at_node = 2;
+  Result<ReplanResult> elsewhere = replanner.replan(plan, other);
+  ASSERT_TRUE(elsewhere);
+  EXPECT_FALSE(elsewhere->prepared);
+  other = request;
+  Result<StartState> belief = replanner.belief_at(plan, 1);
+  ASSERT_TRUE(belief);
+  other.belief = *belief;
+  other.belief->E *= 1.5;
+  Result<ReplanResult> wider = replanner.replan(plan, other);
+  ASSERT_TRUE(wider);
+  EXPECT_FALSE(wider->prepared);
+}
+
 TEST(Replan, NewPlanStartsAtNodeKWithItsBeliefAndReadsBack) {
   const Plan& plan = canyon_plan();
   const ReplanSession replanner(canyon());

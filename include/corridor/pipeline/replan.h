@@ -12,7 +12,10 @@
 //     under the updated maps from the belief at K, it is kept (re-evaluated: the numbers are the
 //     original plan's from K on) and no search runs: the search tree of the first plan is reused
 //     wholesale where the change does not touch it;
-//  2. otherwise searches from K with the belief at K (search/start_state.h) and smooths, like
+//  2. otherwise, given a replan prepared ahead for the same K and observations
+//     (ReplanRequest::prepared) that re-evaluates from the belief at K to its own numbers,
+//     returns it: the search moved ahead of the event, for the anticipated events (GPS lost);
+//  3. otherwise searches from K with the belief at K (search/start_state.h) and smooths, like
 //     `PlanningSession::plan`.
 // The new plan's first smoothed node is node K with that belief; its times continue the mission
 // clock from K's; its `replan` block (search/plan.h, docs/formats.md) records K, the
@@ -39,11 +42,17 @@ struct ReplanRequest {
   // Keep the rest of the plan when it still flies (step 1 above); false always searches.
   bool keep_valid_remainder = true;
   PlannerOptions search;  // budget, cancel, suboptimality; modes and model come from the plan
+  // A replan made ahead of the event (anticipatory replanning): a result of `replan` for the same
+  // plan, K and observations, computed in the background while the vehicle flies towards K.
+  // When it re-evaluates from this request's belief to the same numbers it is returned without a
+  // search (ReplanResult::prepared); otherwise it is ignored and the search runs.
+  const Plan* prepared = nullptr;
 };
 
 struct ReplanResult {
   Plan plan;
   bool kept = false;       // the rest of the original plan was kept (no search)
+  bool prepared = false;   // ReplanRequest::prepared was valid and returned (no search)
   double maps_ms = 0.0;    // copying the availability maps and applying the observations
   double search_ms = 0.0;  // repair check, search, evaluation and smoothing
   double total_ms = 0.0;
