@@ -101,13 +101,23 @@ Result<StartState> belief_over(const PlanningSession& session, const Availabilit
 }
 
 // Whether `prepared`, a replan from node `k` under the observations `observed`, is what a search
-// from the context's start would return: same K and observations, and its smoothed path
+// from the context's start would return: same plan, K, observations, modes and weight, and, for a
+// found plan, its smoothed path
 // re-evaluated from this belief gives its own cost and final P and E (relative 1e-9).
-bool prepared_still_holds(const PlanningContext& context, const Plan& prepared, std::size_t k,
-                          const std::vector<std::string>& observed,
-                          ExecutionModelKind execution_model) {
-  if (prepared.status != PlanStatus::kFound || !prepared.replan || prepared.smoothed.empty() ||
-      prepared.replan->from_node != k || prepared.replan->observations != observed ||
+bool prepared_still_holds(const PlanningContext& context, const Plan& prepared, const Plan& plan,
+                          std::size_t k, const std::vector<std::string>& observed,
+                          const ReplanRequest& request, const PlannerOptions& options) {
+  const ExecutionModelKind execution_model = options.execution_model;
+  if (!prepared.replan || prepared.scenario != plan.scenario || prepared.modes != plan.modes ||
+      prepared.execution_model != execution_model ||
+      prepared.stats.suboptimality != options.suboptimality || prepared.replan->from_node != k ||
+      prepared.replan->observations != observed) {
+    return false;
+  }
+  // A proof that no path is left holds for the same inputs: the plan's own belief at K (a reported
+  // one cannot be compared: the result has no path to re-evaluate).
+  if (prepared.status == PlanStatus::kNoPath) return !request.belief;
+  if (prepared.status != PlanStatus::kFound || prepared.smoothed.empty() ||
       prepared.smoothed.nodes.front().index != context.start->node) {
     return false;
   }
@@ -232,7 +242,7 @@ Result<ReplanResult> ReplanSession::replan(const Plan& plan, const ReplanRequest
   for (const Observation& o : fresh) observed.push_back(observation_text(o));
   const double t_k = plan.smoothed.nodes[k].t_s;
   if (!result.kept && request.prepared != nullptr &&
-      prepared_still_holds(context, *request.prepared, k, observed, options.execution_model)) {
+      prepared_still_holds(context, *request.prepared, plan, k, observed, request, options)) {
     out = *request.prepared;  // its times continue the mission clock already
     result.prepared = true;
   } else if (!result.kept) {

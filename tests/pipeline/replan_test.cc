@@ -185,6 +185,24 @@ TEST(Replan, PreparedReplanIsReturnedOnlyForItsNodeAndObservations) {
   Result<ReplanResult> wider = replanner.replan(plan, other);
   ASSERT_TRUE(wider);
   EXPECT_FALSE(wider->prepared);
+  // A prepared proof that nothing is left (INS and waypoints only: the canyon cannot be flown).
+  ReplanRequest none = request;
+  none.prepared = nullptr;
+  none.observations = *parse_observations(
+      "gps-lost,mode-failed:optical_flow,mode-failed:landmark,mode-failed:wall_following");
+  Result<ReplanResult> no_path = replanner.replan(plan, none);
+  ASSERT_TRUE(no_path);
+  ASSERT_EQ(no_path->plan.status, PlanStatus::kNoPath);
+  none.prepared = &no_path->plan;
+  Result<ReplanResult> proved = replanner.replan(plan, none);
+  ASSERT_TRUE(proved);
+  EXPECT_TRUE(proved->prepared);
+  EXPECT_EQ(proved->plan.status, PlanStatus::kNoPath);
+  none.belief = *belief;  // reported: the proof cannot be checked against it
+  Result<ReplanResult> reported = replanner.replan(plan, none);
+  ASSERT_TRUE(reported);
+  EXPECT_FALSE(reported->prepared);
+  EXPECT_EQ(reported->plan.status, PlanStatus::kNoPath);
 }
 
 TEST(Replan, NewPlanStartsAtNodeKWithItsBeliefAndReadsBack) {

@@ -45,7 +45,8 @@ struct ReplanRequest {
   // A replan made ahead of the event (anticipatory replanning): a result of `replan` for the same
   // plan, K and observations, computed in the background while the vehicle flies towards K.
   // When it re-evaluates from this request's belief to the same numbers it is returned without a
-  // search (ReplanResult::prepared); otherwise it is ignored and the search runs.
+  // search (ReplanResult::prepared); so is a prepared no_path result when the belief is the
+  // plan's own; otherwise it is ignored and the search runs.
   const Plan* prepared = nullptr;
 };
 
