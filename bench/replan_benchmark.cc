@@ -5,9 +5,11 @@
 //     distance field, cost-to-go, run-transfer tables kept; availability maps copied and edited).
 //   Scratch/<scenario>/<event>: the same replan by a planner that has nothing: a new session
 //     (map, availability maps, distance field, cost-to-go), then the replan.
+//   Prepared/<scenario>/gps-lost: the replan given the same replan prepared ahead of the event.
 // Events: `none` (the rest of the plan still flies: kept, no search) and `gps-lost` (GPS lost
-// everywhere from the node on: a search). Medians of repetitions are what docs/replanning.md
-// reports.
+// everywhere from the node on: a search), exact and weighted (`/w=2`: the search from K with
+// PlannerOptions::suboptimality 2, a plan costing at most twice the exact one's). Medians of
+// repetitions are what docs/replanning.md reports.
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
@@ -45,10 +47,14 @@ const Prepared* prepared(const std::string& name) {
   return slot.get();
 }
 
+// `event` is `none`, or an event text with an optional `/w=W` for a weighted search from K.
 ReplanRequest request_for(const Plan& plan, const std::string& event) {
   ReplanRequest request;
   request.at_node = plan.smoothed.nodes.size() / 3;
-  if (event != "none") request.observations = *parse_observations(event);
+  const std::size_t slash = event.find("/w=");
+  const std::string text = event.substr(0, slash);
+  if (slash != std::string::npos) request.search.suboptimality = std::stod(event.substr(slash + 3));
+  if (text != "none") request.observations = *parse_observations(text);
   return request;
 }
 
@@ -73,6 +79,35 @@ void BM_Replan(benchmark::State& state, const std::string& name, const std::stri
   state.counters["kept"] = kept ? 1 : 0;
 }
 
+// The replan with the same replan prepared ahead of the event (ReplanRequest::prepared, made once
+// outside the timing): its re-evaluation from the belief at K replaces the search.
+void BM_Prepared(benchmark::State& state, const std::string& name, const std::string& event) {
+  const Prepared* p = prepared(name);
+  if (p == nullptr || p->plan.status != PlanStatus::kFound) {
+    state.SkipWithError("no plan");
+    return;
+  }
+  const ReplanSession replanner(*p->session);
+  ReplanRequest request = request_for(p->plan, event);
+  Result<ReplanResult> ahead = replanner.replan(p->plan, request);
+  if (!ahead) {
+    state.SkipWithError(ahead.error().message.c_str());
+    return;
+  }
+  request.prepared = &ahead->plan;
+  bool used = false;
+  for (auto _ : state) {
+    Result<ReplanResult> result = replanner.replan(p->plan, request);
+    if (!result) {
+      state.SkipWithError(result.error().message.c_str());
+      return;
+    }
+    used = result->prepared;
+    benchmark::DoNotOptimize(result->plan.smoothed.cost_m3);
+  }
+  state.counters["prepared"] = used ? 1 : 0;
+}
+
 void BM_Scratch(benchmark::State& state, const std::string& name, const std::string& event) {
   const Prepared* p = prepared(name);
   if (p == nullptr || p->plan.status != PlanStatus::kFound) {
@@ -95,7 +130,7 @@ const bool registered = [] {
   for (const char* scenario : {"wall", "gap", "canyon", "field", "downtown"}) {
     const std::string name = scenario;
     const bool large = name == "downtown";
-    for (const char* event : {"none", "gps-lost"}) {
+    for (const char* event : {"none", "gps-lost", "gps-lost/w=2"}) {
       for (const bool scratch : {false, true}) {
         auto* b = benchmark::RegisterBenchmark(
             ((scratch ? "Scratch/" : "Replan/") + name + "/" + event).c_str(),
@@ -104,6 +139,11 @@ const bool registered = [] {
         if (large) b->Iterations(1);
       }
     }
+    benchmark::RegisterBenchmark(("Prepared/" + name + "/gps-lost").c_str(), BM_Prepared, name,
+                                 std::string("gps-lost"))
+        ->Unit(benchmark::kMillisecond)
+        ->Repetitions(5)
+        ->ReportAggregatesOnly(true);
   }
   return true;
 }();

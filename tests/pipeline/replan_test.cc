@@ -145,6 +145,66 @@ TEST(Replan, GpsLostInTheCanyonSwitchesToWallFollowingOrVision) {
   EXPECT_NEAR(again.path.cost_m3, out.smoothed.cost_m3, 1e-9 * out.smoothed.cost_m3);
 }
 
+TEST(Replan, PreparedReplanIsReturnedOnlyForItsNodeAndObservations) {
+  const Plan& plan = canyon_plan();
+  const ReplanSession replanner(canyon());
+  ReplanRequest request;
+  request.at_node = 1;
+  request.observations = *parse_observations("gps-lost");
+  Result<ReplanResult> ahead = replanner.replan(plan, request);
+  ASSERT_TRUE(ahead) << ahead.error().message;
+  ASSERT_FALSE(ahead->kept || ahead->prepared);
+  request.prepared = &ahead->plan;
+  Result<ReplanResult> used = replanner.replan(plan, request);
+  ASSERT_TRUE(used);
+  EXPECT_TRUE(used->prepared);
+  EXPECT_EQ(used->plan.stats.expanded, ahead->plan.stats.expanded);  // no search of its own
+  Plan a = ahead->plan, b = used->plan;
+  a.stats.time_ms = b.stats.time_ms = 0.0;
+  EXPECT_EQ(plan_to_json(a), plan_to_json(b));
+  // Another observation, another node, another belief: searched (or kept), never the prepared.
+  ReplanRequest other = request;
+  other.observations = *parse_observations("gps-lost,mode-failed:optical_flow");
+  Result<ReplanResult> searched = replanner.replan(plan, other);
+  ASSERT_TRUE(searched);
+  EXPECT_FALSE(searched->prepared);
+  EXPECT_FALSE(uses_gps(searched->plan.smoothed, 0));
+  for (std::size_t i = 1; i < searched->plan.smoothed.nodes.size(); ++i) {
+    EXPECT_NE(searched->plan.smoothed.nodes[i].navigation, NavigationMode::kOpticalFlow);
+  }
+  other = request;
+  other.at_node = 2;
+  Result<ReplanResult> elsewhere = replanner.replan(plan, other);
+  ASSERT_TRUE(elsewhere);
+  EXPECT_FALSE(elsewhere->prepared);
+  other = request;
+  Result<StartState> belief = replanner.belief_at(plan, 1);
+  ASSERT_TRUE(belief);
+  other.belief = *belief;
+  other.belief->E *= 1.5;
+  Result<ReplanResult> wider = replanner.replan(plan, other);
+  ASSERT_TRUE(wider);
+  EXPECT_FALSE(wider->prepared);
+  // A prepared proof that nothing is left (INS and waypoints only: the canyon cannot be flown).
+  ReplanRequest none = request;
+  none.prepared = nullptr;
+  none.observations = *parse_observations(
+      "gps-lost,mode-failed:optical_flow,mode-failed:landmark,mode-failed:wall_following");
+  Result<ReplanResult> no_path = replanner.replan(plan, none);
+  ASSERT_TRUE(no_path);
+  ASSERT_EQ(no_path->plan.status, PlanStatus::kNoPath);
+  none.prepared = &no_path->plan;
+  Result<ReplanResult> proved = replanner.replan(plan, none);
+  ASSERT_TRUE(proved);
+  EXPECT_TRUE(proved->prepared);
+  EXPECT_EQ(proved->plan.status, PlanStatus::kNoPath);
+  none.belief = *belief;  // reported: the proof cannot be checked against it
+  Result<ReplanResult> reported = replanner.replan(plan, none);
+  ASSERT_TRUE(reported);
+  EXPECT_FALSE(reported->prepared);
+  EXPECT_EQ(reported->plan.status, PlanStatus::kNoPath);
+}
+
 TEST(Replan, NewPlanStartsAtNodeKWithItsBeliefAndReadsBack) {
   const Plan& plan = canyon_plan();
   const ReplanSession replanner(canyon());
@@ -277,16 +337,22 @@ TEST(Contingency, FallbackShareAndChoiceWithinTolerance) {
     ASSERT_EQ(down.size(), 1u);
     EXPECT_EQ(down[0], variance < 1.0) << "variance " << variance;
   }
-  const Plan zero = plan_with_contingency(canyon(), options, {0.0, 3});
+  const Plan zero = choose_contingency_plan(canyon(), options, plan, {0.0, 3});
   ASSERT_TRUE(zero.contingency);
   Plan without_contingency = zero;
   without_contingency.contingency.reset();
   EXPECT_EQ(plan_to_json(without_contingency), plan_to_json(plan));
   EXPECT_DOUBLE_EQ(zero.contingency->fallback_share, fallback_share(fallback));
-  const Plan chosen = plan_with_contingency(canyon(), options, {0.25, 3});
+  // On the canyon the cheapest plan keeps a fallback at 2 of its 10 nodes; within the default
+  // 10 % the contingency search finds a different plan with more than twice that share.
+  const Plan chosen = choose_contingency_plan(canyon(), options, plan, {0.10, 4});
   ASSERT_TRUE(chosen.contingency);
-  EXPECT_GE(chosen.contingency->fallback_share, zero.contingency->fallback_share);
-  EXPECT_LE(chosen.smoothed.cost_m3, 1.25 * plan.smoothed.cost_m3 * (1 + 1e-12));
+  EXPECT_EQ(chosen.contingency->candidates, 5u);
+  EXPECT_NEAR(zero.contingency->fallback_share, 0.2, 1e-12);
+  EXPECT_GT(chosen.contingency->fallback_share, 2.0 * zero.contingency->fallback_share);
+  EXPECT_NE(plan_to_json(chosen), plan_to_json(zero));
+  EXPECT_GT(chosen.smoothed.cost_m3, plan.smoothed.cost_m3);
+  EXPECT_LE(chosen.smoothed.cost_m3, 1.10 * plan.smoothed.cost_m3 * (1 + 1e-12));
   EXPECT_DOUBLE_EQ(chosen.contingency->fallback_share,
                    fallback_share(fallback_nodes(canyon().context(), chosen.smoothed,
                                                  ExecutionModelKind::kJoint)));
