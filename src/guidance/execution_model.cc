@@ -6,6 +6,7 @@
 #include <climits>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 
 #include "corridor/core/symmetrize.h"
 #include "corridor/map/lattice.h"
@@ -157,7 +158,8 @@ void EdgePropagator<N>::propagate(const EdgeSpec& edge, const OccupancyMap& terr
         const auto apply = [table](int k, Belief<N>& b) {
           apply_run(table->runs[std::size_t(k - 1)], b);
         };
-        propagate_with_runs(edge, terrain, table->loop, n, h, apply, belief, scratch);
+        propagate_with_runs(edge, terrain, table->loop, n, h, apply, belief, scratch,
+                            wall_runs != nullptr ? &wall_runs->filter_ : nullptr);
         return;
       }
       // Without a wall the loop below reports the broken precondition.
@@ -166,7 +168,8 @@ void EdgePropagator<N>::propagate(const EdgeSpec& edge, const OccupancyMap& terr
         const auto apply = [table, &wall](int k, Belief<N>& b) {
           apply_wall_run(wall.runs[std::size_t(k - 1)], table->runs[std::size_t(k - 1)], b);
         };
-        propagate_with_runs(edge, terrain, wall.loop, n, h, apply, belief, scratch);
+        propagate_with_runs(edge, terrain, wall.loop, n, h, apply, belief, scratch,
+                            &wall_runs->filter_);
         return;
       }
     }
@@ -267,6 +270,20 @@ template <int N>
 void EdgePropagator<N>::joint_substep(const ClosedLoopStep& loop, NavigationMode navigation,
                                       const SubStep& s, Belief<N>& belief,
                                       std::vector<ScalarMeasurement>& scratch) const {
+  Eigen::Matrix<double, 6, N> cross;
+  joint_guidance_step(loop, belief, cross);
+  // The filter's noises (acceleration, measurement) are independent of e_next, so the
+  // cross-covariance only sees the filter's transition.
+  FilterTransfer<N> transfer;
+  transfer.track_transition = false;
+  transfer.cross = &cross;
+  filter_.step(navigation, s, belief.P, scratch, &transfer);
+  belief.C = cross;
+}
+
+template <int N>
+void EdgePropagator<N>::joint_guidance_step(const ClosedLoopStep& loop, Belief<N>& belief,
+                                            Eigen::Matrix<double, 6, N>& cross) const {
   const double h = loop.h;
   const Eigen::Matrix<double, 6, 3> g_e_t = loop.transition.template bottomRows<3>().transpose();
   const Mat6& e = belief.E;
@@ -316,17 +333,8 @@ void EdgePropagator<N>::joint_substep(const ClosedLoopStep& loop, NavigationMode
   symmetrize(next, 3);
   belief.E = next;
 
-  Eigen::Matrix<double, 6, N> cross;
   cross.template topRows<3>() = c.template topRows<3>() + h * c.template bottomRows<3>();
   cross.template bottomRows<3>() = v.transpose();
-
-  // The filter's noises (acceleration, measurement) are independent of e_next, so the
-  // cross-covariance only sees the filter's transition.
-  FilterTransfer<N> transfer;
-  transfer.track_transition = false;
-  transfer.cross = &cross;
-  filter_.step(navigation, s, belief.P, scratch, &transfer);
-  belief.C = cross;
 }
 
 template <int N>
@@ -503,13 +511,19 @@ const typename WallRunCache<N>::Table& EdgePropagator<N>::wall_table(const EdgeS
 }
 
 // The sub-step loop of `propagate` with every run of measurement-free sub-steps folded into one
-// transfer; a sub-step with measurements ends its run and is then updated.
+// transfer; a sub-step with measurements ends its run and is then updated. The filter's part of
+// each update (P and its gains) is recorded into `memo`, or replayed from it when it holds this
+// edge's filter: then P is set to the recorded value after each update and only the
+// cross-covariance is updated, by the same operations as in `NavigationFilter::update`.
 template <int N>
 template <class ApplyRun>
 void EdgePropagator<N>::propagate_with_runs(const EdgeSpec& edge, const OccupancyMap& terrain,
                                             const ClosedLoopStep& loop, int n, double h,
                                             ApplyRun apply, Belief<N>& belief,
-                                            std::vector<ScalarMeasurement>& scratch) const {
+                                            std::vector<ScalarMeasurement>& scratch,
+                                            typename WallRunCache<N>::FilterMemo* memo) const {
+  const bool replay = memo != nullptr && memo->matches(edge, terrain, belief.P);
+  if (memo != nullptr && !replay) memo->start(edge, terrain, belief.P);
   const Vec3 delta = edge.to - edge.from;
   SubStep s;
   s.h = h;
@@ -517,29 +531,103 @@ void EdgePropagator<N>::propagate_with_runs(const EdgeSpec& edge, const Occupanc
   s.landmarks = edge.landmarks;
   const bool needs_height = reads_height_[std::size_t(edge.navigation)];
   const MeasurementModel& model = filter_.model(edge.navigation);
+  std::size_t offset = 0;  // of this sub-step's measurements in the memo
+  std::size_t update = 0;  // the memo's filter updates used so far
+  FilterTransfer<N> transfer;
+  transfer.track_transition = false;
+  // The filter at a sub-step with `measurements`: predicted first when `predict` (a lone
+  // sub-step), then updated, P and the cross-covariance `cross`.
+  const auto filter_step = [&](bool predict, std::span<const ScalarMeasurement> measurements,
+                               Eigen::Matrix<double, 6, N>& cross) {
+    if (replay) {
+      const auto gains = std::span<const FilterGain<N>>(memo->gains).subspan(offset);
+      if (predict) filter_.predict_cross(h, cross);
+      filter_.update_cross(measurements, gains, cross);
+      belief.P = memo->p_after[update++];
+      return;
+    }
+    transfer.cross = &cross;
+    transfer.gains = memo != nullptr ? &memo->gains : nullptr;
+    if (predict) filter_.predict(h, belief.P, &transfer);
+    filter_.update(measurements, belief.P, &transfer);
+    if (memo != nullptr) memo->p_after.push_back(belief.P);
+  };
   int run = 0;
   for (int i = 1; i <= n; ++i) {
-    s.index = i;
-    s.position = edge.from + (double(i) / double(n)) * delta;
-    if (needs_height) s.height_above_terrain = terrain.height_above_terrain(s.position);
-    scratch.clear();
-    model.append_measurements(s, scratch);
-    ++run;
-    if (scratch.empty() && i < n) continue;
-    if (run == 1) {
-      // A lone sub-step: the structured closed-loop step is cheaper than the dense transfer.
-      joint_substep(loop, edge.navigation, s, belief, scratch);
+    std::span<const ScalarMeasurement> measurements;
+    if (replay) {
+      const std::size_t count = std::size_t(memo->counts[std::size_t(i - 1)]);
+      measurements = std::span<const ScalarMeasurement>(memo->measurements).subspan(offset, count);
     } else {
-      apply(run, belief);
-      if (!scratch.empty()) {
-        FilterTransfer<N> transfer;
-        transfer.track_transition = false;
-        transfer.cross = &belief.C;
-        filter_.update(std::span<const ScalarMeasurement>(scratch), belief.P, &transfer);
+      s.index = i;
+      s.position = edge.from + (double(i) / double(n)) * delta;
+      if (needs_height) s.height_above_terrain = terrain.height_above_terrain(s.position);
+      scratch.clear();
+      model.append_measurements(s, scratch);
+      measurements = scratch;
+      if (memo != nullptr) {
+        memo->counts.push_back(int(scratch.size()));
+        offset = memo->measurements.size();
+        memo->measurements.insert(memo->measurements.end(), scratch.begin(), scratch.end());
       }
     }
+    ++run;
+    if (measurements.empty() && i < n) {
+      if (replay) offset += measurements.size();
+      continue;
+    }
+    if (run == 1) {
+      // A lone sub-step: the structured closed-loop step is cheaper than the dense transfer.
+      Eigen::Matrix<double, 6, N> cross;
+      joint_guidance_step(loop, belief, cross);
+      // The filter's noises (acceleration, measurement) are independent of e_next, so the
+      // cross-covariance only sees the filter's transition.
+      filter_step(true, measurements, cross);
+      belief.C = cross;
+    } else {
+      apply(run, belief);
+      if (!measurements.empty()) filter_step(false, measurements, belief.C);
+    }
+    if (replay) offset += measurements.size();
     run = 0;
   }
+  if (replay) ++memo->replays;
+  if (memo != nullptr) memo->valid = true;
+}
+
+template <int N>
+bool WallRunCache<N>::FilterMemo::matches(const EdgeSpec& edge, const OccupancyMap& map,
+                                          const NavMatrix<N>& p) const {
+  const auto same = [](const auto& a, const auto& b) {
+    return std::memcmp(a.data(), b.data(), sizeof(double) * std::size_t(a.size())) == 0;
+  };
+  if (!valid || edge.navigation != navigation || &map != terrain ||
+      std::bit_cast<std::uint64_t>(edge.speed) != std::bit_cast<std::uint64_t>(speed) ||
+      !same(edge.from, from) || !same(edge.to, to) || !same(p, p_start) ||
+      edge.landmarks.size() != landmarks.size()) {
+    return false;
+  }
+  for (std::size_t l = 0; l < landmarks.size(); ++l) {
+    if (!same(edge.landmarks[l], landmarks[l])) return false;
+  }
+  return true;
+}
+
+template <int N>
+void WallRunCache<N>::FilterMemo::start(const EdgeSpec& edge, const OccupancyMap& map,
+                                        const NavMatrix<N>& p) {
+  valid = false;
+  p_start = p;
+  from = edge.from;
+  to = edge.to;
+  speed = edge.speed;
+  navigation = edge.navigation;
+  terrain = &map;
+  landmarks.assign(edge.landmarks.begin(), edge.landmarks.end());
+  counts.clear();
+  measurements.clear();
+  gains.clear();
+  p_after.clear();
 }
 
 template <int N>

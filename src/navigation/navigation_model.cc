@@ -105,6 +105,18 @@ namespace {
 // (one entry for GPS, two for optical flow and landmarks) and zero over the bias: products with
 // them are sums over their non-zero entries, the same numbers a dense product forms, and with the
 // count known at compile time those sums are unrolled.
+// Cov(y, x~) <- Cov(y, x~) (I - k h)^T for the scalar update of row m with gain k.
+template <int N, int Count>
+void cross_update(const ScalarMeasurement& m, const std::array<int, 6>& support,
+                  const Eigen::Matrix<double, N, 1>& k, Eigen::Matrix<double, 6, N>& cross) {
+  Vec6 cross_ht = Vec6::Zero();
+  for (int t = 0; t < Count; ++t) {
+    const int j = support[std::size_t(t)];
+    cross_ht += m.h(j) * cross.col(j);
+  }
+  for (int c = 0; c < N; ++c) cross.col(c) -= k(c) * cross_ht;
+}
+
 template <int N, int Count>
 void joseph_update(const ScalarMeasurement& m, const std::array<int, 6>& support, NavMatrix<N>& P,
                    FilterTransfer<N>* transfer) {
@@ -120,7 +132,10 @@ void joseph_update(const ScalarMeasurement& m, const std::array<int, 6>& support
     innovation_variance += m.h(j) * p_ht(j);
   }
   // Only reachable with a non-positive variance, which the MeasurementModel contract forbids.
-  if (!(innovation_variance > 0.0) || !std::isfinite(innovation_variance)) return;
+  if (!(innovation_variance > 0.0) || !std::isfinite(innovation_variance)) {
+    if (transfer != nullptr && transfer->gains != nullptr) transfer->gains->emplace_back();
+    return;
+  }
   const Vec k = p_ht * (1.0 / innovation_variance);
   // Joseph form (I - k h) P (I - k h)^T + r k k^T as two products, with h P = (P h^T)^T:
   //   Q = (I - k h) P = P - k p^T,  then  Q (I - k h)^T + r k k^T = Q + (r k - Q h^T) k^T.
@@ -144,15 +159,17 @@ void joseph_update(const ScalarMeasurement& m, const std::array<int, 6>& support
     const Eigen::Matrix<double, 1, N> h_t = m.h * transfer->transition.template topRows<6>();
     transfer->transition.noalias() -= k * h_t;
   }
-  if (transfer->cross != nullptr) {
-    Eigen::Matrix<double, 6, N>& cross = *transfer->cross;
-    Vec6 cross_ht = Vec6::Zero();
-    for (int t = 0; t < Count; ++t) {
-      const int j = support[std::size_t(t)];
-      cross_ht += m.h(j) * cross.col(j);
-    }
-    for (int c = 0; c < N; ++c) cross.col(c) -= k(c) * cross_ht;
+  if (transfer->cross != nullptr) cross_update<N, Count>(m, support, k, *transfer->cross);
+  if (transfer->gains != nullptr) transfer->gains->push_back({k, true});
+}
+
+// The non-zero entries of a measurement row (at most 6), in order; returns their count.
+int row_support(const ScalarMeasurement& m, std::array<int, 6>& support) {
+  int count = 0;
+  for (int j = 0; j < 6; ++j) {
+    if (m.h(j) != 0.0) support[std::size_t(count++)] = j;
   }
+  return count;
 }
 
 }  // namespace
@@ -162,13 +179,12 @@ void NavigationFilter<N>::update(std::span<const ScalarMeasurement> measurements
                                  FilterTransfer<N>* transfer) const {
   for (const ScalarMeasurement& m : measurements) {
     std::array<int, 6> support{};
-    int count = 0;
-    for (int j = 0; j < 6; ++j) {
-      if (m.h(j) != 0.0) support[std::size_t(count++)] = j;
-    }
+    const int count = row_support(m, support);
     switch (count) {
       case 0:
-        break;  // a zero row carries no information
+        // A zero row carries no information.
+        if (transfer != nullptr && transfer->gains != nullptr) transfer->gains->emplace_back();
+        break;
       case 1:
         joseph_update<N, 1>(m, support, P, transfer);
         break;
@@ -200,6 +216,42 @@ void NavigationFilter<N>::step(NavigationMode mode, const SubStep& s, NavMatrix<
   predict(s.h, P, transfer);
   model(mode).append_measurements(s, scratch);
   update(std::span<const ScalarMeasurement>(scratch), P, transfer);
+}
+
+template <int N>
+void NavigationFilter<N>::predict_cross(double h, Eigen::Matrix<double, 6, N>& cross) const {
+  apply_phi_transpose_cols<N>(h, cross);
+}
+
+template <int N>
+void NavigationFilter<N>::update_cross(std::span<const ScalarMeasurement> measurements,
+                                       std::span<const FilterGain<N>> gains,
+                                       Eigen::Matrix<double, 6, N>& cross) const {
+  for (std::size_t i = 0; i < measurements.size(); ++i) {
+    if (!gains[i].applied) continue;
+    const ScalarMeasurement& m = measurements[i];
+    std::array<int, 6> support{};
+    switch (row_support(m, support)) {
+      case 1:
+        cross_update<N, 1>(m, support, gains[i].k, cross);
+        break;
+      case 2:
+        cross_update<N, 2>(m, support, gains[i].k, cross);
+        break;
+      case 3:
+        cross_update<N, 3>(m, support, gains[i].k, cross);
+        break;
+      case 4:
+        cross_update<N, 4>(m, support, gains[i].k, cross);
+        break;
+      case 5:
+        cross_update<N, 5>(m, support, gains[i].k, cross);
+        break;
+      default:
+        cross_update<N, 6>(m, support, gains[i].k, cross);
+        break;
+    }
+  }
 }
 
 template <int N>

@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
 #include <cmath>
+#include <cstring>
 #include <ostream>
 #include <random>
 #include <type_traits>
@@ -525,6 +526,82 @@ TEST(JointModel, PrecomputedRunsEqualTheSubStepLoop) {
   nav.initial_bias_std = 0.1;
   expect_runs_equal_the_substep_loop<9>(nav);
   expect_wall_runs_equal_the_substep_loop<9>(nav);
+}
+
+// The belief at the end of `edge` from `start` (waypoint tracking): the next edge's start.
+template <int N>
+Belief<N> computed_start_for_next(const Belief<N>& start, const EdgePropagator<N>& propagator,
+                                  const EdgeSpec& edge, const OccupancyMap& map,
+                                  std::vector<ScalarMeasurement>& scratch) {
+  Belief<N> next = start;
+  propagator.propagate(edge, map, next, scratch);
+  return next;
+}
+
+// The guidance modes of a move share their filter: an edge propagated right after the other
+// guidance mode's from the same belief replays that one's filter (WallRunCache's memo) and must
+// give the same bits as computing it, for every navigation mode, in both orders, with and without
+// the bias state; an edge from another belief must not replay.
+template <int N>
+void expect_filter_replay_is_bit_identical(const NavigationParams& nav) {
+  EdgePropagator<N> propagator(nav, GuidanceParams{}, ExecutionModelKind::kJoint);
+  const std::vector<Vec3> path = test_path();
+  propagator.precompute_runs(edge_durations(path));
+  const OccupancyMap map = flat_map();
+  const auto same_bits = [](const Belief<N>& a, const Belief<N>& b) {
+    return std::memcmp(a.P.data(), b.P.data(), sizeof(a.P)) == 0 &&
+           std::memcmp(a.E.data(), b.E.data(), sizeof(a.E)) == 0 &&
+           std::memcmp(a.C.data(), b.C.data(), sizeof(a.C)) == 0;
+  };
+  std::vector<ScalarMeasurement> scratch;
+  for (int m = 0; m < kNavigationModeCount; ++m) {
+    const auto navigation = NavigationMode(m);
+    const std::array<std::vector<EdgeSpec>, 2> edges = {
+        edges_seeing_landmarks(path, navigation, GuidanceMode::kWaypoint),
+        edges_seeing_landmarks(path, navigation, GuidanceMode::kWallFollowing)};
+    Belief<N> start = propagator.initial_belief(Vec3(2, 2, 2), Vec3(0.4, 0.4, 0.4));
+    for (std::size_t e = 0; e < edges[0].size(); ++e) {
+      for (int first = 0; first < 2; ++first) {
+        const std::string what = std::string(to_string(navigation)) + " N=" +
+                                 std::to_string(N) + " edge " + std::to_string(e) + " first " +
+                                 std::to_string(first);
+        std::array<Belief<N>, 2> computed;  // each with a cache of its own: nothing to replay
+        for (int g = 0; g < 2; ++g) {
+          WallRunCache<N> own;
+          computed[std::size_t(g)] = start;
+          propagator.propagate(edges[std::size_t(g)][e], map, computed[std::size_t(g)], scratch,
+                               nullptr, &own);
+          EXPECT_EQ(own.filter_replays(), 0u) << what;
+        }
+        WallRunCache<N> shared;
+        std::array<Belief<N>, 2> paired = {start, start};
+        const std::size_t a = std::size_t(first), b = 1 - std::size_t(first);
+        propagator.propagate(edges[a][e], map, paired[a], scratch, nullptr, &shared);
+        propagator.propagate(edges[b][e], map, paired[b], scratch, nullptr, &shared);
+        EXPECT_EQ(shared.filter_replays(), 1u) << what;
+        EXPECT_TRUE(same_bits(paired[0], computed[0])) << what;
+        EXPECT_TRUE(same_bits(paired[1], computed[1])) << what;
+        // The filter is the guidance modes' common part, E is not.
+        EXPECT_EQ(paired[0].P, paired[1].P) << what;
+        EXPECT_NE(paired[0].E, paired[1].E) << what;
+        // Another start belief (the same edge): computed, not replayed.
+        Belief<N> other = start;
+        other.P(0, 0) *= 1.5;
+        propagator.propagate(edges[b][e], map, other, scratch, nullptr, &shared);
+        EXPECT_EQ(shared.filter_replays(), 1u) << what;
+        EXPECT_NE(other.P, paired[b].P) << what;
+      }
+      start = computed_start_for_next(start, propagator, edges[0][e], map, scratch);
+    }
+  }
+}
+
+TEST(JointModel, GuidanceModesOfAMoveShareTheirFilterBitForBit) {
+  NavigationParams nav;
+  expect_filter_replay_is_bit_identical<6>(nav);
+  nav.bias_state = true;
+  nav.initial_bias_std = 0.1;
+  expect_filter_replay_is_bit_identical<9>(nav);
 }
 
 // docs/model.md section 5: INS-only waypoint flight from P_start (2 m, 0.4 m/s) for 10 s gives a

@@ -97,12 +97,23 @@ class EdgePropagator;
 // 10 KiB to keep (for 14 sub-steps), and is reused by every edge along the same wall at the same
 // offset and heading. Past `capacity` tables are built per edge and not kept, which gives the
 // same numbers. Not thread-safe: one per thread, like the scratch buffer.
+//
+// It also remembers the filter of the last edge propagated with runs (issue 16): P, its gains
+// and the measurements per sub-step do not depend on the guidance mode, and a planner
+// propagates the waypoint and the wall-following edge of a move and navigation mode one after
+// the other from the same belief. The second then replays the filter (the same P after every
+// update, its cross-covariance updated with the recorded gains) instead of recomputing it: the
+// same operations on the same numbers, so the same bits. The memo is keyed by the exact bits of
+// the start P and of the edge (ends, speed, navigation mode, landmarks, terrain).
 template <int N>
 class WallRunCache {
  public:
   explicit WallRunCache(std::size_t capacity = 2048) : capacity_(capacity) {}
   std::size_t size() const { return tables_.size(); }
-  std::size_t bytes() const { return bytes_; }  // approximate heap memory held
+  // Approximate heap memory held (the filter memo included).
+  std::size_t bytes() const { return bytes_ + filter_.bytes(); }
+  // Edges whose filter was replayed from the memo (for benchmarks and tests).
+  std::size_t filter_replays() const { return filter_.replays; }
 
  private:
   friend class EdgePropagator<N>;
@@ -126,6 +137,34 @@ class WallRunCache {
   std::size_t bytes_ = 0;
   std::unordered_map<Key, Table, KeyHash> tables_;
   Table spare_;  // the table of the last edge when the cache is full
+
+  struct FilterMemo {
+    // Key: what the filter of an edge depends on.
+    bool valid = false;
+    NavMatrix<N> p_start = NavMatrix<N>::Zero();
+    Vec3 from = Vec3::Zero();
+    Vec3 to = Vec3::Zero();
+    double speed = 0.0;
+    NavigationMode navigation = NavigationMode::kIns;
+    const OccupancyMap* terrain = nullptr;
+    std::vector<Vec3> landmarks;
+    // Recorded: the measurements of each sub-step (counts[i - 1] of them at sub-step i, in
+    // order), the gain of each, and P after each filter update of the edge.
+    std::vector<int> counts;
+    std::vector<ScalarMeasurement> measurements;
+    std::vector<FilterGain<N>> gains;
+    std::vector<NavMatrix<N>> p_after;
+    std::size_t replays = 0;
+
+    bool matches(const EdgeSpec& edge, const OccupancyMap& map, const NavMatrix<N>& p) const;
+    void start(const EdgeSpec& edge, const OccupancyMap& map, const NavMatrix<N>& p);
+    std::size_t bytes() const {
+      return landmarks.capacity() * sizeof(Vec3) + counts.capacity() * sizeof(int) +
+             measurements.capacity() * sizeof(ScalarMeasurement) +
+             gains.capacity() * sizeof(FilterGain<N>) + p_after.capacity() * sizeof(NavMatrix<N>);
+    }
+  };
+  FilterMemo filter_;
 };
 
 template <int N>
@@ -208,10 +247,16 @@ class EdgePropagator {
                                                     WallRunCache<N>& cache) const;
   // The loop over the edge's n sub-steps of length h with every run of measurement-free
   // sub-steps folded into one transfer, `apply(k, belief)`; `loop` flies the lone sub-steps.
+  // With `memo`, the filter is replayed from it when it holds this edge's and recorded into it
+  // otherwise.
   template <class ApplyRun>
   void propagate_with_runs(const EdgeSpec& edge, const OccupancyMap& terrain,
                            const ClosedLoopStep& loop, int n, double h, ApplyRun apply,
-                           Belief<N>& belief, std::vector<ScalarMeasurement>& scratch) const;
+                           Belief<N>& belief, std::vector<ScalarMeasurement>& scratch,
+                           typename WallRunCache<N>::FilterMemo* memo) const;
+  // The guidance half of joint_substep: E, and the cross-covariance before the filter's step.
+  void joint_guidance_step(const ClosedLoopStep& loop, Belief<N>& belief,
+                           Eigen::Matrix<double, 6, N>& cross) const;
 
   NavigationFilter<N> filter_;
   GuidanceParams guidance_;

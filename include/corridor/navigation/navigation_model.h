@@ -97,11 +97,22 @@ using NavMatrix = Eigen::Matrix<double, N, N>;
 // transpose as it goes (Phi^T, then (I - K h)^T: O(N) work per scalar update instead of a final
 // N x N product), leaving Cov(y, x~_after) = cross_before transition^T for any y independent of
 // the step's noises. Both may be used together.
+//
+// With `gains`, every scalar update appends its gain k = P h^T / (h P h^T + r) (`applied` false
+// when the row was zero or its innovation variance not positive, and nothing was updated), so
+// that `update_cross` can later apply the same step to another cross-covariance without P.
+template <int N>
+struct FilterGain {
+  Eigen::Matrix<double, N, 1> k = Eigen::Matrix<double, N, 1>::Zero();
+  bool applied = false;
+};
+
 template <int N>
 struct FilterTransfer {
   NavMatrix<N> transition = NavMatrix<N>::Identity();
   bool track_transition = true;
   Eigen::Matrix<double, 6, N>* cross = nullptr;
+  std::vector<FilterGain<N>>* gains = nullptr;
 };
 
 // The EKF of MODEL.md section 4 for a state of dimension N (6 or 9).
@@ -120,6 +131,14 @@ class NavigationFilter {
   // Predict then update with `mode` at sub-step `s`. `scratch` is reused to avoid allocation.
   void step(NavigationMode mode, const SubStep& s, NavMatrix<N>& P,
             std::vector<ScalarMeasurement>& scratch, FilterTransfer<N>* transfer = nullptr) const;
+
+  // What `predict` and `update` (with FilterTransfer::cross) do to a cross-covariance, without P:
+  // the same operations, so the same bits. `gains` are those `update` recorded for the same
+  // measurements (one per measurement, in order). The guidance modes of one edge share their
+  // filter (P does not depend on the guidance), and only their cross-covariances differ.
+  void predict_cross(double h, Eigen::Matrix<double, 6, N>& cross) const;
+  void update_cross(std::span<const ScalarMeasurement> measurements,
+                    std::span<const FilterGain<N>> gains, Eigen::Matrix<double, 6, N>& cross) const;
 
   const NavigationParams& params() const { return params_; }
   const MeasurementModel& model(NavigationMode mode) const { return *models_[int(mode)]; }
