@@ -523,7 +523,10 @@ void EdgePropagator<N>::propagate_with_runs(const EdgeSpec& edge, const Occupanc
                                             std::vector<ScalarMeasurement>& scratch,
                                             typename WallRunCache<N>::FilterMemo* memo) const {
   const bool replay = memo != nullptr && memo->matches(edge, terrain, belief.P);
-  if (memo != nullptr && !replay) memo->start(edge, terrain, belief.P);
+  // An edge without measurements (INS, GPS between fixes) has no filter update worth sharing:
+  // the record starts at its first measurement, while P is still the start's (nothing has
+  // been applied before it), and the memo keeps the last edge that had one.
+  bool record = false;
   const Vec3 delta = edge.to - edge.from;
   SubStep s;
   s.h = h;
@@ -547,10 +550,10 @@ void EdgePropagator<N>::propagate_with_runs(const EdgeSpec& edge, const Occupanc
       return;
     }
     transfer.cross = &cross;
-    transfer.gains = memo != nullptr ? &memo->gains : nullptr;
+    transfer.gains = record ? &memo->gains : nullptr;
     if (predict) filter_.predict(h, belief.P, &transfer);
     filter_.update(measurements, belief.P, &transfer);
-    if (memo != nullptr) memo->p_after.push_back(belief.P);
+    if (record) memo->p_after.push_back(belief.P);
   };
   int run = 0;
   for (int i = 1; i <= n; ++i) {
@@ -565,7 +568,12 @@ void EdgePropagator<N>::propagate_with_runs(const EdgeSpec& edge, const Occupanc
       scratch.clear();
       model.append_measurements(s, scratch);
       measurements = scratch;
-      if (memo != nullptr) {
+      if (memo != nullptr && !record && !scratch.empty()) {
+        memo->start(edge, terrain, belief.P);
+        memo->counts.assign(std::size_t(i - 1), 0);
+        record = true;
+      }
+      if (record) {
         memo->counts.push_back(int(scratch.size()));
         offset = memo->measurements.size();
         memo->measurements.insert(memo->measurements.end(), scratch.begin(), scratch.end());
@@ -592,7 +600,7 @@ void EdgePropagator<N>::propagate_with_runs(const EdgeSpec& edge, const Occupanc
     run = 0;
   }
   if (replay) ++memo->replays;
-  if (memo != nullptr) memo->valid = true;
+  if (record) memo->valid = true;
 }
 
 template <int N>

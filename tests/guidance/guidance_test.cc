@@ -459,7 +459,6 @@ void expect_runs_equal_the_substep_loop(const NavigationParams& nav) {
   EXPECT_GT(trace.size(), path.size());
 }
 
-
 // Wall following's runs (E alone, C from the left, the filter's P): equal to the loop for every
 // navigation mode; the same numbers from a cached table, a fresh one and one built past the
 // cache's capacity; the loop without a cache or with a trace.
@@ -562,9 +561,8 @@ void expect_filter_replay_is_bit_identical(const NavigationParams& nav) {
     Belief<N> start = propagator.initial_belief(Vec3(2, 2, 2), Vec3(0.4, 0.4, 0.4));
     for (std::size_t e = 0; e < edges[0].size(); ++e) {
       for (int first = 0; first < 2; ++first) {
-        const std::string what = std::string(to_string(navigation)) + " N=" +
-                                 std::to_string(N) + " edge " + std::to_string(e) + " first " +
-                                 std::to_string(first);
+        const std::string what = std::string(to_string(navigation)) + " N=" + std::to_string(N) +
+                                 " edge " + std::to_string(e) + " first " + std::to_string(first);
         std::array<Belief<N>, 2> computed;  // each with a cache of its own: nothing to replay
         for (int g = 0; g < 2; ++g) {
           WallRunCache<N> own;
@@ -578,7 +576,15 @@ void expect_filter_replay_is_bit_identical(const NavigationParams& nav) {
         const std::size_t a = std::size_t(first), b = 1 - std::size_t(first);
         propagator.propagate(edges[a][e], map, paired[a], scratch, nullptr, &shared);
         propagator.propagate(edges[b][e], map, paired[b], scratch, nullptr, &shared);
-        EXPECT_EQ(shared.filter_replays(), 1u) << what;
+        // Optical flow and landmarks update at every sub-step, INS never (nothing to share).
+        const std::size_t replays = shared.filter_replays();
+        if (navigation == NavigationMode::kOpticalFlow || navigation == NavigationMode::kLandmark) {
+          EXPECT_EQ(replays, 1u) << what;
+        } else if (navigation == NavigationMode::kIns) {
+          EXPECT_EQ(replays, 0u) << what;
+        } else {
+          EXPECT_LE(replays, 1u) << what;
+        }
         EXPECT_TRUE(same_bits(paired[0], computed[0])) << what;
         EXPECT_TRUE(same_bits(paired[1], computed[1])) << what;
         // The filter is the guidance modes' common part, E is not.
@@ -588,7 +594,7 @@ void expect_filter_replay_is_bit_identical(const NavigationParams& nav) {
         Belief<N> other = start;
         other.P(0, 0) *= 1.5;
         propagator.propagate(edges[b][e], map, other, scratch, nullptr, &shared);
-        EXPECT_EQ(shared.filter_replays(), 1u) << what;
+        EXPECT_EQ(shared.filter_replays(), replays) << what;
         EXPECT_NE(other.P, paired[b].P) << what;
       }
       start = computed_start_for_next(start, propagator, edges[0][e], map, scratch);
@@ -832,8 +838,8 @@ INSTANTIATE_TEST_SUITE_P(
              std::string(to_string(param_info.param.guidance));
     });
 
-// The same Monte Carlo rejects the paper's model in INS-only flight (docs/model.md: it is optimistic),
-// which also shows the comparison above has the power to fail.
+// The same Monte Carlo rejects the paper's model in INS-only flight (docs/model.md: it is
+// optimistic), which also shows the comparison above has the power to fail.
 TEST(PaperModelMonteCarlo, IsOptimisticInInsOnlyFlight) {
   const MonteCarloSetup setup{NavigationMode::kIns, GuidanceMode::kWaypoint, 4000};
   const Mat6 paper = model_covariance(ExecutionModelKind::kPaper, setup);
