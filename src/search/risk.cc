@@ -26,8 +26,49 @@ double deviation_probability_bound(const Mat3& E_X, double radius_m) {
   return chi_square3_tail(radius_m * radius_m / lambda_max);
 }
 
+double normal_tail(double x) { return 0.5 * std::erfc(x / std::numbers::sqrt2); }
+
+namespace {
+
+double normal_density(double x) {
+  return std::exp(-0.5 * x * x) / std::sqrt(2.0 * std::numbers::pi);
+}
+
+// P(z >= level) for z ~ N(0, var); a degenerate z is at 0.
+double tail_at(double level, double var) {
+  if (!(var > 0.0)) return level > 0.0 ? 0.0 : 1.0;
+  return normal_tail(level / std::sqrt(var));
+}
+
+// P(z > level) - tail: P(level - delta <= z < level), delta >= 0.
+double band(double level, double delta, double var) {
+  return std::max(0.0, tail_at(level - delta, var) - tail_at(level, var));
+}
+
+}  // namespace
+
+double upcrossing_rate(double level, double level_rate, double var_z, double var_dz,
+                       double cov_z_dz) {
+  if (!(var_z > 0.0)) return 0.0;
+  const double s_z = std::sqrt(var_z);
+  const double density = normal_density(level / s_z) / s_z;
+  if (density == 0.0) return 0.0;
+  // z' - c' given z = c: Gaussian with this mean and variance.
+  const double mean = cov_z_dz / var_z * level - level_rate;
+  const double var = std::max(0.0, var_dz - cov_z_dz * cov_z_dz / var_z);
+  double positive_part = std::max(mean, 0.0);
+  if (var > 0.0) {
+    const double s = std::sqrt(var);
+    positive_part = mean * normal_tail(-mean / s) + s * normal_density(mean / s);
+  }
+  return density * positive_part;
+}
+
 CollisionRiskBound::CollisionRiskBound(const PlanningContext& context)
     : field_(dynamic_cast<const DistanceFieldSafetyTest*>(&context.safety)),
+      geometry_(&context.geometry()),
+      S_(safety_shape(context.scenario.vehicle.safety_distance)),
+      cell_half_extent_(context.map.occupied_cell_half_extent()),
       s_max_(context.scenario.vehicle.safety_distance.maxCoeff()) {
   if (field_ == nullptr) {
     own_ = std::make_unique<DistanceFieldSafetyTest>(context.map);
@@ -37,25 +78,134 @@ CollisionRiskBound::CollisionRiskBound(const PlanningContext& context)
 
 CollisionRiskBound::~CollisionRiskBound() = default;
 
-double CollisionRiskBound::edge(const Vec3& a, const Vec3& b, std::span<const Mat3> E_X) const {
-  if (E_X.size() < 2) return 1.0;
-  const std::size_t n = E_X.size() - 1;
-  // rho_i: how far the flown error must reach for sub-step i (from sample i - 1 to i) to touch.
-  const auto sample = [&](std::size_t i) { return a + (double(i) / double(n)) * (b - a); };
-  double total = 0.0;
-  double previous_rho = 0.0;
-  Vec3 previous_point = a;
-  for (std::size_t i = 1; i <= n; ++i) {
-    const Vec3 point = sample(i);
-    const double rho = field_->segment_clearance(previous_point, point) - s_max_;
-    // Sample i - 1 is charged with the smaller of its two sub-steps' radii (sample 0: only the
-    // first).
-    const double rho_before = i == 1 ? rho : std::min(rho, previous_rho);
-    total += deviation_probability_bound(E_X[i - 1], rho_before);
-    previous_rho = rho;
-    previous_point = point;
+double CollisionRiskBound::support(const Vec3& n) const {
+  return std::sqrt(std::max(0.0, n.dot(S_ * n))) + cell_half_extent_.dot(n.cwiseAbs());
+}
+
+// Finite differences of the field at the node nearest p, one lattice step per axis: side 0
+// central, +1 forward, -1 backward.
+Vec3 CollisionRiskBound::gradient(const Vec3& p, int side) const {
+  const LatticeGeometry& g = *geometry_;
+  const Vec3 q = g.position(g.nearest_unclamped(p));
+  Vec3 grad = Vec3::Zero();
+  for (int axis = 0; axis < 3; ++axis) {
+    Vec3 step = Vec3::Zero();
+    step[axis] = g.resolution[axis];
+    const double forward = side >= 0 ? field_->clearance_at(q + step) : field_->clearance_at(q);
+    const double backward = side <= 0 ? field_->clearance_at(q - step) : field_->clearance_at(q);
+    const double span = (side == 0 ? 2.0 : 1.0) * g.resolution[axis];
+    grad[axis] =
+        std::isfinite(forward) && std::isfinite(backward) ? (forward - backward) / span : 0.0;
   }
-  total += deviation_probability_bound(E_X[n], previous_rho);
+  return grad;
+}
+
+EdgePlanes CollisionRiskBound::planes(const Vec3& a, const Vec3& b) const {
+  EdgePlanes out;
+  out.clearance_m = field_->segment_clearance(a, b);
+  if (!std::isfinite(out.clearance_m)) return out;  // nothing occupied: no face
+  // The point of the edge nearest an obstacle (samples half a resolution apart), where the face
+  // is read off the field.
+  const double spacing = 0.5 * geometry_->resolution.minCoeff();
+  const int samples = std::max(1, int(std::ceil((b - a).norm() / spacing)));
+  Vec3 nearest = a;
+  double nearest_clearance = field_->clearance_at(a);
+  for (int s = 1; s <= samples; ++s) {
+    const Vec3 p = a + (double(s) / samples) * (b - a);
+    const double c = field_->clearance_at(p);
+    if (c < nearest_clearance) {
+      nearest_clearance = c;
+      nearest = p;
+    }
+  }
+  constexpr double kDegenerate = 0.25;  // |grad d| is 1 away from ridges of the field
+  const auto face = [&](const Vec3& grad) {
+    const Vec3 n = -grad.normalized();
+    return RiskPlane{n, n.dot(nearest) + out.clearance_m};
+  };
+  const Vec3 central = gradient(nearest, 0);
+  const Vec3 forward = gradient(nearest, 1), backward = gradient(nearest, -1);
+  const bool one_sided_ok = forward.norm() > kDegenerate && backward.norm() > kDegenerate;
+  if (one_sided_ok && forward.normalized().dot(backward.normalized()) < 0.5) {
+    // A ridge: obstacles on two sides, one face each.
+    out.planes[0] = face(forward);
+    out.planes[1] = face(backward);
+    out.count = 2;
+  } else if (central.norm() > kDegenerate) {
+    out.planes[0] = face(central);
+    out.count = 1;
+  } else {
+    out.ridge_fallback = true;
+  }
+  return out;
+}
+
+double CollisionRiskBound::edge(const Vec3& a, const Vec3& b, double duration_s,
+                                std::span<const Mat6> E, const EdgePlanes* previous,
+                                EdgePlanes* out) const {
+  const EdgePlanes here = planes(a, b);
+  if (out != nullptr) *out = here;
+  if (E.size() < 2) return 1.0;
+  const std::size_t n = E.size() - 1;
+  if (here.ridge_fallback) {
+    // Boole over the samples with the ball of S's largest semi-axis (rigorous, loose; rare).
+    double total = 0.0;
+    for (const Mat6& e : E) {
+      total += deviation_probability_bound(e.topLeftCorner<3, 3>(), here.clearance_m - s_max_);
+    }
+    return total;
+  }
+  const double dt = duration_s / double(n);
+  const Vec3 velocity = duration_s > 0.0 ? Vec3((b - a) / duration_s) : Vec3::Zero();
+  double total = 0.0;
+  for (int k = 0; k < here.count; ++k) {
+    const RiskPlane& plane = here.planes[std::size_t(k)];
+    const Vec3& nrm = plane.normal;
+    const double reach = support(nrm);
+    const double level_rate = -nrm.dot(velocity);
+    const auto level = [&](std::size_t j) {
+      return plane.offset - nrm.dot(a + (double(j) / double(n)) * (b - a)) - reach;
+    };
+    const auto rate = [&](std::size_t j) {
+      const Mat6& e = E[j];
+      return upcrossing_rate(level(j), level_rate, nrm.dot(e.topLeftCorner<3, 3>() * nrm),
+                             nrm.dot(e.bottomRightCorner<3, 3>() * nrm),
+                             nrm.dot(e.topRightCorner<3, 3>() * nrm));
+    };
+    // Entry into this plane's track at a: beyond it in full, or crossed from a previous plane
+    // (z' >= c' and z < c needs z in [c - delta, c) or w = z' - z > c' - c + delta).
+    const Mat3 E0 = E[0].topLeftCorner<3, 3>();
+    const double c1 = level(0);
+    double entry = tail_at(c1, nrm.dot(E0 * nrm));
+    if (previous != nullptr) {
+      for (int q = 0; q < previous->count; ++q) {
+        const RiskPlane& from = previous->planes[std::size_t(q)];
+        const double c0 = from.offset - from.normal.dot(a) - support(from.normal);
+        const double var0 = from.normal.dot(E0 * from.normal);
+        const Vec3 w = nrm - from.normal;
+        const double var_w = w.dot(E0 * w);
+        const double s_w = std::sqrt(std::max(0.0, var_w));
+        const auto jump = [&](double delta) {
+          const double x = c1 - c0 + delta;  // P(w > x)
+          const double crossed = s_w > 0.0 ? normal_tail(x / s_w) : (x < 0.0 ? 1.0 : 0.0);
+          return band(c0, delta, var0) + crossed;
+        };
+        entry = std::min(entry, jump(0.0));
+        for (int step = 0; step <= 20; ++step) {
+          const double delta = c0 - c1 + 0.5 * double(step) * s_w;
+          if (delta >= 0.0) entry = std::min(entry, jump(delta));
+        }
+      }
+    }
+    total += entry;
+    // Up-crossings within the edge: the rate's larger end value over each sub-step.
+    double previous_rate = rate(0);
+    for (std::size_t j = 1; j <= n; ++j) {
+      const double r = rate(j);
+      total += dt * std::max(previous_rate, r);
+      previous_rate = r;
+    }
+  }
   return total;
 }
 
@@ -74,11 +224,12 @@ PathRisk path_risk(const PlanningContext& context, std::span<const PathStep> ste
   internal::EdgeEvaluator<N> evaluator(context, kind);
   Belief<N> belief = evaluator.initial_belief();
   std::vector<Belief<N>> trace;
-  std::vector<Mat3> samples;
+  std::vector<Mat6> samples;
+  EdgePlanes previous;
   for (std::size_t e = 1; e < steps.size(); ++e) {
     const NodeId a = g.id(steps[e - 1].node), b = g.id(steps[e].node);
     samples.clear();
-    samples.push_back(belief.E.template topLeftCorner<3, 3>());
+    samples.push_back(belief.E);
     // The chain of beliefs is evaluate_path's (untraced, with its fast paths); the samples come
     // from a traced copy, equal to it up to rounding.
     Belief<N> traced = belief;
@@ -90,9 +241,13 @@ PathRisk path_risk(const PlanningContext& context, std::span<const PathStep> ste
           "no wall to follow on the edge into node " + internal::format_index(steps[e].node);
       return result;
     }
-    for (const Belief<N>& sub : trace) samples.push_back(sub.E.template topLeftCorner<3, 3>());
+    for (const Belief<N>& sub : trace) samples.push_back(sub.E);
     if (trace.empty()) samples.push_back(samples.front());  // a zero-length edge
-    const double risk = bound.edge(g.position(a), g.position(b), samples);
+    const Vec3 pa = g.position(a), pb = g.position(b);
+    const double duration = (pb - pa).norm() / context.scenario.vehicle.speed;
+    EdgePlanes here;
+    const double risk = bound.edge(pa, pb, duration, samples, e == 1 ? nullptr : &previous, &here);
+    previous = here;
     result.per_edge.push_back(risk);
     result.bound += risk;
   }

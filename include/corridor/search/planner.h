@@ -61,6 +61,11 @@ struct PlannerOptions {
   // plan then costs at most (1 + epsilon)^k times the exact optimum, k the edges of the optimal
   // path (docs/model.md); it bounds the labels per state on large maps.
   double pareto_epsilon = 0.0;
+  // Pareto search only: at most this many live labels per state (0: no cap). A state that holds
+  // this many refuses further non-dominated labels (A* offers them roughly cheapest first, so it
+  // keeps about the cheapest); the search is exact only when no state reached the cap
+  // (PlanStats::max_labels_per_state below it; docs/model.md section 8a).
+  std::uint32_t pareto_max_labels = 8;
   // Chance constraint (docs/risk.md): when set (0 < R < 1), a label is kept only while the
   // bound of docs/model.md on the probability that the flight so far touches an obstacle is at
   // most R. The paper's 2-sigma traversability test still applies. nullopt: the paper's test only.

@@ -1,19 +1,27 @@
 // Chance constraint: a bound on the probability that a flight of a path touches an obstacle
 // (issue 17; the derivation is docs/model.md section 8b, its Monte Carlo check docs/risk.md).
 //
-// A flight collides when the safety ellipsoid S around the true position X contains an occupied
-// node (the simulator's test). Every point of S lies within s_max (its largest semi-axis) of X,
-// and the distance field is 1-Lipschitz, so a sub-step of nominal segment [p_{i-1}, p_i] whose
-// clearance is at least c_i can only collide when the flown error e = X - X* at one of its two
-// ends is at least rho_i = c_i - s_max long (the true motion between them is the straight
-// segment, and |(1 - t) e_{i-1} + t e_i| <= max(|e_{i-1}|, |e_i|)). For e ~ N(0, E_X),
-// |e|^2 <= lambda_max(E_X) chi^2_3, so P(|e| >= rho) <= Q_3(rho^2 / lambda_max), the chi-square
-// tail with three degrees of freedom. Boole's inequality sums those over every sub-step sample of
-// the flight; the sum bounds the probability of any contact under the model's Gaussian.
+// A flight collides when the safety ellipsoid S around the true position X = X* + e contains an
+// occupied node (the simulator's test). Near each edge the obstacle is modelled by the half-space
+// beyond the nearest obstacle's face: the plane normal to the distance field's gradient (toward
+// the obstacle), at the edge's clearance. The displaced S reaches into that half-space only when
+// z = n^T e reaches c(t) = offset - n^T X*(t) - sqrt(n^T S n) (S's real extent along n), so for
+// e ~ N(0, E) the probability at one instant is Phi(-c / sqrt(n^T E_X n)), exactly the
+// probability of the half-space event (conservative when the obstacle region is convex and lies
+// beyond the plane; the approximation is listed in docs/model.md).
+//
+// Over time the events of consecutive instants are almost the same event; instead of summing
+// them (Boole over sub-steps), a flight's contact with one plane is charged once at the start of
+// the plane's track (the probability of being beyond it then, or of having crossed from the
+// previous track's plane into it) plus the expected number of up-crossings of the moving level
+// by the Gaussian process z(t) with derivative n^T (V - V*) (Rice's formula, from E's position
+// and velocity blocks at each sample). Both are upper bounds of the first-entry probability, so
+// the sum over tracks and edges bounds the probability of any contact under the half-space model.
 //
 // Thread safety: CollisionRiskBound is immutable after construction.
 #pragma once
 
+#include <array>
 #include <memory>
 #include <span>
 #include <string>
@@ -35,6 +43,30 @@ double chi_square3_tail(double x);
 // 1 when radius_m <= 0; 0 when E_X = 0 and radius_m > 0.
 double deviation_probability_bound(const Mat3& E_X, double radius_m);
 
+// Phi(-x), the standard normal upper tail.
+double normal_tail(double x);
+
+// Expected up-crossings per second of a moving level c(t) by a zero-mean Gaussian process z(t)
+// (Rice's formula): phi(c / s_z) / s_z * E[(z' - c')^+ | z = c], for Var z = var_z, Var z' =
+// var_dz, Cov(z, z') = cov_z_dz and the level's rate level_rate.
+double upcrossing_rate(double level, double level_rate, double var_z, double var_dz,
+                       double cov_z_dz);
+
+// One obstacle face near an edge: every obstacle point y of the modelled region satisfies
+// normal^T y >= offset (normal a unit vector pointing to the obstacle).
+struct RiskPlane {
+  Vec3 normal = Vec3::Zero();
+  double offset = 0.0;
+};
+
+// The (at most two: one per side of a ridge of the distance field) faces that bound an edge.
+struct EdgePlanes {
+  std::array<RiskPlane, 2> planes{};
+  int count = 0;                // 0: no obstacle in the map (no risk)
+  bool ridge_fallback = false;  // the field's gradient vanished: the edge uses the ball bound
+  double clearance_m = 0.0;     // lower bound of the distance field along the edge
+};
+
 class CollisionRiskBound {
  public:
   // Uses the context's distance field when its safety test is the DistanceFieldSafetyTest (the
@@ -44,15 +76,26 @@ class CollisionRiskBound {
   CollisionRiskBound(const CollisionRiskBound&) = delete;
   CollisionRiskBound& operator=(const CollisionRiskBound&) = delete;
 
-  // The bound for one edge from a to b flown in n = E_X.size() - 1 equal sub-steps, E_X[j] the
-  // flown-path position covariance at sample j (0: at a, n: at b). Both end samples are
-  // charged, so consecutive edges count their shared node twice (conservative).
-  double edge(const Vec3& a, const Vec3& b, std::span<const Mat3> E_X) const;
+  // The faces that bound the edge from a to b (a function of the geometry alone).
+  EdgePlanes planes(const Vec3& a, const Vec3& b) const;
+
+  // The bound for one edge from a to b flown in n = E.size() - 1 equal sub-steps of duration_s /
+  // n, E[j] the flown-error covariance [X - X*; V - V*] at sample j (0: at a, n: at b).
+  // `previous` are the planes of the edge into a (nullptr for the first edge of a flight: then
+  // the start is charged in full); the edge's own planes are returned through `out` when given.
+  double edge(const Vec3& a, const Vec3& b, double duration_s, std::span<const Mat6> E,
+              const EdgePlanes* previous, EdgePlanes* out = nullptr) const;
   double safety_radius_m() const { return s_max_; }
 
  private:
+  Vec3 gradient(const Vec3& p, int side) const;
+  double support(const Vec3& n) const;  // S's and an occupied cell's extent along n
+
   std::unique_ptr<DistanceFieldSafetyTest> own_;
   const DistanceFieldSafetyTest* field_ = nullptr;
+  const LatticeGeometry* geometry_ = nullptr;
+  Mat3 S_ = Mat3::Zero();
+  Vec3 cell_half_extent_ = Vec3::Zero();
   double s_max_ = 0.0;
 };
 
