@@ -83,6 +83,11 @@ void add_search_flags(CLI::App& command, SearchFlags& flags) {
       ->check(number_in(0.0, 1e6))
       ->capture_default_str();
   command
+      .add_option("--pareto-max-labels", flags.pareto_max_labels,
+                  "Pareto search: at most this many live labels per state (0: no cap; exact only "
+                  "while no state reaches it, docs/model.md)")
+      ->capture_default_str();
+  command
       .add_option("--risk", flags.risk,
                   "Bound the probability that a flight touches an obstacle by R, 0 < R < 1 "
                   "(on top of the 2-sigma test; docs/risk.md)")
@@ -92,6 +97,7 @@ void add_search_flags(CLI::App& command, SearchFlags& flags) {
 void apply_search_flags(const SearchFlags& flags, PlannerOptions& options) {
   options.search = parse_search_kind(flags.search).value_or(SearchKind::kSingle);
   options.pareto_epsilon = flags.pareto_epsilon;
+  options.pareto_max_labels = flags.pareto_max_labels;
   if (flags.risk > 0.0) options.risk = flags.risk;
 }
 

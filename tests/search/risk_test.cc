@@ -6,7 +6,9 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <numbers>
 
 #include "../support/scenarios.h"
 #include "corridor/io/plan_io.h"
@@ -50,6 +52,61 @@ TEST(Risk, ClopperPearsonMatchesClosedForms) {
   // The high end is where P(Bin(n, p) <= k) is alpha / 2.
   EXPECT_NEAR(binomial_cdf(5, 2000, cp.high), 0.025, 1e-9);
   EXPECT_NEAR(binomial_cdf(1, 2, 0.5), 0.75, 1e-15);
+}
+
+TEST(Risk, UpcrossingRateIsRicesFormula) {
+  // Stationary, level fixed, z and z' uncorrelated: nu = sigma_dz / (2 pi sigma_z)
+  // exp(-c^2 / (2 sigma_z^2)).
+  const double sz = 2.0, sdz = 0.4, c = 6.0;
+  EXPECT_NEAR(upcrossing_rate(c, 0.0, sz * sz, sdz * sdz, 0.0),
+              sdz / (2.0 * std::numbers::pi * sz) * std::exp(-c * c / (2.0 * sz * sz)), 1e-15);
+  // A level that approaches at speed v with z' = 0: every path through the level crosses it,
+  // nu = v phi(c / sigma_z) / sigma_z.
+  const double v = 1.5;
+  EXPECT_NEAR(upcrossing_rate(c, -v, sz * sz, 0.0, 0.0),
+              v * std::exp(-0.5 * 9.0) / std::sqrt(2.0 * std::numbers::pi) / sz, 1e-15);
+  // Receding faster than z' can follow: almost nothing.
+  EXPECT_LT(upcrossing_rate(c, 10.0, sz * sz, sdz * sdz, 0.0), 1e-30);
+  EXPECT_NEAR(normal_tail(3.0), 0.0013498980316301, 1e-15);
+}
+
+// Over flat ground the half-space bound is exact at an instant: the start, 12 m up with a
+// vertical sigma of 2 m and S's vertical semi-axis of 6 m, touches with Phi(-(12 - 6) / 2).
+TEST(Risk, TheStartOverFlatGroundIsTheHalfSpaceTail) {
+  Scenario s = testing::empty_scenario({21, 21, 6}, Vec3(2, 2, 3));
+  s.start = Vec3(20, 2, 12);
+  s.goal = Vec3(20, 38, 12);
+  const PlanningSession session(std::move(s));
+  const CollisionRiskBound bound(session.context());
+  const Vec3 p(20, 20, 12);
+  const EdgePlanes planes = bound.planes(p, p);
+  ASSERT_EQ(planes.count, 1);
+  EXPECT_NEAR(planes.planes[0].normal.z(), -1.0, 1e-7);  // the field is stored in float
+  Mat6 E = Mat6::Zero();
+  E.topLeftCorner<3, 3>() = Vec3(4.0, 4.0, 4.0).asDiagonal();
+  E.bottomRightCorner<3, 3>() = Vec3(0.16, 0.16, 0.16).asDiagonal();
+  const std::array<Mat6, 2> hover{E, E};
+  EXPECT_NEAR(bound.edge(p, p, 0.0, hover, nullptr), normal_tail(3.0), 1e-7);  // the field is stored in float
+  // Flying level over it for 1 s adds Rice's up-crossings (z' uncorrelated with z here),
+  // and the same face on the next edge adds no second entry term.
+  const Vec3 q = p + Vec3(0, 2, 0);
+  const std::array<Mat6, 11> level_flight{E, E, E, E, E, E, E, E, E, E, E};
+  EdgePlanes first;
+  const double one = bound.edge(p, q, 1.0, level_flight, nullptr, &first);
+  // Between lattice nodes the field's clearance is a lower bound (11 m midway, not 12).
+  const double level = first.clearance_m - 6.0;
+  EXPECT_NEAR(first.clearance_m, 11.0, 1e-4);  // the field is stored in float
+  const double rice = upcrossing_rate(level, 0.0, 4.0, 0.16, 0.0);
+  EXPECT_NEAR(one, normal_tail(level / 2.0) + rice, 1e-7);  // the field is stored in float
+  EXPECT_NEAR(bound.edge(q, q + Vec3(0, 2, 0), 1.0, level_flight, &first), rice, 1e-7);  // the field is stored in float
+  // Limits below the start's own bound have no plan, and the message says why.
+  PlannerOptions bounded;
+  bounded.modes = *parse_mode_set("TEST1");
+  bounded.risk = 1e-3;
+  const Plan none = session.plan(bounded);
+  EXPECT_EQ(none.status, PlanStatus::kNoPath);
+  EXPECT_NE(none.message.find("the start alone"), std::string::npos) << none.message;
+  EXPECT_NE(none.message.find("0.00135"), std::string::npos) << none.message;
 }
 
 TEST(Risk, ALimitTheBoundCannotMeetIsNoPath) {
