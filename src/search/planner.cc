@@ -15,6 +15,7 @@
 #include "corridor/search/cost_to_go.h"
 #include "corridor/search/edge_evaluator.h"
 #include "corridor/search/start_state.h"
+#include "budget.h"
 #include "format.h"
 #include "label_search.h"
 #include "moves.h"
@@ -256,22 +257,8 @@ class Search {
 
   std::optional<PlanReason> check_budget(std::uint64_t expansions,
                                          std::chrono::steady_clock::time_point t0) const {
-    if (options_.max_expansions > 0 && expansions >= options_.max_expansions) {
-      return PlanReason::kExpansionLimit;
-    }
-    if ((expansions & 63) != 0) return std::nullopt;
-    if (options_.cancel != nullptr && options_.cancel->load(std::memory_order_relaxed)) {
-      return PlanReason::kInterrupted;
-    }
-    if (options_.time_limit_s > 0.0) {
-      const double elapsed =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      if (elapsed > options_.time_limit_s) return PlanReason::kTimeLimit;
-    }
-    if (options_.memory_limit_bytes > 0 && bytes_in_use() > options_.memory_limit_bytes) {
-      return PlanReason::kMemoryLimit;
-    }
-    return std::nullopt;
+    return internal::search_budget_exceeded(options_, expansions, t0,
+                                            [&] { return bytes_in_use(); });
   }
 
   // An eighth of the cheapest edge's floor: the f of a successor lies a few buckets ahead of its
