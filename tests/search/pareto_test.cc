@@ -63,10 +63,9 @@ void expect_nesting(const PlanningSession& session, const std::string& where) {
 
 class ParetoSuite : public ::testing::TestWithParam<std::string> {};
 
-// All disabled for now: the exact Pareto search does not finish in minutes even on the small
-// random maps (see the report of issue 17); kept so that the check is ready once it does.
-// Disabled: the exact Pareto search is too slow on the 101 x 101 x 14 suite maps today (label
-// explosion under the semidefinite order, docs/performance.md); run with
+// All disabled: with lazy evaluation and the 8-label cap the Pareto search takes 61.6 s for the
+// six random maps (with the single-label runs) and more than 100 s on one suite map, and the cap
+// breaks exactness (random-5: pareto above single, TEST4 above TEST2; docs/risk.md). Run with
 // --gtest_also_run_disabled_tests.
 TEST_P(ParetoSuite, DISABLED_ModeSetsNest) {
   auto scenario = load_scenario(scenario_file(GetParam()));

@@ -1,7 +1,8 @@
 // The chance constraint's pieces (issue 17, docs/model.md section 8b): the chi-square tail
 // against the library's own chi-square distribution function, the deviation bound, the
-// Clopper-Pearson interval against closed forms, and the risk-bounded search's answer to
-// a limit no route can meet.
+// Clopper-Pearson interval against closed forms, Rice's up-crossing rate against its closed
+// forms, the half-space bound over flat ground (exact at an instant, no second entry on the same
+// face), and the risk-bounded search's answer to a limit no route (or the start itself) can meet.
 #include "corridor/search/risk.h"
 
 #include <gtest/gtest.h>
@@ -17,6 +18,13 @@
 
 namespace corridor {
 namespace {
+
+Plan plan_with_risk(const PlanningSession& session, double risk) {
+  PlannerOptions bounded;
+  bounded.modes = *parse_mode_set("TEST1");
+  bounded.risk = risk;
+  return session.plan(bounded);
+}
 
 TEST(Risk, ChiSquareTailIsOneMinusTheDistributionFunction) {
   for (const double x : {0.1, 1.0, 4.0, 7.81, 16.0, 30.0}) {
@@ -85,8 +93,9 @@ TEST(Risk, TheStartOverFlatGroundIsTheHalfSpaceTail) {
   Mat6 E = Mat6::Zero();
   E.topLeftCorner<3, 3>() = Vec3(4.0, 4.0, 4.0).asDiagonal();
   E.bottomRightCorner<3, 3>() = Vec3(0.16, 0.16, 0.16).asDiagonal();
+  // The field is stored in float: agreement to 1e-7.
   const std::array<Mat6, 2> hover{E, E};
-  EXPECT_NEAR(bound.edge(p, p, 0.0, hover, nullptr), normal_tail(3.0), 1e-7);  // the field is stored in float
+  EXPECT_NEAR(bound.edge(p, p, 0.0, hover, nullptr), normal_tail(3.0), 1e-7);
   // Flying level over it for 1 s adds Rice's up-crossings (z' uncorrelated with z here),
   // and the same face on the next edge adds no second entry term.
   const Vec3 q = p + Vec3(0, 2, 0);
@@ -97,13 +106,10 @@ TEST(Risk, TheStartOverFlatGroundIsTheHalfSpaceTail) {
   const double level = first.clearance_m - 6.0;
   EXPECT_NEAR(first.clearance_m, 11.0, 1e-4);  // the field is stored in float
   const double rice = upcrossing_rate(level, 0.0, 4.0, 0.16, 0.0);
-  EXPECT_NEAR(one, normal_tail(level / 2.0) + rice, 1e-7);  // the field is stored in float
-  EXPECT_NEAR(bound.edge(q, q + Vec3(0, 2, 0), 1.0, level_flight, &first), rice, 1e-7);  // the field is stored in float
+  EXPECT_NEAR(one, normal_tail(level / 2.0) + rice, 1e-7);
+  EXPECT_NEAR(bound.edge(q, q + Vec3(0, 2, 0), 1.0, level_flight, &first), rice, 1e-7);
   // Limits below the start's own bound have no plan, and the message says why.
-  PlannerOptions bounded;
-  bounded.modes = *parse_mode_set("TEST1");
-  bounded.risk = 1e-3;
-  const Plan none = session.plan(bounded);
+  const Plan none = plan_with_risk(session, 1e-3);
   EXPECT_EQ(none.status, PlanStatus::kNoPath);
   EXPECT_NE(none.message.find("the start alone"), std::string::npos) << none.message;
   EXPECT_NE(none.message.find("0.00135"), std::string::npos) << none.message;
@@ -114,10 +120,7 @@ TEST(Risk, ALimitTheBoundCannotMeetIsNoPath) {
   s.start = Vec3(20, 2, 12);
   s.goal = Vec3(20, 38, 12);
   const PlanningSession session(std::move(s));
-  PlannerOptions bounded;
-  bounded.modes = *parse_mode_set("TEST1");
-  bounded.risk = 1e-12;
-  const Plan p = session.plan(bounded);
+  const Plan p = plan_with_risk(session, 1e-12);
   EXPECT_EQ(p.status, PlanStatus::kNoPath);
   EXPECT_NE(p.message.find("risk limit"), std::string::npos) << p.message;
 }
