@@ -10,6 +10,7 @@
 #include <span>
 #include <vector>
 
+#include "corridor/core/wall.h"
 #include "corridor/guidance/execution_model.h"
 #include "corridor/map/lattice.h"
 
@@ -34,7 +35,7 @@ void BM_PropagateEdge(benchmark::State& state) {
   edge.to = Vec3(4.9, 0, 12);  // 1.4 s: 14 sub-steps of 0.1 s
   edge.navigation = navigation;
   edge.guidance = guidance;
-  edge.wall = Wall{Vec3(0, -1, 0), 6.0, Vec3(2, 6, 12)};
+  edge.reference = to_reference(Wall{Vec3(0, -1, 0), 6.0, Vec3(2, 6, 12)});
   edge.landmarks = landmarks;
 
   const Belief<N> start = propagator.initial_belief(Vec3::Constant(2.0), Vec3::Constant(0.4));

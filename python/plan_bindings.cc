@@ -8,6 +8,7 @@
 #include <string>
 
 #include "bindings.h"
+#include "corridor/core/wall.h"
 #include "corridor/io/plan_io.h"
 
 namespace corridor::python {
@@ -23,11 +24,12 @@ std::optional<std::string> name_of(const std::optional<GuidanceMode>& mode) {
 }
 
 py::object wall_of(const PlanNode& node) {
-  if (!node.wall) return py::none();
+  const std::optional<Wall> followed = followed_wall(node.guidance_reference);
+  if (!followed) return py::none();
   py::dict wall;
-  wall["normal"] = node.wall->normal;
-  wall["distance"] = node.wall->distance;
-  wall["face_centre"] = node.wall->face_centre;
+  wall["normal"] = followed->normal;
+  wall["distance"] = followed->distance;
+  wall["face_centre"] = followed->face_centre;
   return wall;
 }
 

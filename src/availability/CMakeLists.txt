@@ -3,3 +3,4 @@ corridor_add_library(availability
     availability_events.cc
   DEPENDS corridor::map Threads::Threads)
 corridor_add_mode_sources(corridor_availability availability)
+corridor_add_guidance_mode_sources(corridor_availability availability)

@@ -3,3 +3,4 @@ corridor_add_library(core
   DEPENDS Eigen3::Eigen)
 target_sources(corridor_core PRIVATE mode_descriptor.cc)
 corridor_add_mode_sources(corridor_core descriptor)
+corridor_add_guidance_mode_sources(corridor_core descriptor)

@@ -9,6 +9,12 @@ namespace corridor {
   }
 CORRIDOR_NAVIGATION_MODES(CORRIDOR_MODE_DECLARE)
 #undef CORRIDOR_MODE_DECLARE
+#define CORRIDOR_MODE_DECLARE(id, name)       \
+  namespace modes::name {                     \
+  const GuidanceModeDescriptor& descriptor(); \
+  }
+CORRIDOR_GUIDANCE_MODES(CORRIDOR_MODE_DECLARE)
+#undef CORRIDOR_MODE_DECLARE
 
 namespace {
 
@@ -16,14 +22,12 @@ namespace {
 using DescriptorOf = const NavigationModeDescriptor& (*)();
 constexpr std::array<DescriptorOf, kNavigationModeCount> kNavigationDescriptors = {
     CORRIDOR_NAVIGATION_MODES(CORRIDOR_MODE_ENTRY)};
-#undef CORRIDOR_MODE_ENTRY
 
-// The two guidance laws of the paper (guidance/guidance_model.h); their closed loops are the
-// guidance layer's GuidanceModel classes.
-constexpr std::array<GuidanceModeDescriptor, kGuidanceModeCount> kGuidanceDescriptors = {{
-    {"waypoint tracking guidance", false},
-    {"wall-following guidance", true},
-}};
+// Each registered guidance mode defines its descriptor in src/modes/<name>/descriptor.cc.
+using GuidanceDescriptorOf = const GuidanceModeDescriptor& (*)();
+constexpr std::array<GuidanceDescriptorOf, kGuidanceModeCount> kGuidanceDescriptors = {
+    CORRIDOR_GUIDANCE_MODES(CORRIDOR_MODE_ENTRY)};
+#undef CORRIDOR_MODE_ENTRY
 
 }  // namespace
 
@@ -32,7 +36,7 @@ const NavigationModeDescriptor& descriptor(NavigationMode mode) {
 }
 
 const GuidanceModeDescriptor& descriptor(GuidanceMode mode) {
-  return kGuidanceDescriptors[std::size_t(mode)];
+  return kGuidanceDescriptors[std::size_t(mode)]();
 }
 
 std::vector<const ModeParameter*> section_parameters(NavigationMode mode,

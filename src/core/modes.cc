@@ -63,19 +63,19 @@ ModeSet ModeSet::intersect(const ModeSet& other) const {
 }
 
 ModeSet ModeSet::all() { return {kAllNavigationModes, kAllGuidanceModes, "all"}; }
-ModeSet ModeSet::paper() { return {kPaperNavigationModes, kAllGuidanceModes, "TEST4"}; }
+ModeSet ModeSet::paper() { return {kPaperNavigationModes, kPaperGuidanceModes, "TEST4"}; }
 
 Result<ModeSet> parse_mode_set(std::string_view text) {
   using enum NavigationMode;
   const std::uint8_t ins_gps = std::uint8_t(bit(kIns) | bit(kGps));
   const std::uint8_t waypoint = bit(GuidanceMode::kWaypoint);
-  const std::uint8_t both_guidance = std::uint8_t(waypoint | bit(GuidanceMode::kWallFollowing));
+  const std::uint8_t both_guidance = kPaperGuidanceModes;  // waypoint and wall following
   text = trim(text);
   if (text == "TEST1") return ModeSet{ins_gps, waypoint, "TEST1"};
   if (text == "TEST2") return ModeSet{std::uint8_t(ins_gps | bit(kOpticalFlow)), waypoint, "TEST2"};
   if (text == "TEST3") return ModeSet{ins_gps, both_guidance, "TEST3"};
   if (text == "TEST4") return ModeSet{kPaperNavigationModes, both_guidance, "TEST4"};
-  if (text == "TEST5") return ModeSet{kAllNavigationModes, both_guidance, "TEST5"};
+  if (text == "TEST5") return ModeSet{kAllNavigationModes, kAllGuidanceModes, "TEST5"};
   if (text == "all") return ModeSet::all();
 
   ModeSet set = ModeSet::all();

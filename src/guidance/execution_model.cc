@@ -2,11 +2,13 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <bit>
 #include <climits>
 #include <cmath>
 #include <cstdint>
 
+#include "corridor/core/mode_descriptor.h"
 #include "corridor/core/symmetrize.h"
 #include "corridor/map/lattice.h"
 
@@ -92,7 +94,7 @@ void for_each_run(const Eigen::Matrix<double, D, D>& a, const Eigen::Matrix<doub
 }
 
 // The nominal velocity of an edge's sub-steps; every path through `propagate` forms it here, so
-// the wall-run cache's key is the velocity the closed loop sees.
+// the guidance-run cache's key is the velocity the closed loop sees.
 Vec3 nominal_velocity(const EdgeSpec& edge) {
   const Vec3 delta = edge.to - edge.from;
   return (edge.speed / delta.norm()) * delta;
@@ -128,6 +130,10 @@ EdgePropagator<N>::EdgePropagator(const NavigationParams& navigation,
   for (int g = 0; g < kGuidanceModeCount; ++g) {
     guidance_models_[std::size_t(g)] =
         make_guidance_model(GuidanceMode(g), guidance_, navigation.optical_flow_std);
+    const GuidanceModeDescriptor& d = descriptor(GuidanceMode(g));
+    cached_runs_[std::size_t(g)] = d.needs_edge_reference && !d.reads_estimate;
+    loop_values_[std::size_t(g)] =
+        std::min(d.loop_value_count, std::uint8_t(GuidanceReference::kCapacity));
   }
 }
 
@@ -144,7 +150,8 @@ Belief<N> EdgePropagator<N>::initial_belief(const Vec3& position_std,
 template <int N>
 void EdgePropagator<N>::propagate(const EdgeSpec& edge, const OccupancyMap& terrain,
                                   Belief<N>& belief, std::vector<ScalarMeasurement>& scratch,
-                                  std::vector<Belief<N>>* trace, WallRunCache<N>* wall_runs) const {
+                                  std::vector<Belief<N>>* trace,
+                                  GuidanceRunCache<N>* guidance_runs) const {
   const Vec3 delta = edge.to - edge.from;
   const double length = delta.norm();
   if (!(length > 0.0) || !(edge.speed > 0.0)) return;
@@ -160,13 +167,14 @@ void EdgePropagator<N>::propagate(const EdgeSpec& edge, const OccupancyMap& terr
         propagate_with_runs(edge, terrain, table->loop, n, h, apply, belief, scratch);
         return;
       }
-      // Without a wall the loop below reports the broken precondition.
-      if (wall_runs != nullptr && edge.wall) {
-        const typename WallRunCache<N>::Table& wall = wall_table(edge, n, h, *wall_runs);
-        const auto apply = [table, &wall](int k, Belief<N>& b) {
-          apply_wall_run(wall.runs[std::size_t(k - 1)], table->runs[std::size_t(k - 1)], b);
+      // Without a reference the loop below reports the broken precondition.
+      if (guidance_runs != nullptr && edge.reference && cached_runs_[std::size_t(edge.guidance)]) {
+        const typename GuidanceRunCache<N>::Table& runs =
+            reference_table(edge, n, h, *guidance_runs);
+        const auto apply = [table, &runs](int k, Belief<N>& b) {
+          apply_reference_run(runs.runs[std::size_t(k - 1)], table->runs[std::size_t(k - 1)], b);
         };
-        propagate_with_runs(edge, terrain, wall.loop, n, h, apply, belief, scratch);
+        propagate_with_runs(edge, terrain, runs.loop, n, h, apply, belief, scratch);
         return;
       }
     }
@@ -180,7 +188,7 @@ void EdgePropagator<N>::propagate(const EdgeSpec& edge, const OccupancyMap& terr
   GuidanceEdge guidance_edge;
   guidance_edge.h = h;
   guidance_edge.nominal_velocity = s.velocity;
-  guidance_edge.wall = edge.wall ? &*edge.wall : nullptr;
+  guidance_edge.reference = edge.reference ? &*edge.reference : nullptr;
   const ClosedLoopStep loop =
       guidance_models_[std::size_t(edge.guidance)]->closed_loop(guidance_edge);
   const Mat6 drift = loop.transition - Mat6::Identity();  // h A~
@@ -451,42 +459,44 @@ void EdgePropagator<N>::apply_filter_run(const RunTransfer& run,
   }
 }
 
-// Wall following's E evolves on its own (coupling zero, no feedback from x~), so its run is a
-// congruence of E alone and a left factor on C; the filter's phi and qp are the waypoint table's
-// (they do not depend on the guidance), and qc is zero (the noises of e and x~ are independent
-// and nothing mixes them).
+// A referenced mode that does not read the estimate (wall following): E evolves on its own
+// (coupling zero, no feedback from x~), so its run is a congruence of E alone and a left factor on
+// C; the filter's phi and qp are the waypoint table's (they do not depend on the guidance), and qc
+// is zero (the noises of e and x~ are independent and nothing mixes them).
 template <int N>
-void EdgePropagator<N>::apply_wall_run(const typename WallRunCache<N>::Run& wall,
-                                       const RunTransfer& filter, Belief<N>& belief) {
+void EdgePropagator<N>::apply_reference_run(const typename GuidanceRunCache<N>::Run& run,
+                                            const RunTransfer& filter, Belief<N>& belief) {
   Mat6 u;
-  u.noalias() = wall.a * belief.E;
-  Mat6 e = wall.q;
-  e.noalias() += u * wall.a.transpose();
+  u.noalias() = run.a * belief.E;
+  Mat6 e = run.q;
+  e.noalias() += u * run.a.transpose();
   symmetrize(e);
   belief.E = e;
   Eigen::Matrix<double, 6, N> c;
-  c.noalias() = wall.a * belief.C;
+  c.noalias() = run.a * belief.C;
   apply_filter_run(filter, c, belief);
 }
 
 template <int N>
-const typename WallRunCache<N>::Table& EdgePropagator<N>::wall_table(const EdgeSpec& edge,
-                                                                     int substeps, double h,
-                                                                     WallRunCache<N>& cache) const {
+const typename GuidanceRunCache<N>::Table& EdgePropagator<N>::reference_table(
+    const EdgeSpec& edge, int substeps, double h, GuidanceRunCache<N>& cache) const {
   const Vec3 velocity = nominal_velocity(edge);
-  const Wall& w = *edge.wall;
-  const typename WallRunCache<N>::Key key{{w.normal.x(), w.normal.y(), w.normal.z(), w.distance,
-                                           velocity.x(), velocity.y(), velocity.z(), h},
-                                          substeps};
+  const GuidanceReference& reference = *edge.reference;
+  typename GuidanceRunCache<N>::Key key{{}, substeps, edge.guidance};
+  const std::size_t loop_values = loop_values_[std::size_t(edge.guidance)];
+  for (std::size_t i = 0; i < loop_values; ++i) key.values[i] = reference.value(i);
+  key.values[loop_values] = velocity.x();
+  key.values[loop_values + 1] = velocity.y();
+  key.values[loop_values + 2] = velocity.z();
+  key.values[loop_values + 3] = h;
   if (const auto it = cache.tables_.find(key); it != cache.tables_.end()) return it->second;
 
-  typename WallRunCache<N>::Table table;
+  typename GuidanceRunCache<N>::Table table;
   GuidanceEdge guidance_edge;
   guidance_edge.h = h;
   guidance_edge.nominal_velocity = velocity;
-  guidance_edge.wall = &w;
-  table.loop =
-      guidance_models_[std::size_t(GuidanceMode::kWallFollowing)]->closed_loop(guidance_edge);
+  guidance_edge.reference = &reference;
+  table.loop = guidance_models_[std::size_t(edge.guidance)]->closed_loop(guidance_edge);
   table.runs.reserve(std::size_t(substeps));
   for_each_run(table.loop.transition, table.loop.joint_noise, substeps,
                [&](const Mat6& power, const Mat6& sum) {
@@ -543,7 +553,7 @@ void EdgePropagator<N>::propagate_with_runs(const EdgeSpec& edge, const Occupanc
 }
 
 template <int N>
-std::size_t WallRunCache<N>::KeyHash::operator()(const Key& key) const {
+std::size_t GuidanceRunCache<N>::KeyHash::operator()(const Key& key) const {
   // FNV-1a over the bits: the key is compared exactly, so hashing the bits is consistent.
   std::uint64_t hash = 1469598103934665603ull;
   const auto mix = [&hash](std::uint64_t bits) {
@@ -554,11 +564,12 @@ std::size_t WallRunCache<N>::KeyHash::operator()(const Key& key) const {
   };
   for (const double v : key.values) mix(std::bit_cast<std::uint64_t>(v));
   mix(std::uint64_t(std::uint32_t(key.substeps)));
+  mix(std::uint64_t(key.mode));
   return std::size_t(hash);
 }
 
-template class WallRunCache<6>;
-template class WallRunCache<9>;
+template class GuidanceRunCache<6>;
+template class GuidanceRunCache<9>;
 template class EdgePropagator<6>;
 template class EdgePropagator<9>;
 

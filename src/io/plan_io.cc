@@ -11,12 +11,14 @@
 #include <initializer_list>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <span>
 #include <sstream>
 #include <string_view>
 #include <vector>
 
-#include "corridor/core/text.h"
 #include "corridor/core/files.h"
+#include "corridor/core/mode_descriptor.h"
+#include "corridor/core/text.h"
 
 namespace corridor {
 namespace {
@@ -63,6 +65,37 @@ Json matrix_json(const Mat6& m) {
 
 Json vec3_json(const Vec3& v) { return Json::array({v.x(), v.y(), v.z()}); }
 
+// A guidance reference as its mode's plan-file object: the descriptor's fields in their order
+// (core/mode_descriptor.h; wall following's "wall" object of docs/formats.md).
+Json reference_json(const GuidanceReference& reference) {
+  Json j = Json::object();
+  for (const GuidanceReferenceField& field : descriptor(reference.mode()).plan_fields) {
+    if (field.count == 1) {
+      j[std::string(field.key)] = reference.value(field.offset);
+      continue;
+    }
+    Json list = Json::array();
+    for (std::size_t i = 0; i < field.count; ++i) list.push_back(reference.value(field.offset + i));
+    j[std::string(field.key)] = std::move(list);
+  }
+  return j;
+}
+
+// The keys of a plan node: the fixed ones and the plan key of every registered guidance mode
+// that has a reference.
+const std::vector<std::string_view>& node_keys() {
+  static const std::vector<std::string_view> keys = [] {
+    std::vector<std::string_view> out{"index",    "position", "t_s", "navigation",
+                                      "guidance", "P",        "E",   "lat_lon"};
+    for (int m = 0; m < kGuidanceModeCount; ++m) {
+      const std::string_view key = descriptor(GuidanceMode(m)).plan_key;
+      if (!key.empty()) out.push_back(key);
+    }
+    return out;
+  }();
+  return keys;
+}
+
 Json node_json(const PlanNode& node) {
   Json j;
   j["index"] = Json::array({node.index.i, node.index.j, node.index.k});
@@ -72,10 +105,9 @@ Json node_json(const PlanNode& node) {
   j["guidance"] = node.guidance ? Json(std::string(to_string(*node.guidance))) : Json();
   j["P"] = matrix_json(node.P);
   j["E"] = matrix_json(node.E);
-  if (node.wall) {
-    j["wall"] = {{"normal", vec3_json(node.wall->normal)},
-                 {"distance", node.wall->distance},
-                 {"face_centre", vec3_json(node.wall->face_centre)}};
+  if (node.guidance_reference) {
+    const std::string_view key = descriptor(node.guidance_reference->mode()).plan_key;
+    if (!key.empty()) j[std::string(key)] = reference_json(*node.guidance_reference);
   }
   if (node.lat_lon) j["lat_lon"] = Json::array({node.lat_lon->x(), node.lat_lon->y()});
   return j;
@@ -212,6 +244,10 @@ class Reader {
   // Refuses keys of `object` outside `allowed`.
   void only_keys(const Json& object, const std::string& where,
                  std::initializer_list<std::string_view> allowed) {
+    only_keys(object, where, std::span<const std::string_view>(allowed.begin(), allowed.size()));
+  }
+  void only_keys(const Json& object, const std::string& where,
+                 std::span<const std::string_view> allowed) {
     for (const auto& item : object.items()) {
       bool known = false;
       for (std::string_view a : allowed) known = known || item.key() == a;
@@ -365,14 +401,42 @@ class Reader {
     return m;
   }
 
+  // A guidance reference from its mode's plan-file object (the descriptor's fields; an optional
+  // field that is absent leaves its values 0).
+  GuidanceReference reference(const Json& object, const std::string& where, GuidanceMode mode) {
+    const std::span<const GuidanceReferenceField> fields = descriptor(mode).plan_fields;
+    std::vector<std::string_view> keys;
+    for (const GuidanceReferenceField& field : fields) keys.push_back(field.key);
+    only_keys(object, where, keys);
+    std::array<double, GuidanceReference::kCapacity> values{};
+    std::size_t size = 0;
+    for (const GuidanceReferenceField& field : fields) {
+      if (std::size_t(field.offset) + field.count > values.size()) continue;  // a broken descriptor
+      size = std::max(size, std::size_t(field.offset) + field.count);
+      const std::string key(field.key);
+      const Json* v = member(object, where, key.c_str(), field.required);
+      if (v == nullptr) continue;
+      const std::string at = join(where, key);
+      if (field.count == 1) {
+        values[field.offset] = number(v, at);
+      } else if (!v->is_array() || v->size() != field.count) {
+        fail(at, "a list of " + std::to_string(field.count) + " numbers");
+      } else {
+        for (std::size_t i = 0; i < field.count; ++i) {
+          values[field.offset + i] = number(&(*v)[i], at + "[" + std::to_string(i) + "]");
+        }
+      }
+    }
+    return GuidanceReference(mode, std::span<const double>(values.data(), size));
+  }
+
   PlanNode node(const Json& j, const std::string& where, bool first) {
     PlanNode n;
     if (!j.is_object()) {
       fail(where, "an object");
       return n;
     }
-    only_keys(j, where,
-              {"index", "position", "t_s", "navigation", "guidance", "P", "E", "wall", "lat_lon"});
+    only_keys(j, where, node_keys());
     const Json* index = member(j, where, "index");
     if (index != nullptr) {
       const auto in_range = [](const Json& x) {
@@ -393,19 +457,17 @@ class Reader {
                                     parse_guidance_mode, first);
     n.P = covariance(member(j, where, "P"), join(where, "P"));
     n.E = covariance(member(j, where, "E"), join(where, "E"));
-    if (const Json* wall = member(j, where, "wall", false)) {
-      const std::string w = join(where, "wall");
-      if (!wall->is_object()) {
-        fail(w, "an object");
+    for (int m = 0; m < kGuidanceModeCount; ++m) {
+      const std::string key(descriptor(GuidanceMode(m)).plan_key);
+      if (key.empty()) continue;
+      const Json* object = member(j, where, key.c_str(), false);
+      if (object == nullptr) continue;
+      if (n.guidance_reference) {
+        fail(join(where, key), "one guidance reference per node (the node has another)");
+      } else if (!object->is_object()) {
+        fail(join(where, key), "an object");
       } else {
-        only_keys(*wall, w, {"normal", "distance", "face_centre"});
-        Wall parsed;
-        parsed.normal = vec3(member(*wall, w, "normal"), join(w, "normal"));
-        parsed.distance = number(member(*wall, w, "distance"), join(w, "distance"));
-        if (const Json* c = member(*wall, w, "face_centre", false)) {
-          parsed.face_centre = vec3(c, join(w, "face_centre"));
-        }
-        n.wall = parsed;
+        n.guidance_reference = reference(*object, join(where, key), GuidanceMode(m));
       }
     }
     if (const Json* lat_lon = member(j, where, "lat_lon", false)) {

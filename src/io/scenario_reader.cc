@@ -398,7 +398,10 @@ class ScenarioParser {
       set.guidance = read_mode_list<GuidanceMode>(modes, "guidance", parse_guidance_mode,
                                                   kGuidanceModeCount, guidance);
     } else {
-      guidance += "waypoint,wall_following";
+      // No list: the paper's guidance modes (ModeSet::paper()).
+      for (int m = 0; m < kPaperGuidanceModeCount; ++m) {
+        guidance += (m ? "," : "") + std::string(to_string(GuidanceMode(m)));
+      }
     }
     // The same spelling parse_mode_set reads, so that a report can name the set.
     set.name = navigation + ";" + guidance;

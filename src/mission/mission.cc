@@ -7,6 +7,8 @@
 #include <limits>
 #include <sstream>
 
+#include "corridor/core/wall.h"
+
 namespace corridor::mission {
 namespace {
 
@@ -240,9 +242,9 @@ Result<Mission> build_mission(const Plan& plan, const GeoFrame& frame,
       s.name = "wall_following_" + std::to_string(++wall_count);
       s.first_node = int(i - 1);
       s.start_time_s = nodes[i - 1].t_s;
-      if (node.wall) {
-        s.wall_normal = node.wall->normal;
-        s.wall_distance_m = node.wall->distance;
+      if (const std::optional<Wall> followed = followed_wall(node.guidance_reference)) {
+        s.wall_normal = followed->normal;
+        s.wall_distance_m = followed->distance;
       }
       if (ardupilot && options.script_markers) {
         // Lua: mission_receive() gives (time, id, p1, p2, p3): the stretch's number, 1 = enter,

@@ -62,9 +62,10 @@ std::string segment_availability_problem(const PlanningContext& context, const P
       return std::string(to_string(to.navigation)) + " navigation is not available at node " +
              format_index(n);
     }
-    if (to.guidance == GuidanceMode::kWallFollowing &&
-        !context.availability.wall_for_edge(id, u).has_value()) {
-      return "no wall to follow in this direction at node " + format_index(n);
+    if (descriptor(to.guidance).needs_edge_reference &&
+        !context.availability.edge_reference(to.guidance, id, u).has_value()) {
+      return std::string(descriptor(to.guidance).unavailable_text) + " in this direction at node " +
+             format_index(n);
     }
   }
   return {};
@@ -121,7 +122,7 @@ PathEvaluation evaluate(const PlanningContext& context, std::span<const PathStep
     PlanNode node = make_node(g, steps[e], t, flown.belief);
     node.navigation = steps[e].navigation;
     node.guidance = steps[e].guidance;
-    node.wall = flown.wall;
+    node.guidance_reference = flown.guidance_reference;
     result.path.nodes.push_back(std::move(node));
     belief = flown.belief;
     shape = flown.shape;

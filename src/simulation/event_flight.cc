@@ -64,7 +64,7 @@ void append(const PlanPath& path, std::size_t begin, std::size_t end, std::vecto
     s.step.node = path.nodes[i].index;
     s.step.navigation = path.nodes[i].navigation.value_or(NavigationMode::kIns);
     s.step.guidance = path.nodes[i].guidance.value_or(GuidanceMode::kWaypoint);
-    s.wall = path.nodes[i].wall;
+    s.wall = followed_wall(path.nodes[i].guidance_reference);
     out.push_back(s);
   }
 }

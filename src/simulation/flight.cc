@@ -81,7 +81,7 @@ void predict(const PlanningSession& session, std::span<const NodeIndex> steps, F
     edge.speed = flight.speed;
     edge.navigation = leg.navigation;
     edge.guidance = leg.guidance;
-    edge.wall = leg.wall;
+    if (leg.wall) edge.reference = to_reference(*leg.wall);
     edge.landmarks = leg.landmarks;
     paper_trace.clear();
     joint_trace.clear();
@@ -195,8 +195,9 @@ Result<Flight> flight_from_plan(const PlanningSession& session, const PlanPath& 
   if (!flight) return flight;
   // The plan's walls win over the availability maps' (they should be the same face).
   for (std::size_t s = 1; s < path.nodes.size(); ++s) {
-    if (path.nodes[s].wall && flight->legs[s - 1].guidance == GuidanceMode::kWallFollowing) {
-      flight->legs[s - 1].wall = path.nodes[s].wall;
+    const std::optional<Wall> wall = followed_wall(path.nodes[s].guidance_reference);
+    if (wall && flight->legs[s - 1].guidance == GuidanceMode::kWallFollowing) {
+      flight->legs[s - 1].wall = wall;
     }
   }
   predict(session, indices_of(steps), *flight, start);

@@ -512,6 +512,17 @@ TEST(Walls, NodeInFrontOfAFace) {
   EXPECT_TRUE(maps.wall_for_edge(x, Vec3::UnitZ()).has_value());
   // Occupied nodes follow nothing.
   EXPECT_FALSE(maps.wall_for_edge(g.id({12, 11, 2}), Vec3::UnitY()).has_value());
+  // Guidance availability through the registry: wall following's per-edge reference is that face;
+  // waypoint tracking needs none and has an empty one.
+  const std::optional<GuidanceReference> reference =
+      maps.edge_reference(GuidanceMode::kWallFollowing, x, Vec3::UnitY());
+  ASSERT_TRUE(reference.has_value());
+  EXPECT_EQ(*reference, to_reference(*wall));
+  EXPECT_FALSE(maps.edge_reference(GuidanceMode::kWallFollowing, x, Vec3::UnitX()).has_value());
+  const std::optional<GuidanceReference> none =
+      maps.edge_reference(GuidanceMode::kWaypoint, x, Vec3::UnitX());
+  ASSERT_TRUE(none.has_value());
+  EXPECT_TRUE(none->values().empty());
 }
 
 TEST(Walls, RangeLimitsPerpendicularAndLateral) {

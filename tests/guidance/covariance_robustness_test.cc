@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "corridor/core/wall.h"
 #include "corridor/guidance/execution_model.h"
 #include "corridor/map/lattice.h"
 
@@ -85,7 +86,8 @@ std::vector<EdgeSpec> zigzag(int edges, const std::vector<Vec3>& landmarks, Mode
     edge.navigation = navigation;
     edge.guidance = guidance;
     if (guidance == GuidanceMode::kWallFollowing) {
-      edge.wall = Wall{Vec3(0, -1, 0), 12.0 - next.y(), Vec3(next.x(), 12.0, next.z())};
+      edge.reference =
+          to_reference(Wall{Vec3(0, -1, 0), 12.0 - next.y(), Vec3(next.x(), 12.0, next.z())});
     }
     edge.landmarks = landmarks;
     out.push_back(edge);

@@ -8,6 +8,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "corridor/core/wall.h"
 #include "corridor/guidance/execution_model.h"
 #include "corridor/guidance/guidance_model.h"
 #include "corridor/map/lattice.h"
@@ -53,7 +54,8 @@ std::vector<EdgeSpec> edges_of(const std::vector<Vec3>& path, NavigationMode nav
     edge.to = path[k + 1];
     edge.navigation = navigation;
     edge.guidance = guidance;
-    if (guidance == GuidanceMode::kWallFollowing) edge.wall = wall_for(path[k + 1]);
+    if (guidance == GuidanceMode::kWallFollowing)
+      edge.reference = to_reference(wall_for(path[k + 1]));
     edges.push_back(edge);
   }
   return edges;
@@ -131,7 +133,8 @@ TEST(GuidanceModel, ClosedLoopMatricesHaveTheKinematicStructure) {
   const GuidanceParams params;
   const NavigationParams nav;
   const double kp = 0.1, kd = 1.4 * std::sqrt(0.1), h = 0.0925;
-  const Wall wall{Vec3(std::sin(0.3), -std::cos(0.3), 0.0), 6.0, Vec3::Zero()};
+  const GuidanceReference wall =
+      to_reference(Wall{Vec3(std::sin(0.3), -std::cos(0.3), 0.0), 6.0, Vec3::Zero()});
   for (int g = 0; g < kGuidanceModeCount; ++g) {
     const auto model = make_guidance_model(GuidanceMode(g), params, nav.optical_flow_std);
     const ClosedLoopStep step = model->closed_loop({h, Vec3(3.0, 1.0, -1.5), &wall});
@@ -183,14 +186,15 @@ TEST(PaperModel, WallFollowingIsThePaperEquationInTheWallFrame) {
   edge.to = Vec3(4.0 * std::cos(angle), 4.0 * std::sin(angle), 13.5);
   edge.guidance = GuidanceMode::kWallFollowing;
   edge.navigation = NavigationMode::kGps;
-  edge.wall = Wall{Vec3(std::sin(angle), -std::cos(angle), 0.0), 7.5, Vec3::Zero()};
+  const Wall wall{Vec3(std::sin(angle), -std::cos(angle), 0.0), 7.5, Vec3::Zero()};
+  edge.reference = to_reference(wall);
   Belief<6> start = propagator.initial_belief(Vec3(2.0, 1.0, 1.5), Vec3(0.4, 0.3, 0.2));
   start.E(0, 1) = start.E(1, 0) = 0.5;
   start.E(1, 3) = start.E(3, 1) = -0.2;
   const Belief<6> end = fly(propagator, {edge}, start);
 
   // Reference: the wall's x axis points along psi where n = (sin psi, -cos psi, 0).
-  const double psi = std::atan2(edge.wall->normal.x(), -edge.wall->normal.y());
+  const double psi = std::atan2(wall.normal.x(), -wall.normal.y());
   const Mat3 l = l3(psi);
   Mat6 t = Mat6::Zero();
   t.topLeftCorner<3, 3>() = l;
@@ -320,14 +324,15 @@ void expect_joint_equals_dense_propagation(const NavigationParams& nav, Navigati
     bool reads = true;
     if (guidance == GuidanceMode::kWallFollowing) {
       // Wall y axis = -n; in the world frame Kp = kp n n^T and B~ R B~^T from the wall frame.
-      const Vec3 nrm = edge.wall->normal;
+      const Wall wall = wall_of(*edge.reference);
+      const Vec3 nrm = wall.normal;
       const Vec3 x_axis(-nrm.y(), nrm.x(), 0.0);
       Mat3 l;
       l.row(0) = x_axis;
       l.row(1) = -nrm;
       l.row(2) = Vec3::UnitZ();
       kp_world = kp * nrm * nrm.transpose();
-      const double d = edge.wall->distance;
+      const double d = wall.distance;
       Eigen::Matrix4d hm = Eigen::Matrix4d::Zero();
       hm(0, 0) = -1;
       hm.block<3, 1>(1, 0) = l * velocity / d;

@@ -5,6 +5,8 @@
 #include <cstring>
 #include <random>
 
+#include "corridor/core/wall.h"
+
 namespace corridor {
 namespace {
 
@@ -31,7 +33,7 @@ Plan sample_plan() {
         node.navigation = NavigationMode(n % 4);
         node.guidance = GuidanceMode(n % 2);
         if (node.guidance == GuidanceMode::kWallFollowing) {
-          node.wall = Wall{Vec3(0, -1, 0), 9.0, Vec3(1, 2, 3)};
+          node.guidance_reference = to_reference(Wall{Vec3(0, -1, 0), 9.0, Vec3(1, 2, 3)});
         }
       }
       path->nodes.push_back(node);
@@ -59,7 +61,7 @@ TEST(PlanIo, RoundTripIsExact) {
     EXPECT_EQ(a.position, b.position);
     EXPECT_EQ(a.navigation, b.navigation);
     EXPECT_EQ(a.guidance, b.guidance);
-    EXPECT_EQ(a.wall.has_value(), b.wall.has_value());
+    EXPECT_EQ(a.guidance_reference, b.guidance_reference);
   }
   EXPECT_EQ(back->raw.length_m, plan.raw.length_m);
 }
@@ -108,6 +110,44 @@ TEST(PlanIo, RefusesBadFilesNamingTheKey) {
           {"\"t_s\": 0.1", "\"t_s\": \"soon\"", "raw.nodes[1].t_s"},
           {"\"expanded\": 12", "\"expanded\": -12", "stats.expanded"},
       });
+}
+
+// Wall following's reference is written as the node's "wall" object with the keys of
+// docs/formats.md in their order, by the generic writer of the mode's declared fields; an optional
+// field may be absent; the reader names the key of a bad field.
+TEST(PlanIo, WallObjectKeepsTheFormatsKeys) {
+  const std::string text = plan_to_json(sample_plan());
+  const auto wall = text.find("\"wall\": {");
+  ASSERT_NE(wall, std::string::npos);
+  const auto normal = text.find("\"normal\": [", wall);
+  const auto distance = text.find("\"distance\": 9.0", wall);
+  const auto centre = text.find("\"face_centre\": [", wall);
+  EXPECT_LT(normal, distance);
+  EXPECT_LT(distance, centre);
+  EXPECT_LT(centre, text.find('}', wall));
+
+  std::string no_centre = text;
+  const auto cut = distance + std::strlen("\"distance\": 9.0");
+  no_centre.erase(cut, text.find(']', centre) + 1 - cut);
+  const auto back = parse_plan(no_centre, "no_centre.json");
+  ASSERT_TRUE(back.ok()) << back.error().message;
+  const std::optional<Wall> read = followed_wall(back->raw.nodes[1].guidance_reference);
+  ASSERT_TRUE(read.has_value());
+  EXPECT_EQ(read->normal, Vec3(0, -1, 0));
+  EXPECT_EQ(read->distance, 9.0);
+  EXPECT_EQ(read->face_centre, Vec3::Zero());
+  EXPECT_FALSE(back->raw.nodes[2].guidance_reference.has_value());  // waypoint
+
+  expect_refused(text, {
+                           {"\"distance\": 9.0", "\"distance\": \"far\"",
+                            "raw.nodes[1].wall.distance': expected a number"},
+                           {"\"wall\": {", "\"wall\": {\"colour\": 1, ",
+                            "raw.nodes[1].wall.colour': expected no such key"},
+                           {"\"normal\": [", "\"normal\": [7, ",
+                            "raw.nodes[1].wall.normal': expected a list of 3 numbers"},
+                           {"\"wall\": {", "\"wall\": 4, \"lat_lon\": {",
+                            "raw.nodes[1].wall': expected an object"},
+                       });
 }
 
 TEST(PlanIo, RefusesGarbageTruncationAndWrongShapes) {

@@ -13,6 +13,7 @@
 #include <set>
 #include <sstream>
 
+#include "corridor/core/wall.h"
 #include "corridor/mission/exports.h"
 
 namespace corridor::mission {
@@ -62,7 +63,7 @@ Plan test_plan() {
     n.P = diagonal_covariance(0.25 * double(i + 1));
     n.E = diagonal_covariance(1.0 + double(i));
     if (legs[i].guid == GuidanceMode::kWallFollowing)
-      n.wall = Wall{Vec3(-1, 0, 0), 9.0, Vec3(71, 0, 15)};
+      n.guidance_reference = to_reference(Wall{Vec3(-1, 0, 0), 9.0, Vec3(71, 0, 15)});
     plan.smoothed.nodes.push_back(n);
     if (i > 0) plan.smoothed.length_m += (legs[i].p - legs[i - 1].p).norm();
   }

@@ -7,7 +7,8 @@
 //    the tops of the columns in the footprint at most a threshold);
 //  - landmark: a known landmark inside the downward camera's field of view, in line of sight;
 //  - wall following: a building face within range in the node's own layer; it also depends on
-//    the direction of the edge, so it is answered per edge by `wall_for_edge`.
+//    the direction of the edge, so it is answered per edge by `wall_for_edge`, which is that
+//    mode's `edge_reference` hook (src/modes/wall_following/availability.cc).
 // INS-only and waypoint tracking are available everywhere.
 //
 // Choices where docs/model.md is silent:
@@ -35,6 +36,7 @@
 #include <span>
 #include <vector>
 
+#include "corridor/core/guidance_reference.h"
 #include "corridor/core/mode_descriptor.h"
 #include "corridor/core/modes.h"
 #include "corridor/core/stop.h"
@@ -120,6 +122,15 @@ class AvailabilityMaps {
   // Whether some edge direction at `node` can follow a wall (any face in range).
   bool wall_in_range(NodeId node) const;
 
+  // Guidance availability per edge: the reference with which guidance mode `mode` flies an edge
+  // of unit direction `u` (map frame) arriving at free node `node`, or nullopt when the mode
+  // cannot be flown on it. A mode without a reference (descriptor's needs_edge_reference false)
+  // answers an empty reference. Resolved at compile time to the mode's hook
+  // modes::<name>::edge_reference (src/modes/<name>/availability.cc): no virtual call, no
+  // allocation; as thread-safe as the other queries.
+  std::optional<GuidanceReference> edge_reference(GuidanceMode mode, NodeId node,
+                                                  const Vec3& u) const;
+
   // In-flight observations (issue 18, pipeline/replan.h): the vehicle found a mode missing where
   // the maps said it was. Each only removes availability, never adds any.
   void remove_navigation(NodeId node, NavigationMode mode);
@@ -170,5 +181,25 @@ bool optical_flow_available(const OccupancyMap& map, const NodeIndex& n,
 // Whether landmark `l` is visible from position `p` (field of view and line of sight).
 bool landmark_visible(const OccupancyMap& map, const Vec3& p, const Vec3& l,
                       const AvailabilityParams& params);
+
+// Each registered guidance mode's availability hook (src/modes/<name>/availability.cc).
+#define CORRIDOR_MODE_DECLARE(id, name)                                                      \
+  namespace modes::name {                                                                    \
+  std::optional<GuidanceReference> edge_reference(const AvailabilityMaps& maps, NodeId node, \
+                                                  const Vec3& u);                            \
+  }
+CORRIDOR_GUIDANCE_MODES(CORRIDOR_MODE_DECLARE)
+#undef CORRIDOR_MODE_DECLARE
+
+inline std::optional<GuidanceReference> AvailabilityMaps::edge_reference(GuidanceMode mode,
+                                                                         NodeId node,
+                                                                         const Vec3& u) const {
+#define CORRIDOR_MODE_CASE(id, name) \
+  case GuidanceMode::id:             \
+    return modes::name::edge_reference(*this, node, u);
+  switch (mode) { CORRIDOR_GUIDANCE_MODES(CORRIDOR_MODE_CASE) }
+#undef CORRIDOR_MODE_CASE
+  return std::nullopt;  // not a registered mode
+}
 
 }  // namespace corridor

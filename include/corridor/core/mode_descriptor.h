@@ -54,11 +54,40 @@ struct NavigationModeDescriptor {
   std::span<const ModeParameter> parameters;
 };
 
+// One field of a guidance reference in the plan file: the member `key` of the node's
+// `plan_key` object holds values [offset, offset + count) of the reference (GuidanceReference):
+// a number when count is 1, a list of `count` numbers otherwise. A field that is not required may
+// be absent from a file; its values are then 0.
+struct GuidanceReferenceField {
+  std::string_view key;  // "normal"
+  std::uint8_t offset = 0;
+  std::uint8_t count = 1;
+  bool required = true;
+};
+
+// A guidance mode is one line of CORRIDOR_GUIDANCE_MODES (core/modes.h) and a folder
+// src/modes/<name>/ with one file per layer it extends:
+//   descriptor.cc   (core)          this descriptor: corridor::modes::<name>::descriptor()
+//   closed_loop.cc  (guidance)      make_guidance_model: its closed loop (guidance_model.h)
+//   availability.cc (availability)  edge_reference: where it can be flown, per edge, and with
+//                                   which reference (availability/availability_maps.h)
 struct GuidanceModeDescriptor {
   std::string_view label;  // "waypoint tracking guidance"
-  // Whether the mode needs a per-edge reference (a wall) that AvailabilityMaps answers per edge
-  // and plan files carry (the node's "wall" object, docs/formats.md).
+  // Whether the mode needs a per-edge reference (GuidanceReference): its availability hook is
+  // then asked once per edge, and an edge without a reference cannot be flown in this mode.
+  // Without one the mode is available wherever the navigation is, with no reference.
   bool needs_edge_reference = false;
+  // Whether the closed loop reads the navigation estimate (ClosedLoopStep::reads_estimate). A
+  // referenced mode that does not has its E-only runs cached per reference by the propagator.
+  bool reads_estimate = true;
+  // How many leading values of the reference the closed loop reads (the cache key).
+  std::uint8_t loop_value_count = 0;
+  // What is missing when an edge has no reference: "no wall to follow" (path-check messages).
+  std::string_view unavailable_text;
+  // The plan node's member holding the reference ("wall", docs/formats.md) and its fields in
+  // the order they are written; empty for a mode without a reference.
+  std::string_view plan_key;
+  std::span<const GuidanceReferenceField> plan_fields;
 };
 
 const NavigationModeDescriptor& descriptor(NavigationMode mode);

@@ -6,9 +6,9 @@
 //
 // The lists below are the mode registry (docs/extending.md): one line per mode, in id order.
 // Everything that counts, names or masks modes derives from them: the enums, the counts, the
-// names, `all`, TEST4 and TEST5, and the build (cmake/CorridorModes.cmake reads the navigation
-// list to compile each mode's files under src/modes/<name>/ into the layers they extend). What a
-// mode does is its descriptor (corridor/core/mode_descriptor.h) and its per-layer hooks.
+// names, `all`, TEST4 and TEST5, and the build (cmake/CorridorModes.cmake reads both lists to
+// compile each mode's files under src/modes/<name>/ into the layers they extend). What a mode
+// does is its descriptor (corridor/core/mode_descriptor.h) and its per-layer hooks.
 #pragma once
 
 #include <cstdint>
@@ -30,7 +30,8 @@
   /* one line per mode above this one (docs/extending.md) */
 #define CORRIDOR_GUIDANCE_MODES(G) \
   G(kWaypoint, waypoint)           \
-  G(kWallFollowing, wall_following)
+  G(kWallFollowing, wall_following) \
+  /* one line per mode above this one (docs/extending.md) */
 // clang-format on
 
 namespace corridor {
@@ -48,6 +49,9 @@ inline constexpr int kGuidanceModeCount = 0 CORRIDOR_GUIDANCE_MODES(CORRIDOR_MOD
 // vehicle has one only when its scenario lists it (a camera it may not carry), and only TEST5
 // and `all` among the named sets include them.
 inline constexpr int kPaperNavigationModeCount = int(NavigationMode::kLandmark) + 1;
+// The same for guidance: the paper's two laws first; a registered extension is in TEST5 and
+// `all` only (and on a vehicle whose scenario lists it).
+inline constexpr int kPaperGuidanceModeCount = int(GuidanceMode::kWallFollowing) + 1;
 // Masks are std::uint8_t (ModeSet, AvailabilityMaps): eight modes of each kind at most.
 static_assert(kNavigationModeCount <= 8 && kGuidanceModeCount <= 8);
 
@@ -67,6 +71,7 @@ inline constexpr std::uint8_t first_modes_mask(int count) {
 inline constexpr std::uint8_t kAllNavigationModes = first_modes_mask(kNavigationModeCount);
 inline constexpr std::uint8_t kPaperNavigationModes = first_modes_mask(kPaperNavigationModeCount);
 inline constexpr std::uint8_t kAllGuidanceModes = first_modes_mask(kGuidanceModeCount);
+inline constexpr std::uint8_t kPaperGuidanceModes = first_modes_mask(kPaperGuidanceModeCount);
 
 // A set of navigation and guidance modes, as bit masks over the enums above.
 struct ModeSet {

@@ -22,14 +22,15 @@
 // will fly (the lattice's 26 moves), so that such an edge costs one congruence per run instead
 // of one closed-loop step per sub-step: INS-only edges become one product, GPS edges one per
 // GPS period. The result equals the sub-step loop up to rounding (relative 1e-15).
-// Wall following does not read the estimate, so its flown error evolves on its own (no coupling
-// to x~): a run is E <- a E a^T + q, C <- a C phi^T and the filter's P <- phi P phi^T + qp, with
-// a and q depending on the wall and the edge's velocity as well as h. Those are built on first
-// use into a `WallRunCache` that the caller owns and passes to `propagate`.
+// A guidance mode with a per-edge reference that does not read the estimate (wall following)
+// has a flown error that evolves on its own (no coupling to x~): a run is E <- a E a^T + q,
+// C <- a C phi^T and the filter's P <- phi P phi^T + qp, with a and q depending on the reference
+// (the wall) and the edge's velocity as well as h. Those are built on first use into a
+// `GuidanceRunCache` that the caller owns and passes to `propagate`.
 //
 // Thread safety: all classes here are immutable after construction (and after
 // `precompute_runs`, which must be called before the propagator is shared); the scratch buffer
-// and the wall-run cache passed to `propagate` must not be shared between threads.
+// and the guidance-run cache passed to `propagate` must not be shared between threads.
 #pragma once
 
 #include <array>
@@ -41,9 +42,9 @@
 #include <unordered_map>
 #include <vector>
 
+#include "corridor/core/guidance_reference.h"
 #include "corridor/core/modes.h"
 #include "corridor/core/types.h"
-#include "corridor/core/wall.h"
 #include "corridor/guidance/guidance_model.h"
 #include "corridor/navigation/navigation_model.h"
 
@@ -79,7 +80,9 @@ struct EdgeSpec {
   double speed = 3.5;  // V0, m/s
   NavigationMode navigation = NavigationMode::kIns;
   GuidanceMode guidance = GuidanceMode::kWaypoint;
-  std::optional<Wall> wall;         // required under wall following
+  // The edge's reference: required under a mode that needs one (GuidanceModeDescriptor::
+  // needs_edge_reference, e.g. the followed wall), ignored otherwise.
+  std::optional<GuidanceReference> reference;
   std::span<const Vec3> landmarks;  // landmarks visible from the end node
 };
 
@@ -91,24 +94,27 @@ int substep_count(double duration_s, double max_substep_s);
 template <int N>
 class EdgePropagator;
 
-// The E-part of wall-following runs (see the file comment), keyed by everything the closed loop
-// depends on: the wall's normal and distance, the edge's velocity, the sub-step length and
-// count. Filled by `EdgePropagator::propagate`; a table costs about half an edge to build and
+// The E-part of the runs of a referenced mode that does not read the estimate (see the file
+// comment), keyed by everything the closed loop depends on: the mode, the reference's loop values
+// (the wall's normal and distance), the edge's velocity, the sub-step length and count.
+// Filled by `EdgePropagator::propagate`; a table costs about half an edge to build and
 // 10 KiB to keep (for 14 sub-steps), and is reused by every edge along the same wall at the same
 // offset and heading. Past `capacity` tables are built per edge and not kept, which gives the
 // same numbers. Not thread-safe: one per thread, like the scratch buffer.
 template <int N>
-class WallRunCache {
+class GuidanceRunCache {
  public:
-  explicit WallRunCache(std::size_t capacity = 2048) : capacity_(capacity) {}
+  explicit GuidanceRunCache(std::size_t capacity = 2048) : capacity_(capacity) {}
   std::size_t size() const { return tables_.size(); }
   std::size_t bytes() const { return bytes_; }  // approximate heap memory held
 
  private:
   friend class EdgePropagator<N>;
   struct Key {
-    std::array<double, 8> values;  // normal, distance, velocity, h (exact bits compared)
+    // The reference's loop values, then velocity and h (exact bits compared; unused ones 0).
+    std::array<double, GuidanceReference::kCapacity + 4> values;
     int substeps;
+    GuidanceMode mode;
     bool operator==(const Key&) const = default;
   };
   struct KeyHash {
@@ -144,13 +150,15 @@ class EdgePropagator {
   // it. A zero-duration edge (from == to, or speed <= 0) takes no time and leaves the belief
   // unchanged with nothing traced. Per-edge constants (guidance matrices, sub-step length) are
   // formed once; the sub-step loop does not allocate (besides `trace`) once `scratch` has grown.
-  // Precondition: under wall following edge.wall is set (checked: a missing wall aborts).
-  // With `wall_runs`, untraced wall-following edges under kJoint whose duration has precomputed
+  // Precondition: under a mode that needs a reference edge.reference is set (checked: a missing
+  // wall aborts).
+  // With `guidance_runs`, untraced edges of a referenced mode that does not read the estimate
+  // (wall following) under kJoint whose duration has precomputed
   // runs take the run fast path too (equal to the loop up to rounding); the same edge always
   // gives the same numbers whether its table was cached or not.
   void propagate(const EdgeSpec& edge, const OccupancyMap& terrain, Belief<N>& belief,
                  std::vector<ScalarMeasurement>& scratch, std::vector<Belief<N>>* trace = nullptr,
-                 WallRunCache<N>* wall_runs = nullptr) const;
+                 GuidanceRunCache<N>* guidance_runs = nullptr) const;
 
   // Forms the run transfers (see the file comment) for edges of these durations (s, at the
   // scenario's speed). Effective under kJoint only; untraced waypoint edges whose duration
@@ -167,6 +175,11 @@ class EdgePropagator {
   // Whether mode m's measurement model reads SubStep::height_above_terrain (its descriptor's
   // reads_height_above_terrain), resolved once: the terrain look-up costs a column scan.
   std::array<bool, kNavigationModeCount> reads_height_{};
+  // Per guidance mode, from its descriptor: whether its E-only runs are cached per reference (it
+  // needs a reference and does not read the estimate), and how many leading values of the
+  // reference its closed loop reads.
+  std::array<bool, kGuidanceModeCount> cached_runs_{};
+  std::array<std::uint8_t, kGuidanceModeCount> loop_values_{};
   void paper_substep(const ClosedLoopStep& loop, const Mat6& drift, NavigationMode navigation,
                      const SubStep& s, Belief<N>& belief,
                      std::vector<ScalarMeasurement>& scratch) const;
@@ -201,11 +214,13 @@ class EdgePropagator {
   // C <- c phi^T + qc and the filter's part of the run, P <- phi P phi^T + qp.
   static void apply_filter_run(const RunTransfer& run, const Eigen::Matrix<double, 6, N>& c,
                                Belief<N>& belief);
-  // A wall-following run: E <- a E a^T + q, C <- a C phi^T, P as the filter's run.
-  static void apply_wall_run(const typename WallRunCache<N>::Run& wall, const RunTransfer& filter,
-                             Belief<N>& belief);
-  const typename WallRunCache<N>::Table& wall_table(const EdgeSpec& edge, int substeps, double h,
-                                                    WallRunCache<N>& cache) const;
+  // A run of a mode that does not read the estimate: E <- a E a^T + q, C <- a C phi^T, P as the
+  // filter's run.
+  static void apply_reference_run(const typename GuidanceRunCache<N>::Run& guidance,
+                                  const RunTransfer& filter, Belief<N>& belief);
+  const typename GuidanceRunCache<N>::Table& reference_table(const EdgeSpec& edge, int substeps,
+                                                             double h,
+                                                             GuidanceRunCache<N>& cache) const;
   // The loop over the edge's n sub-steps of length h with every run of measurement-free
   // sub-steps folded into one transfer, `apply(k, belief)`; `loop` flies the lone sub-steps.
   template <class ApplyRun>

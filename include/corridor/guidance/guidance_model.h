@@ -25,9 +25,9 @@
 #include <array>
 #include <memory>
 
+#include "corridor/core/guidance_reference.h"
 #include "corridor/core/modes.h"
 #include "corridor/core/types.h"
-#include "corridor/core/wall.h"
 
 namespace corridor {
 
@@ -37,7 +37,9 @@ struct GuidanceParams;
 struct GuidanceEdge {
   double h = 0.1;                        // sub-step length, s (> 0)
   Vec3 nominal_velocity = Vec3::Zero();  // V* = V0 u, world frame, m/s
-  const Wall* wall = nullptr;            // the followed wall (world frame); wall following only
+  // The edge's reference (the followed wall under wall following, core/wall.h); null for a mode
+  // without one (GuidanceModeDescriptor::needs_edge_reference).
+  const GuidanceReference* reference = nullptr;
 };
 
 // The closed-loop matrices of one guidance law over one sub-step of an edge; world frame,
@@ -67,8 +69,9 @@ class GuidanceModel {
  public:
   virtual ~GuidanceModel() = default;
   // The matrices of one sub-step of the edge described by `edge`.
-  // Precondition: edge.h > 0; for wall following, edge.wall is set, its normal is a horizontal
-  // unit vector and its distance is > 0 (availability guarantees all three).
+  // Precondition: edge.h > 0; for a mode with a reference, edge.reference is one of that mode's
+  // (wall following: its normal is a horizontal unit vector and its distance is > 0;
+  // availability guarantees all three).
   virtual ClosedLoopStep closed_loop(const GuidanceEdge& edge) const = 0;
 };
 
@@ -84,9 +87,17 @@ class GuidanceModel {
 // h^2 B~ R B~^T + h B Qg B^T for kJoint (zeta a fresh sample of covariance R each sub-step).
 // Every matrix is rotated to the world frame, A_world = T^T A_W T, T = blkdiag(L, L), L the
 // world-to-wall rotation.
+// The model of any registered mode: modes::<name>::make_guidance_model of
+// src/modes/<name>/closed_loop.cc, which a new guidance mode defines with this signature
+// (without the mode).
 std::unique_ptr<GuidanceModel> make_guidance_model(GuidanceMode mode,
                                                    const GuidanceParams& guidance,
                                                    const std::array<double, 3>& optical_flow_std);
+
+// Building blocks of a law: I + h A~ with A~ = [0 I; -Kp -Kd], and the disturbance noise
+// B Qg B^T h, Qg = process_std^2 I (GuidanceParams::process_std), on the velocity error.
+Mat6 closed_loop_transition(double h, const Mat3& kp, const Mat3& kd);
+Mat6 disturbance_noise(double h, double process_std);
 
 // World-to-wall rotation L (rows: wall x, y, z axes in the world frame) of a wall with outward
 // normal `normal`: y = -normal, z up, x = y x z.

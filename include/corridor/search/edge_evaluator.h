@@ -53,7 +53,7 @@ struct SegmentOutcome {
   Belief<N> belief;     // at the end of the segment
   Mat3 shape;           // augmented ellipsoid at the end
   double cost = 0.0;    // tube volume, m^3
-  std::optional<Wall> wall;
+  std::optional<GuidanceReference> guidance_reference;  // under a mode that needs one
   bool ok() const { return problem.empty(); }
 };
 
@@ -80,7 +80,14 @@ class EdgeEvaluator {
     for (int m = 0; m < kNavigationModeCount; ++m) {
       reads_landmarks_[std::size_t(m)] = descriptor(NavigationMode(m)).reads_landmarks;
     }
+    for (int m = 0; m < kGuidanceModeCount; ++m) {
+      needs_reference_[std::size_t(m)] = descriptor(GuidanceMode(m)).needs_edge_reference;
+    }
   }
+
+  // Whether guidance mode `mode` flies relative to a per-edge reference, which
+  // AvailabilityMaps::edge_reference gives (its descriptor's needs_edge_reference, resolved once).
+  bool needs_reference(GuidanceMode mode) const { return needs_reference_[std::size_t(mode)]; }
 
   Belief<N> initial_belief() const {
     Belief<N> belief = propagator_.initial_belief(context_.scenario.vehicle.initial_position_std,
@@ -96,28 +103,30 @@ class EdgeEvaluator {
   const Mat3& safety_shape_matrix() const { return safety_shape_; }
 
   // Propagates `belief` along the straight segment from node a to node b with the given modes.
-  // The wall (under wall following) and the landmarks are those seen from b with the segment's
-  // direction. Returns false, leaving `belief` untouched, when wall following has no wall at b.
+  // The guidance reference (under a mode that needs one: the wall under wall following) and the
+  // landmarks are those seen from b with the segment's direction. Returns false, leaving
+  // `belief` untouched, when the guidance mode has no reference there.
   // With `trace`, the belief after every sub-step is appended to it (the chance constraint's
   // samples, search/risk.h).
   bool propagate(NodeId a, NodeId b, NavigationMode navigation, GuidanceMode guidance,
-                 Belief<N>& belief, std::optional<Wall>* wall_out = nullptr,
+                 Belief<N>& belief, std::optional<GuidanceReference>* reference_out = nullptr,
                  std::vector<Belief<N>>* trace = nullptr) {
-    std::optional<Wall> wall;
-    if (guidance == GuidanceMode::kWallFollowing) {
+    std::optional<GuidanceReference> reference;
+    if (needs_reference(guidance)) {
       const LatticeGeometry& g = context_.geometry();
-      wall = context_.availability.wall_for_edge(b, (g.position(b) - g.position(a)).normalized());
-      if (!wall) return false;
+      reference = context_.availability.edge_reference(
+          guidance, b, (g.position(b) - g.position(a)).normalized());
+      if (!reference) return false;
     }
-    propagate_along(a, b, navigation, guidance, wall, belief, trace);
-    if (wall_out != nullptr) *wall_out = wall;
+    propagate_along(a, b, navigation, guidance, reference, belief, trace);
+    if (reference_out != nullptr) *reference_out = reference;
     return true;
   }
 
-  // The same with the wall already looked up (the planner does it once per move, not once per
-  // mode pair). Precondition: `wall` is set under wall following.
+  // The same with the reference already looked up (the planner does it once per move and mode,
+  // not once per mode pair). Precondition: `reference` is set under a mode that needs one.
   void propagate_along(NodeId a, NodeId b, NavigationMode navigation, GuidanceMode guidance,
-                       const std::optional<Wall>& wall, Belief<N>& belief,
+                       const std::optional<GuidanceReference>& reference, Belief<N>& belief,
                        std::vector<Belief<N>>* trace = nullptr) {
     const LatticeGeometry& g = context_.geometry();
     EdgeSpec edge;
@@ -126,7 +135,7 @@ class EdgeEvaluator {
     edge.speed = context_.scenario.vehicle.speed;
     edge.navigation = navigation;
     edge.guidance = guidance;
-    if (guidance == GuidanceMode::kWallFollowing) edge.wall = wall;
+    if (needs_reference(guidance)) edge.reference = reference;
     if (reads_landmarks_[std::size_t(navigation)]) {
       landmarks_.clear();
       for (std::uint32_t l : context_.availability.visible_landmarks(b)) {
@@ -134,7 +143,16 @@ class EdgeEvaluator {
       }
       edge.landmarks = landmarks_;
     }
-    propagator_.propagate(edge, context_.map, belief, measurements_, trace, &wall_runs_);
+    propagator_.propagate(edge, context_.map, belief, measurements_, trace, &guidance_runs_);
+  }
+
+  // Until the planner and the label search look references up themselves (the next commits).
+  void propagate_along(NodeId a, NodeId b, NavigationMode navigation, GuidanceMode guidance,
+                       const std::optional<Wall>& wall, Belief<N>& belief,
+                       std::vector<Belief<N>>* trace = nullptr) {
+    std::optional<GuidanceReference> reference;
+    if (wall) reference = to_reference(*wall);
+    propagate_along(a, b, navigation, guidance, reference, belief, trace);
   }
 
   // Every check of one segment of a path (availability along it, propagation, traversability
@@ -147,8 +165,8 @@ class EdgeEvaluator {
     if (!out.ok()) return out;
     const NodeId a = g.id(from.node), b = g.id(to.node);
     out.belief = belief;
-    if (!propagate(a, b, to.navigation, to.guidance, out.belief, &out.wall)) {
-      out.problem = "no wall to follow";
+    if (!propagate(a, b, to.navigation, to.guidance, out.belief, &out.guidance_reference)) {
+      out.problem = std::string(descriptor(to.guidance).unavailable_text);
       return out;
     }
     out.shape = this->shape(out.belief);
@@ -175,7 +193,7 @@ class EdgeEvaluator {
   }
 
   const EdgePropagator<N>& propagator() const { return propagator_; }
-  std::size_t cache_bytes() const { return wall_runs_.bytes(); }
+  std::size_t cache_bytes() const { return guidance_runs_.bytes(); }
 
  private:
   // The context's start belief over the scenario's initial one (search/start_state.h).
@@ -196,9 +214,10 @@ class EdgeEvaluator {
   // Whether mode m's model reads the landmarks seen from the edge's end (its descriptor's
   // reads_landmarks), resolved once.
   std::array<bool, kNavigationModeCount> reads_landmarks_{};
+  std::array<bool, kGuidanceModeCount> needs_reference_{};
   std::vector<Vec3> landmarks_;
   std::vector<ScalarMeasurement> measurements_;
-  WallRunCache<N> wall_runs_;
+  GuidanceRunCache<N> guidance_runs_;
 };
 
 }  // namespace corridor::internal

@@ -9,10 +9,10 @@
 #include <vector>
 
 #include "corridor/core/georeference.h"
+#include "corridor/core/guidance_reference.h"
 #include "corridor/core/modes.h"
 #include "corridor/core/stop.h"
 #include "corridor/core/types.h"
-#include "corridor/core/wall.h"
 #include "corridor/guidance/execution_model.h"
 
 namespace corridor {
@@ -65,7 +65,10 @@ struct PlanNode {
   std::optional<GuidanceMode> guidance;
   Mat6 P = Mat6::Zero();                     // localization covariance, state [X, V]
   Mat6 E = Mat6::Zero();                     // flown-path error covariance, state [X, V]
-  std::optional<Wall> wall;                  // under wall following
+  // Under a guidance mode with a per-edge reference (wall following: the followed wall,
+  // core/wall.h), the reference of the edge into this node; written as the mode's plan-file
+  // object ("wall", docs/formats.md).
+  std::optional<GuidanceReference> guidance_reference;
   std::optional<Vec2> lat_lon;               // WGS84 degrees, when the plan is georeferenced
 };
 
