@@ -369,25 +369,27 @@ class Search {
     const NodeId from_node = parent.node;
     const Vec3 pa = g_.position(from_node);
     const Vec3 pb = pa + moves_[std::size_t(static_cast<unsigned char>(entry.move))].delta_m;
-    std::optional<Wall> wall;
-    bool wall_looked_up = false;
+    std::array<std::optional<GuidanceReference>, kGuidanceModeCount> references;
+    unsigned looked_up = 0;  // bit per guidance mode
     // Each state is relaxed once here, so whether it can improve was settled above.
     for (int k = 0; k < count; ++k) {
       const StateId state = states[std::size_t(k)];
       const NavigationMode nav = navigation_of(state);
       const GuidanceMode guid = guidance_of(state);
-      if (guid == GuidanceMode::kWallFollowing) {
-        if (!wall_looked_up) {
-          // Once per move, and only when a wall-following state can improve. The direction
-          // exactly as the path evaluator forms it, so both see the same wall.
-          wall = context_.availability.wall_for_edge(nb, (g_.position(nb) - pa).normalized());
-          wall_looked_up = true;
+      std::optional<GuidanceReference>& reference = references[std::size_t(guid)];
+      if (evaluator_.needs_reference(guid)) {
+        if ((looked_up & bit(guid)) == 0) {
+          // Once per move and mode, and only when a state of that mode can improve. The
+          // direction exactly as the path evaluator forms it, so both see the same reference.
+          reference =
+              context_.availability.edge_reference(guid, nb, (g_.position(nb) - pa).normalized());
+          looked_up |= bit(guid);
         }
-        if (!wall) continue;
+        if (!reference) continue;
       }
       Belief<N> belief = from_belief;
       ++edges_evaluated_;
-      evaluator_.propagate_along(from_node, nb, nav, guid, wall, belief);
+      evaluator_.propagate_along(from_node, nb, nav, guid, reference, belief);
       const Mat3 shape = evaluator_.shape(belief);
       // The cost first: most edges that get this far do not improve their state (the floor is
       // about 20 % below their cost), and the safety tests cost several times more.
