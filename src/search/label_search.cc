@@ -284,8 +284,8 @@ class LabelSearch {
       if (!context_.safety.posable(pb, S_) || !context_.safety.sweep_clear(pa, S_, pb, S_)) {
         continue;
       }
-      std::optional<Wall> wall;
-      bool wall_looked_up = false;
+      std::array<std::optional<GuidanceReference>, kGuidanceModeCount> references;
+      unsigned looked_up = 0;  // bit per guidance mode
       const std::uint8_t navigation = context_.availability.navigation_mask(nb) & modes_.navigation;
       for (int n = 0; n < kNavigationModeCount; ++n) {
         if ((navigation & (1u << n)) == 0) continue;
@@ -293,15 +293,17 @@ class LabelSearch {
           if (!modes_.has(GuidanceMode(gm))) continue;
           const auto nav = NavigationMode(n);
           const auto guid = GuidanceMode(gm);
-          if (guid == GuidanceMode::kWallFollowing) {
-            if (!wall_looked_up) {
-              wall = context_.availability.wall_for_edge(nb, (g_.position(nb) - pa).normalized());
-              wall_looked_up = true;
+          std::optional<GuidanceReference>& reference = references[std::size_t(gm)];
+          if (evaluator_.needs_reference(guid)) {
+            if ((looked_up & bit(guid)) == 0) {
+              reference = context_.availability.edge_reference(guid, nb,
+                                                               (g_.position(nb) - pa).normalized());
+              looked_up |= bit(guid);
             }
-            if (!wall) continue;
+            if (!reference) continue;
           }
           relax(from_label, from_node, from_g, from_risk, from_stored, pa, nb, pb, h, nav, guid,
-                wall);
+                reference);
         }
       }
     }
@@ -309,11 +311,12 @@ class LabelSearch {
 
   void relax(std::int32_t from_label, NodeId from_node, double from_g, double from_risk,
              const StoredBelief<N>& from, const Vec3& pa, NodeId nb, const Vec3& pb, double h,
-             NavigationMode nav, GuidanceMode guid, const std::optional<Wall>& wall) {
+             NavigationMode nav, GuidanceMode guid,
+             const std::optional<GuidanceReference>& reference) {
     const StateId state = state_id(nb, nav, guid);
     Belief<N> belief = from.belief;
     ++edges_evaluated_;
-    evaluator_.propagate_along(from_node, nb, nav, guid, wall, belief);
+    evaluator_.propagate_along(from_node, nb, nav, guid, reference, belief);
     const Mat3 shape = evaluator_.shape(belief);
     const double g = from_g + context_.cost.edge_cost(pa, from.shape, pb, shape);
     if (!std::isfinite(g) || !finite_belief(belief)) return;
@@ -324,7 +327,7 @@ class LabelSearch {
     if (!context_.safety.sweep_clear(pa, from.shape, pb, shape)) return;
     double risk = 0.0;
     if (risk_) {
-      risk = from_risk + edge_risk(from, from_node, nb, nav, guid, wall, pa, pb);
+      risk = from_risk + edge_risk(from, from_node, nb, nav, guid, reference, pa, pb);
       if (!(risk <= *options_.risk)) return;
       if (dominated(state, g, risk, belief)) return;
     }
@@ -334,11 +337,11 @@ class LabelSearch {
   // The edge's collision bound from its traced sub-steps (a traced copy: the label's belief is
   // the untraced one that evaluate_path reproduces bit for bit).
   double edge_risk(const StoredBelief<N>& from, NodeId from_node, NodeId nb, NavigationMode nav,
-                   GuidanceMode guid, const std::optional<Wall>& wall, const Vec3& pa,
-                   const Vec3& pb) {
+                   GuidanceMode guid, const std::optional<GuidanceReference>& reference,
+                   const Vec3& pa, const Vec3& pb) {
     Belief<N> traced = from.belief;
     trace_.clear();
-    evaluator_.propagate_along(from_node, nb, nav, guid, wall, traced, &trace_);
+    evaluator_.propagate_along(from_node, nb, nav, guid, reference, traced, &trace_);
     samples_.clear();
     samples_.push_back(from.belief.E.template topLeftCorner<3, 3>());
     for (const Belief<N>& sub : trace_) samples_.push_back(sub.E.template topLeftCorner<3, 3>());

@@ -86,8 +86,8 @@ PathRisk path_risk(const PlanningContext& context, std::span<const PathStep> ste
     if (!evaluator.propagate(a, b, steps[e].navigation, steps[e].guidance, traced, nullptr,
                              &trace) ||
         !evaluator.propagate(a, b, steps[e].navigation, steps[e].guidance, belief)) {
-      result.problem =
-          "no wall to follow on the edge into node " + internal::format_index(steps[e].node);
+      result.problem = std::string(descriptor(steps[e].guidance).unavailable_text) +
+                       " on the edge into node " + internal::format_index(steps[e].node);
       return result;
     }
     for (const Belief<N>& sub : trace) samples.push_back(sub.E.template topLeftCorner<3, 3>());

@@ -146,15 +146,6 @@ class EdgeEvaluator {
     propagator_.propagate(edge, context_.map, belief, measurements_, trace, &guidance_runs_);
   }
 
-  // Until the planner and the label search look references up themselves (the next commits).
-  void propagate_along(NodeId a, NodeId b, NavigationMode navigation, GuidanceMode guidance,
-                       const std::optional<Wall>& wall, Belief<N>& belief,
-                       std::vector<Belief<N>>* trace = nullptr) {
-    std::optional<GuidanceReference> reference;
-    if (wall) reference = to_reference(*wall);
-    propagate_along(a, b, navigation, guidance, reference, belief, trace);
-  }
-
   // Every check of one segment of a path (availability along it, propagation, traversability
   // from `shape` at `from`, which must be posable) and its cost.
   SegmentOutcome<N> fly(const PathStep& from, const Belief<N>& belief, const Mat3& shape,
