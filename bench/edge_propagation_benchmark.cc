@@ -42,8 +42,8 @@ void BM_PropagateEdge(benchmark::State& state) {
   std::vector<ScalarMeasurement> scratch;
   scratch.reserve(32);
   // The planner's evaluator keeps one; after the first iteration the wall's table is cached.
-  WallRunCache<N> wall_runs;
-  WallRunCache<N>* cache = state.range(3) != 0 ? &wall_runs : nullptr;
+  GuidanceRunCache<N> wall_runs;
+  GuidanceRunCache<N>* cache = state.range(3) != 0 ? &wall_runs : nullptr;
   for (auto _ : state) {
     Belief<N> belief = start;
     propagator.propagate(edge, map, belief, scratch, nullptr, cache);

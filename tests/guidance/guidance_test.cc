@@ -64,7 +64,7 @@ std::vector<EdgeSpec> edges_of(const std::vector<Vec3>& path, NavigationMode nav
 template <int N>
 Belief<N> fly(const EdgePropagator<N>& propagator, const std::vector<EdgeSpec>& edges,
               const Belief<N>& start, std::type_identity_t<std::vector<Belief<N>>*> trace = nullptr,
-              std::type_identity_t<WallRunCache<N>*> wall_runs = nullptr) {
+              std::type_identity_t<GuidanceRunCache<N>*> wall_runs = nullptr) {
   const OccupancyMap map = flat_map();
   Belief<N> belief = start;
   std::vector<ScalarMeasurement> scratch;
@@ -481,7 +481,7 @@ void expect_wall_runs_equal_the_substep_loop(const NavigationParams& nav) {
     const std::string what = std::string(to_string(NavigationMode(m))) + " N=" + std::to_string(N);
 
     const Belief<N> a = fly(loop, edges, start);
-    WallRunCache<N> cache;
+    GuidanceRunCache<N> cache;
     const Belief<N> b = fly(fast, edges, start, nullptr, &cache);
     EXPECT_EQ(cache.size(), edges.size()) << what;  // every edge has its own wall offset
     EXPECT_GT(cache.bytes(), edges.size() * sizeof(Mat6)) << what;
@@ -498,7 +498,7 @@ void expect_wall_runs_equal_the_substep_loop(const NavigationParams& nav) {
     EXPECT_EQ(again.C, b.C) << what;
     EXPECT_EQ(again.P, b.P) << what;
     // A full cache builds each table for its edge: the same bits again.
-    WallRunCache<N> full(2);
+    GuidanceRunCache<N> full(2);
     const Belief<N> past_capacity = fly(fast, edges, start, nullptr, &full);
     EXPECT_EQ(full.size(), 2u) << what;
     EXPECT_EQ(past_capacity.E, b.E) << what;
@@ -509,7 +509,7 @@ void expect_wall_runs_equal_the_substep_loop(const NavigationParams& nav) {
     EXPECT_EQ(uncached.C, a.C) << what;
   }
   // A traced flight never takes the fast path.
-  WallRunCache<N> cache;
+  GuidanceRunCache<N> cache;
   std::vector<Belief<N>> trace;
   fly(fast, edges_of(path, NavigationMode::kIns, GuidanceMode::kWallFollowing), start, &trace,
       &cache);
