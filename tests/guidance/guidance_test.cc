@@ -133,11 +133,11 @@ TEST(GuidanceModel, ClosedLoopMatricesHaveTheKinematicStructure) {
   const GuidanceParams params;
   const NavigationParams nav;
   const double kp = 0.1, kd = 1.4 * std::sqrt(0.1), h = 0.0925;
-  const GuidanceReference wall =
-      to_reference(Wall{Vec3(std::sin(0.3), -std::cos(0.3), 0.0), 6.0, Vec3::Zero()});
+  const Wall wall{Vec3(std::sin(0.3), -std::cos(0.3), 0.0), 6.0, Vec3::Zero()};
+  const GuidanceReference reference = to_reference(wall);
   for (int g = 0; g < kGuidanceModeCount; ++g) {
     const auto model = make_guidance_model(GuidanceMode(g), params, nav.optical_flow_std);
-    const ClosedLoopStep step = model->closed_loop({h, Vec3(3.0, 1.0, -1.5), &wall});
+    const ClosedLoopStep step = model->closed_loop({h, Vec3(3.0, 1.0, -1.5), &reference});
     // Kinematics X' = X + h V whatever the law; the law only sets the acceleration.
     EXPECT_TRUE(block3(step.transition, 0, 0).isIdentity(0.0));
     EXPECT_TRUE(block3(step.transition, 0, 3).isApprox(h * Mat3::Identity()));
