@@ -11,6 +11,7 @@
 #include <span>
 #include <vector>
 
+#include "corridor/core/wall.h"
 #include "corridor/guidance/execution_model.h"
 #include "corridor/map/lattice.h"
 
@@ -35,7 +36,7 @@ void BM_PropagateEdge(benchmark::State& state) {
   edge.to = Vec3(4.9, 0, 12);  // 1.4 s: 14 sub-steps of 0.1 s
   edge.navigation = navigation;
   edge.guidance = guidance;
-  edge.wall = Wall{Vec3(0, -1, 0), 6.0, Vec3(2, 6, 12)};
+  edge.reference = to_reference(Wall{Vec3(0, -1, 0), 6.0, Vec3(2, 6, 12)});
   edge.landmarks = landmarks;
 
   // Two start beliefs, alternated, so that no edge finds its filter in the cache's memo (which
@@ -46,8 +47,8 @@ void BM_PropagateEdge(benchmark::State& state) {
   std::vector<ScalarMeasurement> scratch;
   scratch.reserve(32);
   // The planner's evaluator keeps one; after the first iteration the wall's table is cached.
-  WallRunCache<N> wall_runs;
-  WallRunCache<N>* cache = state.range(3) != 0 ? &wall_runs : nullptr;
+  GuidanceRunCache<N> wall_runs;
+  GuidanceRunCache<N>* cache = state.range(3) != 0 ? &wall_runs : nullptr;
   std::size_t i = 0;
   for (auto _ : state) {
     Belief<N> belief = starts[i++ & 1u];
@@ -57,7 +58,7 @@ void BM_PropagateEdge(benchmark::State& state) {
 }
 
 // Both guidance modes of one move and navigation mode from the same belief, waypoint first, as
-// the planner's relax propagates them: the second replays the first's filter (WallRunCache's
+// the planner's relax propagates them: the second replays the first's filter (GuidanceRunCache's
 // memo). Time per pair; `edges_per_s` counts both edges. Argument: navigation mode.
 void BM_PropagateMovePair(benchmark::State& state) {
   const auto navigation = NavigationMode(state.range(0));
@@ -71,14 +72,14 @@ void BM_PropagateMovePair(benchmark::State& state) {
   edge.from = Vec3(0, 0, 12);
   edge.to = Vec3(4.9, 0, 12);
   edge.navigation = navigation;
-  edge.wall = Wall{Vec3(0, -1, 0), 6.0, Vec3(2, 6, 12)};
+  edge.reference = to_reference(Wall{Vec3(0, -1, 0), 6.0, Vec3(2, 6, 12)});
   edge.landmarks = landmarks;
   const std::array<Belief<6>, 2> starts = {
       propagator.initial_belief(Vec3::Constant(2.0), Vec3::Constant(0.4)),
       propagator.initial_belief(Vec3::Constant(2.0), Vec3::Constant(0.41))};
   std::vector<ScalarMeasurement> scratch;
   scratch.reserve(32);
-  WallRunCache<6> cache;
+  GuidanceRunCache<6> cache;
   std::size_t i = 0;
   for (auto _ : state) {
     const Belief<6>& start = starts[i++ & 1u];

@@ -9,6 +9,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "corridor/core/wall.h"
 #include "corridor/guidance/execution_model.h"
 #include "corridor/guidance/guidance_model.h"
 #include "corridor/map/lattice.h"
@@ -54,7 +55,8 @@ std::vector<EdgeSpec> edges_of(const std::vector<Vec3>& path, NavigationMode nav
     edge.to = path[k + 1];
     edge.navigation = navigation;
     edge.guidance = guidance;
-    if (guidance == GuidanceMode::kWallFollowing) edge.wall = wall_for(path[k + 1]);
+    if (guidance == GuidanceMode::kWallFollowing)
+      edge.reference = to_reference(wall_for(path[k + 1]));
     edges.push_back(edge);
   }
   return edges;
@@ -63,7 +65,7 @@ std::vector<EdgeSpec> edges_of(const std::vector<Vec3>& path, NavigationMode nav
 template <int N>
 Belief<N> fly(const EdgePropagator<N>& propagator, const std::vector<EdgeSpec>& edges,
               const Belief<N>& start, std::type_identity_t<std::vector<Belief<N>>*> trace = nullptr,
-              std::type_identity_t<WallRunCache<N>*> wall_runs = nullptr) {
+              std::type_identity_t<GuidanceRunCache<N>*> wall_runs = nullptr) {
   const OccupancyMap map = flat_map();
   Belief<N> belief = start;
   std::vector<ScalarMeasurement> scratch;
@@ -133,9 +135,10 @@ TEST(GuidanceModel, ClosedLoopMatricesHaveTheKinematicStructure) {
   const NavigationParams nav;
   const double kp = 0.1, kd = 1.4 * std::sqrt(0.1), h = 0.0925;
   const Wall wall{Vec3(std::sin(0.3), -std::cos(0.3), 0.0), 6.0, Vec3::Zero()};
+  const GuidanceReference reference = to_reference(wall);
   for (int g = 0; g < kGuidanceModeCount; ++g) {
     const auto model = make_guidance_model(GuidanceMode(g), params, nav.optical_flow_std);
-    const ClosedLoopStep step = model->closed_loop({h, Vec3(3.0, 1.0, -1.5), &wall});
+    const ClosedLoopStep step = model->closed_loop({h, Vec3(3.0, 1.0, -1.5), &reference});
     // Kinematics X' = X + h V whatever the law; the law only sets the acceleration.
     EXPECT_TRUE(block3(step.transition, 0, 0).isIdentity(0.0));
     EXPECT_TRUE(block3(step.transition, 0, 3).isApprox(h * Mat3::Identity()));
@@ -184,14 +187,15 @@ TEST(PaperModel, WallFollowingIsThePaperEquationInTheWallFrame) {
   edge.to = Vec3(4.0 * std::cos(angle), 4.0 * std::sin(angle), 13.5);
   edge.guidance = GuidanceMode::kWallFollowing;
   edge.navigation = NavigationMode::kGps;
-  edge.wall = Wall{Vec3(std::sin(angle), -std::cos(angle), 0.0), 7.5, Vec3::Zero()};
+  const Wall wall{Vec3(std::sin(angle), -std::cos(angle), 0.0), 7.5, Vec3::Zero()};
+  edge.reference = to_reference(wall);
   Belief<6> start = propagator.initial_belief(Vec3(2.0, 1.0, 1.5), Vec3(0.4, 0.3, 0.2));
   start.E(0, 1) = start.E(1, 0) = 0.5;
   start.E(1, 3) = start.E(3, 1) = -0.2;
   const Belief<6> end = fly(propagator, {edge}, start);
 
   // Reference: the wall's x axis points along psi where n = (sin psi, -cos psi, 0).
-  const double psi = std::atan2(edge.wall->normal.x(), -edge.wall->normal.y());
+  const double psi = std::atan2(wall.normal.x(), -wall.normal.y());
   const Mat3 l = l3(psi);
   Mat6 t = Mat6::Zero();
   t.topLeftCorner<3, 3>() = l;
@@ -321,14 +325,15 @@ void expect_joint_equals_dense_propagation(const NavigationParams& nav, Navigati
     bool reads = true;
     if (guidance == GuidanceMode::kWallFollowing) {
       // Wall y axis = -n; in the world frame Kp = kp n n^T and B~ R B~^T from the wall frame.
-      const Vec3 nrm = edge.wall->normal;
+      const Wall wall = wall_of(*edge.reference);
+      const Vec3 nrm = wall.normal;
       const Vec3 x_axis(-nrm.y(), nrm.x(), 0.0);
       Mat3 l;
       l.row(0) = x_axis;
       l.row(1) = -nrm;
       l.row(2) = Vec3::UnitZ();
       kp_world = kp * nrm * nrm.transpose();
-      const double d = edge.wall->distance;
+      const double d = wall.distance;
       Eigen::Matrix4d hm = Eigen::Matrix4d::Zero();
       hm(0, 0) = -1;
       hm.block<3, 1>(1, 0) = l * velocity / d;
@@ -476,7 +481,7 @@ void expect_wall_runs_equal_the_substep_loop(const NavigationParams& nav) {
     const std::string what = std::string(to_string(NavigationMode(m))) + " N=" + std::to_string(N);
 
     const Belief<N> a = fly(loop, edges, start);
-    WallRunCache<N> cache;
+    GuidanceRunCache<N> cache;
     const Belief<N> b = fly(fast, edges, start, nullptr, &cache);
     EXPECT_EQ(cache.size(), edges.size()) << what;  // every edge has its own wall offset
     EXPECT_GT(cache.bytes(), edges.size() * sizeof(Mat6)) << what;
@@ -493,7 +498,7 @@ void expect_wall_runs_equal_the_substep_loop(const NavigationParams& nav) {
     EXPECT_EQ(again.C, b.C) << what;
     EXPECT_EQ(again.P, b.P) << what;
     // A full cache builds each table for its edge: the same bits again.
-    WallRunCache<N> full(2);
+    GuidanceRunCache<N> full(2);
     const Belief<N> past_capacity = fly(fast, edges, start, nullptr, &full);
     EXPECT_EQ(full.size(), 2u) << what;
     EXPECT_EQ(past_capacity.E, b.E) << what;
@@ -504,7 +509,7 @@ void expect_wall_runs_equal_the_substep_loop(const NavigationParams& nav) {
     EXPECT_EQ(uncached.C, a.C) << what;
   }
   // A traced flight never takes the fast path.
-  WallRunCache<N> cache;
+  GuidanceRunCache<N> cache;
   std::vector<Belief<N>> trace;
   fly(fast, edges_of(path, NavigationMode::kIns, GuidanceMode::kWallFollowing), start, &trace,
       &cache);
@@ -538,7 +543,7 @@ Belief<N> computed_start_for_next(const Belief<N>& start, const EdgePropagator<N
 }
 
 // The guidance modes of a move share their filter: an edge propagated right after the other
-// guidance mode's from the same belief replays that one's filter (WallRunCache's memo) and must
+// guidance mode's from the same belief replays that one's filter (GuidanceRunCache's memo) and must
 // give the same bits as computing it, for every navigation mode, in both orders, with and without
 // the bias state; an edge from another belief must not replay.
 template <int N>
@@ -565,13 +570,13 @@ void expect_filter_replay_is_bit_identical(const NavigationParams& nav) {
                                  " edge " + std::to_string(e) + " first " + std::to_string(first);
         std::array<Belief<N>, 2> computed;  // each with a cache of its own: nothing to replay
         for (int g = 0; g < 2; ++g) {
-          WallRunCache<N> own;
+          GuidanceRunCache<N> own;
           computed[std::size_t(g)] = start;
           propagator.propagate(edges[std::size_t(g)][e], map, computed[std::size_t(g)], scratch,
                                nullptr, &own);
           EXPECT_EQ(own.filter_replays(), 0u) << what;
         }
-        WallRunCache<N> shared;
+        GuidanceRunCache<N> shared;
         std::array<Belief<N>, 2> paired = {start, start};
         const std::size_t a = std::size_t(first), b = 1 - std::size_t(first);
         propagator.propagate(edges[a][e], map, paired[a], scratch, nullptr, &shared);

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdint>
 #include <initializer_list>
+#include <span>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -51,6 +52,10 @@ class StrictJsonReader {
   // Refuses the keys of `object` outside `allowed` (named escaped: a key is the file's text).
   void only_keys(const Json& object, const std::string& where,
                  std::initializer_list<std::string_view> allowed) {
+    only_keys(object, where, std::span<const std::string_view>(allowed.begin(), allowed.size()));
+  }
+  void only_keys(const Json& object, const std::string& where,
+                 std::span<const std::string_view> allowed) {
     for (const auto& item : object.items()) {
       if (std::find(allowed.begin(), allowed.end(), item.key()) == allowed.end()) {
         fail(join(where, escaped_excerpt(item.key(), 40)), "no such key (unknown key)");
