@@ -210,13 +210,29 @@ CliBench.BudgetExitsThree() {
   file_has timing/timing.json '"status": "budget_exceeded"'
 }
 
+# Runs "$corridor" with the arguments after `--` in the background and sends it Ctrl-C after
+# the first of the waits (seconds) before `--`; when that Ctrl-C still met the set-up (a loaded
+# machine, the sanitizers: the set-up has its own test, CliIssue12.SetUpStopsAtTheTimeLimitAndCtrlC),
+# again with the next wait. Exit code in $interrupted_code, the outputs in out.txt and err.txt.
+interrupt_after_setup() {
+  local waits=()
+  while [ "$1" != "--" ]; do waits+=("$1"); shift; done
+  shift
+  local wait_s pid
+  for wait_s in "${waits[@]}"; do
+    "$corridor" "$@" >out.txt 2>err.txt &
+    pid=$!
+    sleep "$wait_s"
+    kill -INT "$pid"
+    wait "$pid"
+    interrupted_code=$?
+    grep -q "(set-up;" err.txt || return 0
+  done
+}
+
 CliPlan.CtrlCStopsCleanlyWithAPartialPlan() {
-  "$corridor" plan "$source_dir/scenarios/downtown.yaml" -o interrupted.json >out.txt 2>err.txt &
-  local pid=$!
-  sleep 2
-  kill -INT "$pid"
-  wait "$pid"
-  local code=$?
+  interrupt_after_setup 2 6 15 -- plan "$source_dir/scenarios/downtown.yaml" -o interrupted.json
+  local code=$interrupted_code
   [ "$code" -eq 130 ] || fail "plan after Ctrl-C exited $code, expected 130"
   stderr_is_one_line_with "interrupted after"
   file_has interrupted.json '"status": "budget_exceeded"' '"message": "interrupted after'
@@ -238,12 +254,8 @@ CliSimulate.LimitsWritePartialReports() {
 
 CliSimulate.CtrlCStopsCleanlyWithAPartialReport() {
   "$corridor" plan "$gap" --modes TEST1 -o gap.json >/dev/null 2>&1 || fail "planning gap failed"
-  "$corridor" simulate gap.json --scenario "$gap" --runs 30000 -o interrupted >out.txt 2>err.txt &
-  local pid=$!
-  sleep 1.5
-  kill -INT "$pid"
-  wait "$pid"
-  local code=$?
+  interrupt_after_setup 1.5 4 10 -- simulate gap.json --scenario "$gap" --runs 30000 -o interrupted
+  local code=$interrupted_code
   [ "$code" -eq 130 ] || fail "simulate after Ctrl-C exited $code, expected 130"
   stderr_is_one_line_with "interrupted after" "of 30000 runs"
   file_has interrupted.json '"requested_runs": 30000' '"stopped": "interrupted after'
@@ -477,11 +489,15 @@ PY
   [ $((SECONDS - started)) -le 60 ] || fail "the refusals took $((SECONDS - started)) s"
   # The run's --time-limit bounds bench's Monte Carlo too, and simulate's records grow with the
   # runs flown (3e6 asked: 2.6 GB allocated before the first run, 10 s, before issue 12).
-  # The limit is 8 s so that the search (0.2 s here, 2 to 3 s under the sanitizers of `make
-  # test-sanitize`) ends well inside it and the Monte Carlo (over 50 s for these runs) is cut.
+  # The limit is 8 s so that the search (0.2 s here) ends well inside it and the Monte Carlo
+  # (over 50 s for these runs) is cut; 30 s under the sanitizers of `make test-sanitize`, where
+  # the search took 2 to 3 s on a quiet machine and 8 s on a loaded one (the Monte Carlo ~10x).
+  local bench_limit=8 within_s=60
+  [ -n "${ASAN_OPTIONS:-}" ] && bench_limit=30 within_s=120
   started=$SECONDS
-  run 3 bench "$gap" --modes TEST1 --execution-model joint --simulate 300000 --time-limit 8 -o b
-  stderr_has "the simulation of gap TEST1 stopped: time limit of 8.000 s reached"
+  run 3 bench "$gap" --modes TEST1 --execution-model joint --simulate 300000 \
+    --time-limit "$bench_limit" -o b
+  stderr_has "the simulation of gap TEST1 stopped: time limit of $bench_limit.000 s reached"
   "$corridor" plan "$gap" --modes TEST1 -o gap.json >/dev/null 2>&1 || fail "planning gap failed"
   # AddressSanitizer reserves terabytes of address space for its shadow memory, so a
   # sanitizer build (ASAN_OPTIONS set by `make test-sanitize`) runs this without the 1 GB cap.
@@ -492,7 +508,8 @@ PY
   local code=$?
   [ "$code" -eq 3 ] || fail "simulate --runs 3000000 under a $cap_kib KiB cap exited $code, expected 3"
   stderr_is_one_line_with "time limit of 1.000 s reached after"
-  [ $((SECONDS - started)) -le 60 ] || fail "the limited runs took $((SECONDS - started)) s"
+  [ $((SECONDS - started)) -le "$within_s" ] ||
+    fail "the limited runs took $((SECONDS - started)) s"
 }
 
 CliIssue12.BenchInterruptedLeavesWhatItDidNotProduce() {
