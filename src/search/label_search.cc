@@ -336,8 +336,7 @@ class LabelSearch {
     const NodeId nb = NodeId(entry.state / (StateId(kNavigationModeCount) * kGuidanceModeCount));
     const Vec3 pb = pa + moves_[std::size_t(static_cast<unsigned char>(entry.move))].delta_m;
     const double h = entry.h;
-    std::array<std::optional<GuidanceReference>, kGuidanceModeCount> references;
-    unsigned looked_up = 0;  // bit per guidance mode
+    MoveReferences references(context_.availability, g_, pa, nb);
     const std::uint8_t navigation = context_.availability.navigation_mask(nb) & modes_.navigation;
     for (int n = 0; n < kNavigationModeCount; ++n) {
       if ((navigation & (1u << n)) == 0) continue;
@@ -346,17 +345,11 @@ class LabelSearch {
         const auto nav = NavigationMode(n);
         const auto guid = GuidanceMode(gm);
         if (!pareto_ && !can_take(state_id(nb, nav, guid), entry.g)) continue;
-        std::optional<GuidanceReference>& reference = references[std::size_t(gm)];
-        if (evaluator_.needs_reference(guid)) {
-          if ((looked_up & bit(guid)) == 0) {
-            reference =
-                context_.availability.edge_reference(guid, nb, (g_.position(nb) - pa).normalized());
-            looked_up |= bit(guid);
-          }
-          if (!reference) continue;
-        }
+        const std::optional<GuidanceReference>* reference =
+            references.find(guid, evaluator_.needs_reference(guid));
+        if (reference == nullptr) continue;
         relax(from_label, from_node, from_g, from_risk, from_stored, pa, nb, pb, h, nav, guid,
-              reference);
+              *reference);
       }
     }
   }

@@ -6,6 +6,9 @@
 #include <array>
 #include <optional>
 
+#include "corridor/availability/availability_maps.h"
+#include "corridor/core/guidance_reference.h"
+#include "corridor/core/modes.h"
 #include "corridor/map/lattice.h"
 #include "corridor/safety/cost.h"
 
@@ -53,5 +56,36 @@ inline void for_each_neighbour(const LatticeGeometry& g, const NodeIndex& a,
     if (const std::optional<NodeId> nb = neighbour(g, a, moves[std::size_t(m)])) visit(m, *nb);
   }
 }
+
+// The guidance references of the move from `from_m` into node `to`, looked up once per guidance
+// mode and only when a state of that mode is relaxed (the lookup walks the wall map). The
+// direction is formed exactly as the path evaluator forms it, so both see the same reference.
+class MoveReferences {
+ public:
+  MoveReferences(const AvailabilityMaps& availability, const LatticeGeometry& g, const Vec3& from_m,
+                 NodeId to)
+      : availability_(availability), g_(g), from_m_(from_m), to_(to) {}
+
+  // Null when `guidance` needs a reference (`needs_reference`) and the move has none; otherwise
+  // the reference to propagate with (empty for a mode that needs none).
+  const std::optional<GuidanceReference>* find(GuidanceMode guidance, bool needs_reference) {
+    std::optional<GuidanceReference>& reference = references_[std::size_t(guidance)];
+    if (!needs_reference) return &reference;
+    if ((looked_up_ & bit(guidance)) == 0) {
+      reference =
+          availability_.edge_reference(guidance, to_, (g_.position(to_) - from_m_).normalized());
+      looked_up_ |= bit(guidance);
+    }
+    return reference ? &reference : nullptr;
+  }
+
+ private:
+  const AvailabilityMaps& availability_;
+  const LatticeGeometry& g_;
+  Vec3 from_m_;
+  NodeId to_;
+  std::array<std::optional<GuidanceReference>, kGuidanceModeCount> references_{};
+  unsigned looked_up_ = 0;  // bit per guidance mode
+};
 
 }  // namespace corridor::internal

@@ -356,24 +356,17 @@ class Search {
     const NodeId from_node = parent.node;
     const Vec3 pa = g_.position(from_node);
     const Vec3 pb = pa + moves_[std::size_t(static_cast<unsigned char>(entry.move))].delta_m;
-    std::array<std::optional<GuidanceReference>, kGuidanceModeCount> references;
-    unsigned looked_up = 0;  // bit per guidance mode
+    // Once per move and mode, and only when a state of that mode can improve.
+    internal::MoveReferences references(context_.availability, g_, pa, nb);
     // Each state is relaxed once here, so whether it can improve was settled above.
     for (int k = 0; k < count; ++k) {
       const StateId state = states[std::size_t(k)];
       const NavigationMode nav = navigation_of(state);
       const GuidanceMode guid = guidance_of(state);
-      std::optional<GuidanceReference>& reference = references[std::size_t(guid)];
-      if (evaluator_.needs_reference(guid)) {
-        if ((looked_up & bit(guid)) == 0) {
-          // Once per move and mode, and only when a state of that mode can improve. The
-          // direction exactly as the path evaluator forms it, so both see the same reference.
-          reference =
-              context_.availability.edge_reference(guid, nb, (g_.position(nb) - pa).normalized());
-          looked_up |= bit(guid);
-        }
-        if (!reference) continue;
-      }
+      const std::optional<GuidanceReference>* found =
+          references.find(guid, evaluator_.needs_reference(guid));
+      if (found == nullptr) continue;
+      const std::optional<GuidanceReference>& reference = *found;
       Belief<N> belief = from_belief;
       ++edges_evaluated_;
       evaluator_.propagate_along(from_node, nb, nav, guid, reference, belief);
