@@ -2,8 +2,12 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <optional>
+#include <vector>
 
 #include "corridor/search/edge_evaluator.h"
+#include "corridor/search/risk.h"
+#include "edge_risk.h"
 #include "format.h"
 
 namespace corridor {
@@ -86,7 +90,7 @@ PlanNode make_node(const LatticeGeometry& g, const PathStep& step, double t, con
 
 template <int N>
 PathEvaluation evaluate(const PlanningContext& context, std::span<const PathStep> steps,
-                        ExecutionModelKind kind) {
+                        ExecutionModelKind kind, const PathEvaluationOptions& options) {
   PathEvaluation result;
   const LatticeGeometry& g = context.geometry();
   const auto fail = [&](std::size_t edge, std::string problem) {
@@ -107,8 +111,26 @@ PathEvaluation evaluate(const PlanningContext& context, std::span<const PathStep
   }
   result.path.nodes.push_back(make_node(g, first, 0.0, belief));
 
+  std::optional<internal::TracedEdgeRisk<N>> risk;
+  if (options.collision_risk) risk.emplace(context);
+  EdgePlanes previous_planes;
   double t = 0.0;
   for (std::size_t e = 1; e < steps.size(); ++e) {
+    std::optional<double> edge_risk;
+    // Traced before the untraced flight, on a copy: the path's beliefs are those without risk.
+    // An edge off the map or of zero length is not traced: fly() refuses it.
+    if (risk && g.contains(steps[e].node) && steps[e].node != steps[e - 1].node) {
+      const NodeId a = g.id(steps[e - 1].node), b = g.id(steps[e].node);
+      EdgePlanes planes;
+      edge_risk = risk->edge(
+          g.position(a), g.position(b), belief,
+          [&](Belief<N>& traced, std::vector<Belief<N>>* sub_steps) {
+            return evaluator.propagate(a, b, steps[e].navigation, steps[e].guidance, traced,
+                                       nullptr, sub_steps);
+          },
+          e == 1 ? nullptr : &previous_planes, &planes);
+      previous_planes = planes;
+    }
     internal::SegmentOutcome<N> flown = evaluator.fly(steps[e - 1], belief, shape, steps[e]);
     if (!flown.ok()) {
       return fail(e - 1, "edge into node " + format_index(steps[e].node) + " (" +
@@ -116,6 +138,15 @@ PathEvaluation evaluate(const PlanningContext& context, std::span<const PathStep
                              std::string(to_string(steps[e].guidance)) + "): " + flown.problem);
     }
     const double length = (g.position(steps[e].node) - g.position(steps[e - 1].node)).norm();
+    if (risk) {
+      // fly() checks what the traced propagate() does: an edge that flies was traced.
+      if (!edge_risk) {
+        return fail(e - 1, "edge into node " + format_index(steps[e].node) +
+                               ": its sub-steps could not be traced");
+      }
+      result.risk_per_edge.push_back(*edge_risk);
+      result.risk_bound += *edge_risk;
+    }
     result.path.cost_m3 += flown.cost;
     result.path.length_m += length;
     t += length / context.scenario.vehicle.speed;
@@ -134,9 +165,11 @@ PathEvaluation evaluate(const PlanningContext& context, std::span<const PathStep
 }  // namespace
 
 PathEvaluation evaluate_path(const PlanningContext& context, std::span<const PathStep> steps,
-                             ExecutionModelKind execution_model) {
-  return context.scenario.navigation.bias_state ? evaluate<9>(context, steps, execution_model)
-                                                : evaluate<6>(context, steps, execution_model);
+                             ExecutionModelKind execution_model,
+                             const PathEvaluationOptions& options) {
+  return context.scenario.navigation.bias_state
+             ? evaluate<9>(context, steps, execution_model, options)
+             : evaluate<6>(context, steps, execution_model, options);
 }
 
 }  // namespace corridor

@@ -4,10 +4,9 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <utility>
 
 #include "corridor/safety/safety.h"
-#include "corridor/search/edge_evaluator.h"
-#include "format.h"
 
 namespace corridor {
 
@@ -209,57 +208,19 @@ double CollisionRiskBound::edge(const Vec3& a, const Vec3& b, double duration_s,
   return total;
 }
 
-namespace {
-
-template <int N>
-PathRisk path_risk(const PlanningContext& context, std::span<const PathStep> steps,
-                   ExecutionModelKind kind) {
-  PathRisk result;
-  if (steps.empty()) {
-    result.problem = "the path is empty";
-    return result;
-  }
-  const LatticeGeometry& g = context.geometry();
-  const CollisionRiskBound bound(context);
-  internal::EdgeEvaluator<N> evaluator(context, kind);
-  Belief<N> belief = evaluator.initial_belief();
-  std::vector<Belief<N>> trace;
-  std::vector<Mat6> samples;
-  EdgePlanes previous;
-  for (std::size_t e = 1; e < steps.size(); ++e) {
-    const NodeId a = g.id(steps[e - 1].node), b = g.id(steps[e].node);
-    samples.clear();
-    samples.push_back(belief.E);
-    // The chain of beliefs is evaluate_path's (untraced, with its fast paths); the samples come
-    // from a traced copy, equal to it up to rounding.
-    Belief<N> traced = belief;
-    trace.clear();
-    if (!evaluator.propagate(a, b, steps[e].navigation, steps[e].guidance, traced, nullptr,
-                             &trace) ||
-        !evaluator.propagate(a, b, steps[e].navigation, steps[e].guidance, belief)) {
-      result.problem = std::string(descriptor(steps[e].guidance).unavailable_text) +
-                       " on the edge into node " + internal::format_index(steps[e].node);
-      return result;
-    }
-    for (const Belief<N>& sub : trace) samples.push_back(sub.E);
-    if (trace.empty()) samples.push_back(samples.front());  // a zero-length edge
-    const Vec3 pa = g.position(a), pb = g.position(b);
-    const double duration = (pb - pa).norm() / context.scenario.vehicle.speed;
-    EdgePlanes here;
-    const double risk = bound.edge(pa, pb, duration, samples, e == 1 ? nullptr : &previous, &here);
-    previous = here;
-    result.per_edge.push_back(risk);
-    result.bound += risk;
-  }
-  return result;
-}
-
-}  // namespace
-
 PathRisk path_risk_bound(const PlanningContext& context, std::span<const PathStep> steps,
                          ExecutionModelKind execution_model) {
-  return context.scenario.navigation.bias_state ? path_risk<9>(context, steps, execution_model)
-                                                : path_risk<6>(context, steps, execution_model);
+  PathEvaluationOptions options;
+  options.collision_risk = true;
+  PathEvaluation flown = evaluate_path(context, steps, execution_model, options);
+  PathRisk result;
+  if (!flown.valid) {
+    result.problem = std::move(flown.problem);
+    return result;
+  }
+  result.bound = flown.risk_bound;
+  result.per_edge = std::move(flown.risk_per_edge);
+  return result;
 }
 
 }  // namespace corridor

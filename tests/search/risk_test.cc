@@ -10,10 +10,13 @@
 #include <array>
 #include <cmath>
 #include <numbers>
+#include <vector>
 
 #include "../support/scenarios.h"
 #include "corridor/io/plan_io.h"
 #include "corridor/pipeline/planning_session.h"
+#include "corridor/search/edge_evaluator.h"
+#include "corridor/search/path_evaluation.h"
 #include "corridor/simulation/statistics.h"
 
 namespace corridor {
@@ -123,6 +126,79 @@ TEST(Risk, ALimitTheBoundCannotMeetIsNoPath) {
   const Plan p = plan_with_risk(session, 1e-12);
   EXPECT_EQ(p.status, PlanStatus::kNoPath);
   EXPECT_NE(p.message.find("risk limit"), std::string::npos) << p.message;
+}
+
+// The risk is part of the path's evaluation: with collision_risk the path keeps every bit of its
+// beliefs, each edge's bound is CollisionRiskBound::edge over E at the edge's start and after
+// each of its traced sub-steps (recomputed here from the evaluator's traced propagation), the
+// sum is the path's bound, and a path that fails a check has no bound.
+TEST(Risk, PathEvaluationCarriesTheBoundOfEveryEdge) {
+  Scenario s = testing::empty_scenario({21, 11, 6}, Vec3(2, 2, 3));
+  s.boxes.push_back({Vec3(14, 0, 0), Vec3(26, 6, 15), Label::kBuilding});
+  s.start = Vec3(2, 16, 12);
+  s.goal = Vec3(38, 16, 12);
+  const PlanningSession session(std::move(s));
+  const PlanningContext& context = session.context();
+  PlannerOptions options;
+  options.modes = *parse_mode_set("TEST1");
+  options.smooth = false;
+  const Plan plan = session.plan(options);
+  ASSERT_EQ(plan.status, PlanStatus::kFound) << plan.message;
+  const std::vector<PathStep> steps = steps_of(plan.raw);
+  ASSERT_GE(steps.size(), 10u);
+
+  const ExecutionModelKind kind = ExecutionModelKind::kJoint;
+  const PathEvaluation plain = evaluate_path(context, steps, kind);
+  PathEvaluationOptions with_risk;
+  with_risk.collision_risk = true;
+  const PathEvaluation risky = evaluate_path(context, steps, kind, with_risk);
+  ASSERT_TRUE(plain.valid && risky.valid) << risky.problem;
+  EXPECT_TRUE(plain.risk_per_edge.empty());
+  EXPECT_EQ(plain.risk_bound, 0.0);
+  ASSERT_EQ(risky.path.nodes.size(), plain.path.nodes.size());
+  for (std::size_t k = 0; k < plain.path.nodes.size(); ++k) {
+    EXPECT_EQ(risky.path.nodes[k].P, plain.path.nodes[k].P) << k;
+    EXPECT_EQ(risky.path.nodes[k].E, plain.path.nodes[k].E) << k;
+  }
+  EXPECT_EQ(risky.path.cost_m3, plain.path.cost_m3);
+
+  const LatticeGeometry& g = context.geometry();
+  const CollisionRiskBound bound(context);
+  internal::EdgeEvaluator<6> evaluator(context, kind);
+  Belief<6> belief = evaluator.initial_belief();
+  ASSERT_EQ(risky.risk_per_edge.size(), steps.size() - 1);
+  EdgePlanes previous;
+  double sum = 0.0;
+  for (std::size_t e = 1; e < steps.size(); ++e) {
+    const NodeId a = g.id(steps[e - 1].node), b = g.id(steps[e].node);
+    std::vector<Belief<6>> sub_steps;
+    Belief<6> traced = belief;
+    ASSERT_TRUE(evaluator.propagate(a, b, steps[e].navigation, steps[e].guidance, traced, nullptr,
+                                    &sub_steps));
+    std::vector<Mat6> E{belief.E};
+    for (const Belief<6>& sub : sub_steps) E.push_back(sub.E);
+    ASSERT_GE(E.size(), 2u);
+    const Vec3 pa = g.position(a), pb = g.position(b);
+    EdgePlanes here;
+    const double expected = bound.edge(pa, pb, (pb - pa).norm() / context.scenario.vehicle.speed, E,
+                                       e == 1 ? nullptr : &previous, &here);
+    previous = here;
+    EXPECT_EQ(risky.risk_per_edge[e - 1], expected) << "edge " << e;
+    sum += expected;
+    ASSERT_TRUE(evaluator.propagate(a, b, steps[e].navigation, steps[e].guidance, belief));
+  }
+  EXPECT_EQ(risky.risk_bound, sum);
+  EXPECT_GT(sum, 0.0);  // the building's face is near the path: not a vacuous zero
+  const PathRisk via_bound = path_risk_bound(context, steps, kind);
+  ASSERT_TRUE(via_bound.ok());
+  EXPECT_EQ(via_bound.bound, sum);
+  EXPECT_EQ(via_bound.per_edge, risky.risk_per_edge);
+
+  // A path through the building is not flown, so it has no bound.
+  std::vector<PathStep> through = {steps.front(), {g.nearest(Vec3(20, 4, 12)).value()}};
+  const PathRisk refused = path_risk_bound(context, through, kind);
+  EXPECT_FALSE(refused.ok());
+  EXPECT_NE(refused.problem.find("occupied"), std::string::npos) << refused.problem;
 }
 
 }  // namespace

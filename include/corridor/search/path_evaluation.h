@@ -41,16 +41,28 @@ std::string segment_availability_problem(const PlanningContext& context, const P
                                          const PathStep& to);
 
 struct PathEvaluation {
-  PlanPath path;        // nodes with t, P, E, modes and walls; cost and length
-  bool valid = false;   // every check passed
-  std::string problem;  // the first check that failed, for a person
+  PlanPath path;                // nodes with t, P, E, modes and walls; cost and length
+  bool valid = false;           // every check passed
+  std::string problem;          // the first check that failed, for a person
   std::size_t failed_edge = 0;  // index of the edge (into node failed_edge + 1) that failed
+  // With PathEvaluationOptions::collision_risk: the collision-probability bound of each edge
+  // flown (edge k leads into node k + 1; search/risk.h) and their sum.
+  std::vector<double> risk_per_edge;
+  double risk_bound = 0.0;
+};
+
+struct PathEvaluationOptions {
+  // Also bound the probability that a flight of the path touches an obstacle (search/risk.h),
+  // from every edge's sub-steps traced on a copy of its belief (the path's own numbers keep
+  // their bits); slower.
+  bool collision_risk = false;
 };
 
 // Propagates from the scenario's initial belief along `steps` and checks each edge. Stops at the
 // first failure (the returned path holds the nodes up to it).
 PathEvaluation evaluate_path(const PlanningContext& context, std::span<const PathStep> steps,
-                             ExecutionModelKind execution_model);
+                             ExecutionModelKind execution_model,
+                             const PathEvaluationOptions& options = {});
 
 // The steps of a plan path (positions are re-derived from the indices).
 std::vector<PathStep> steps_of(const PlanPath& path);

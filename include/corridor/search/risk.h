@@ -106,8 +106,9 @@ struct PathRisk {
   bool ok() const { return problem.empty(); }
 };
 
-// The bound of a whole path, propagated from the scenario's initial belief exactly as
-// evaluate_path does, with every sub-step traced.
+// The bound of a whole path: evaluate_path with PathEvaluationOptions::collision_risk (every
+// sub-step traced). A path that fails a check of the evaluation has no bound: `problem` says
+// which.
 PathRisk path_risk_bound(const PlanningContext& context, std::span<const PathStep> steps,
                          ExecutionModelKind execution_model);
 
