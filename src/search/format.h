@@ -4,8 +4,8 @@
 #include <cstdio>
 #include <string>
 
-#include "corridor/core/types.h"
 #include "corridor/core/text.h"
+#include "corridor/core/types.h"
 
 namespace corridor::internal {
 
@@ -21,6 +21,13 @@ inline std::string format_position(const Vec3& p) {
 
 inline std::string format_number(double value, int decimals = 1) {
   return fixed_decimals(value, decimals);
+}
+
+// A probability in three significant digits (risk limits and bounds).
+inline std::string format_probability(double p) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.3g", p);
+  return buffer;
 }
 
 }  // namespace corridor::internal

@@ -1,12 +1,12 @@
 // Private to the search module: the multi-label search (issue 17, docs/model.md section 8a) and
-// the chance-constrained search, over the same states, edges and evaluator as the single-label
-// search of planner.cc but with a label store of its own:
+// the chance-constrained search, the driver of search_driver.h (the single-label search's:
+// same states, lazy moves, evaluator and checks) over a label store of their own:
 //  - search kPareto: a state keeps every label no other label there dominates (cost, risk and
 //    the joint covariance in the semidefinite order), optionally epsilon-dominance in the cost;
 //  - search kSingle with a risk limit: one label per state (the cheapest), and edges whose
 //    accumulated risk bound passes the limit are not taken.
-// Edges are evaluated eagerly (each expansion propagates every move and pair of modes); the
-// single-label search without a risk limit stays planner.cc's, whose plans keep their bytes.
+// The single-label search without a risk limit keeps planner.cc's store, whose plans keep their
+// bytes.
 #pragma once
 
 #include "corridor/search/cost_to_go.h"
