@@ -7,8 +7,9 @@
 // collision-risk bound of each edge, the goal, the outcome and its stats. What a search keeps at
 // a state is its label store, the template parameter:
 //
-//   using Label;                  // g, h, parent, node, navigation, guidance, closed
-//   static constexpr bool kLabelSets;  // labels may carry a risk bound; the label search's words
+//   using Label;  // g, h, parent, node, navigation, guidance, closed (and risk with kLabelSets)
+//   static constexpr bool kLabelSets;  // true: the risk limit applies (labels carry their risk),
+//                                      // and a failed search is explained as the label search's
 //   Store(std::size_t states, const PlannerOptions&);
 //   Label& label(std::int32_t) (and const);
 //   const StoredBelief<N>& belief(std::int32_t label) const;  // held while the label is needed
@@ -18,6 +19,7 @@
 //   std::int32_t insert(StateId, const Candidate<N>&);   // its index (the root's: 0), or
 //                                                        // kNoLabel if refused
 //   void queued_move(std::int32_t), expanded(std::int32_t), relaxed_move(std::int32_t);
+//                      // a label's lazy moves: queued, its expansion done, one move relaxed
 //   std::size_t bytes() const;  void fill_stats(PlanStats&) const;
 //
 // The single-label store (one label per state, the cheapest; beliefs pooled while on the
