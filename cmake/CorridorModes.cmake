@@ -5,7 +5,8 @@
 # its code in src/modes/<name>/, one file per layer it extends: a navigation mode descriptor.cc in
 # core, measurement.cc in navigation, availability.cc in availability, sensor.cc in simulation; a
 # guidance mode descriptor.cc in core, closed_loop.cc in guidance, availability.cc in
-# availability. Each layer's library calls corridor_add_mode_sources(<target> <layer>) or
+# availability, simulated_guidance.cc in simulation. Each layer's library calls
+# corridor_add_mode_sources(<target> <layer>) or
 # corridor_add_guidance_mode_sources(<target> <layer>) once, which compiles
 # src/modes/<name>/<layer>.cc of every registered mode of that kind into it. So registering a
 # mode is its one line in modes.h: no CMake list names a mode.

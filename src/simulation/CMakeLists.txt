@@ -13,4 +13,5 @@ corridor_add_library(simulation
     event_flight.cc
   DEPENDS corridor::pipeline corridor::io Threads::Threads nlohmann_json::nlohmann_json)
 corridor_add_mode_sources(corridor_simulation sensor)
+corridor_add_guidance_mode_sources(corridor_simulation simulated_guidance)
 

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <nlohmann/json.hpp>
 
+#include "corridor/core/mode_descriptor.h"
 #include "corridor/pipeline/replan.h"
 #include "corridor/safety/safety.h"
 #include "corridor/simulation/simulation_report.h"
@@ -52,10 +53,10 @@ Result<FlownMission> fly(const PlanningSession& session, Flight flight, std::str
   return m;
 }
 
-// The step of each smoothed node and its wall.
+// The step of each smoothed node and its guidance reference.
 struct FlownStep {
   PathStep step;
-  std::optional<Wall> wall;
+  std::optional<GuidanceReference> reference;
 };
 
 void append(const PlanPath& path, std::size_t begin, std::size_t end, std::vector<FlownStep>& out) {
@@ -64,7 +65,7 @@ void append(const PlanPath& path, std::size_t begin, std::size_t end, std::vecto
     s.step.node = path.nodes[i].index;
     s.step.navigation = path.nodes[i].navigation.value_or(NavigationMode::kIns);
     s.step.guidance = path.nodes[i].guidance.value_or(GuidanceMode::kWaypoint);
-    s.wall = followed_wall(path.nodes[i].guidance_reference);
+    s.reference = path.nodes[i].guidance_reference;
     out.push_back(s);
   }
 }
@@ -89,10 +90,12 @@ void degrade_flight(const PlanningSession& session, const AvailabilityMaps& maps
                !navigation_holds(maps, from, to, leg.navigation)) {
       leg.navigation = NavigationMode::kIns;
     }
-    if (leg.guidance == GuidanceMode::kWallFollowing &&
-        !maps.wall_for_edge(end, (leg.to - leg.from).normalized())) {
+    // A guidance mode whose reference the maps no longer offer on the leg (a wall missing)
+    // falls back to waypoint tracking, which needs none.
+    if (descriptor(leg.guidance).needs_edge_reference &&
+        !maps.edge_reference(leg.guidance, end, (leg.to - leg.from).normalized())) {
       leg.guidance = GuidanceMode::kWaypoint;
-      leg.wall.reset();
+      leg.reference.reset();
     }
   }
   repredict(session, flight, start);
@@ -211,9 +214,7 @@ Result<EventFlightReport> fly_with_events(const PlanningSession& session, const 
   Result<Flight> replanned = flight_from_steps(session, steps, "replanned");
   if (!replanned) return replanned.error();
   for (std::size_t s = 1; s < flown.size(); ++s) {
-    if (flown[s].wall && replanned->legs[s - 1].guidance == GuidanceMode::kWallFollowing) {
-      replanned->legs[s - 1].wall = flown[s].wall;
-    }
+    use_plan_reference(flown[s].reference, replanned->legs[s - 1]);
   }
   repredict(session, *replanned, start_ptr);
   if (plan.replan) {

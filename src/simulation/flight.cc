@@ -4,6 +4,7 @@
 #include <cmath>
 #include <utility>
 
+#include "corridor/core/mode_descriptor.h"
 #include "corridor/guidance/execution_model.h"
 
 namespace corridor {
@@ -38,8 +39,8 @@ void predict(const PlanningSession& session, std::span<const NodeIndex> steps, F
     paper_belief.E = start->E;
     joint_belief.P = paper_belief.P;
     joint_belief.E = start->E;
-    joint_belief.C = start->C.rows() == 6 && start->C.cols() == 6 ? Mat6(start->C)
-                                                                   : Mat6(-joint_belief.P);
+    joint_belief.C =
+        start->C.rows() == 6 && start->C.cols() == 6 ? Mat6(start->C) : Mat6(-joint_belief.P);
   }
   flight.initial_covariance = joint_belief.P;
   flight.speed = scenario.vehicle.speed;
@@ -81,7 +82,7 @@ void predict(const PlanningSession& session, std::span<const NodeIndex> steps, F
     edge.speed = flight.speed;
     edge.navigation = leg.navigation;
     edge.guidance = leg.guidance;
-    if (leg.wall) edge.reference = to_reference(*leg.wall);
+    edge.reference = leg.reference;
     edge.landmarks = leg.landmarks;
     paper_trace.clear();
     joint_trace.clear();
@@ -133,6 +134,13 @@ double Flight::ins_only_time_s() const {
   return t;
 }
 
+void use_plan_reference(const std::optional<GuidanceReference>& reference, FlightLeg& leg) {
+  if (reference && reference->mode() == leg.guidance &&
+      descriptor(leg.guidance).needs_edge_reference) {
+    leg.reference = reference;
+  }
+}
+
 Result<Flight> flight_from_steps(const PlanningSession& session, std::span<const PathStep> steps,
                                  std::string name) {
   if (Status supported = check_supported(session.scenario()); !supported) return supported.error();
@@ -160,12 +168,14 @@ Result<Flight> flight_from_steps(const PlanningSession& session, std::span<const
       return make_error(ErrorCode::kInvalidInput,
                         "the leg into node " + index_text(steps[s].node) + " has zero length");
     }
-    if (leg.guidance == GuidanceMode::kWallFollowing) {
-      leg.wall = session.availability().wall_for_edge(g.id(steps[s].node),
-                                                      (leg.to - leg.from).normalized());
-      if (!leg.wall) {
-        return make_error(ErrorCode::kInvalidInput,
-                          "no wall to follow on the leg into node " + index_text(steps[s].node));
+    const GuidanceModeDescriptor& guidance = descriptor(leg.guidance);
+    if (guidance.needs_edge_reference) {
+      leg.reference = session.availability().edge_reference(leg.guidance, g.id(steps[s].node),
+                                                            (leg.to - leg.from).normalized());
+      if (!leg.reference) {
+        return make_error(ErrorCode::kInvalidInput, std::string(guidance.unavailable_text) +
+                                                        " on the leg into node " +
+                                                        index_text(steps[s].node));
       }
     }
     if (reads_landmarks[std::size_t(leg.navigation)]) {
@@ -193,12 +203,9 @@ Result<Flight> flight_from_plan(const PlanningSession& session, const PlanPath& 
   }
   Result<Flight> flight = flight_from_steps(session, steps, std::move(name));
   if (!flight) return flight;
-  // The plan's walls win over the availability maps' (they should be the same face).
+  // The plan's references win over the availability maps' (they should be the same wall).
   for (std::size_t s = 1; s < path.nodes.size(); ++s) {
-    const std::optional<Wall> wall = followed_wall(path.nodes[s].guidance_reference);
-    if (wall && flight->legs[s - 1].guidance == GuidanceMode::kWallFollowing) {
-      flight->legs[s - 1].wall = wall;
-    }
+    use_plan_reference(path.nodes[s].guidance_reference, flight->legs[s - 1]);
   }
   predict(session, indices_of(steps), *flight, start);
   return flight;

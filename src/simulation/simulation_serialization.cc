@@ -6,6 +6,7 @@
 #include <string>
 
 #include "corridor/core/files.h"
+#include "corridor/core/mode_descriptor.h"
 #include "corridor/core/text.h"
 #include "corridor/simulation/simulation_report.h"
 
@@ -125,7 +126,8 @@ std::string interval_percent(const Interval& i) {
 std::string modes_text(const NodePrediction& p) {
   if (!p.navigation || !p.guidance) return "start";
   std::string text(to_string(*p.navigation));
-  text += p.guidance == GuidanceMode::kWallFollowing ? " / wall" : " / wp";
+  text += " / ";
+  text += descriptor(*p.guidance).short_label;
   return text;
 }
 

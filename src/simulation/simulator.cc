@@ -8,15 +8,20 @@
 #include <memory>
 #include <new>
 #include <span>
+#include <string>
 #include <thread>
+#include <utility>
+#include <vector>
 
+#include "corridor/core/mode_descriptor.h"
 #include "corridor/guidance/execution_model.h"
 #include "corridor/safety/safety.h"
 #include "corridor/simulation/random.h"
 #include "corridor/simulation/sensor.h"
+#include "corridor/simulation/simulated_guidance.h"
 
-// The closed loop of one vehicle, written from docs/model.md's definitions of the sensors, the filter
-// and the guidance laws, not from the covariance models (see the header for the step order).
+// The closed loop of one vehicle, written from docs/model.md's definitions of the sensors, the
+// filter and the guidance laws, not from the covariance models (see the header for the step order).
 
 namespace corridor {
 
@@ -37,9 +42,28 @@ std::unique_ptr<SimulatedSensor> make_sensor(NavigationMode mode, const Navigati
   return kFactories[std::size_t(mode)](params);
 }
 
-namespace {
+// Each registered guidance mode defines its simulated loop in
+// src/modes/<name>/simulated_guidance.cc.
+#define CORRIDOR_MODE_DECLARE(id, name)                                               \
+  namespace modes::name {                                                             \
+  std::unique_ptr<SimulatedGuidance> make_simulated_guidance(                         \
+      const GuidanceParams& guidance, const std::array<double, 3>& optical_flow_std); \
+  }
+CORRIDOR_GUIDANCE_MODES(CORRIDOR_MODE_DECLARE)
+#undef CORRIDOR_MODE_DECLARE
 
-constexpr double kMinimumWallDistance = 1.0;  // m
+std::unique_ptr<SimulatedGuidance> make_simulated_guidance(
+    GuidanceMode mode, const GuidanceParams& guidance,
+    const std::array<double, 3>& optical_flow_std) {
+#define CORRIDOR_MODE_CASE(id, name) \
+  case GuidanceMode::id:             \
+    return modes::name::make_simulated_guidance(guidance, optical_flow_std);
+  switch (mode) { CORRIDOR_GUIDANCE_MODES(CORRIDOR_MODE_CASE) }
+#undef CORRIDOR_MODE_CASE
+  return nullptr;  // not a registered mode: unreachable
+}
+
+namespace {
 
 // What is constant over one leg.
 struct LegSetup {
@@ -50,24 +74,57 @@ struct LegSetup {
   double h = 0.1;
   double start_time_s = 0.0;
   NavigationMode navigation = NavigationMode::kIns;
-  GuidanceMode guidance = GuidanceMode::kWaypoint;
-  // Wall following: world-to-wall rotation (rows: along the wall, toward it, up), the wall's
-  // outward normal and the plane offset, so that the distance to the wall is n . X - offset.
-  Mat3 to_wall = Mat3::Identity();
-  Vec3 normal = Vec3::UnitX();
-  double plane_offset = 0.0;
+  std::unique_ptr<GuidanceLaw> guidance;  // the leg's guidance mode's law (simulated_guidance.h)
   std::span<const Vec3> landmarks;
 };
 
-// Rows: wall x = y x z, wall y = -normal (toward the wall), z up.
-Mat3 wall_rotation(const Vec3& normal) {
-  const Vec3 toward = -normal;
-  const Vec3 up = Vec3::UnitZ();
-  Mat3 rotation;
-  rotation.row(0) = toward.cross(up).transpose();
-  rotation.row(1) = toward.transpose();
-  rotation.row(2) = up.transpose();
-  return rotation;
+// The legs of `flight` as the closed loop flies them, each with the law its guidance mode's
+// simulated guidance prepared; the first leg that cannot be flown is an error naming it.
+Result<std::vector<LegSetup>> leg_setups(const PlanningContext& context, const Flight& flight) {
+  std::array<std::unique_ptr<SimulatedGuidance>, kGuidanceModeCount> guidance;
+  for (int g = 0; g < kGuidanceModeCount; ++g) {
+    guidance[std::size_t(g)] = make_simulated_guidance(
+        GuidanceMode(g), context.scenario.guidance, context.scenario.navigation.optical_flow_std);
+  }
+  std::vector<LegSetup> legs;
+  legs.reserve(flight.legs.size());
+  double t = 0.0;
+  for (std::size_t l = 0; l < flight.legs.size(); ++l) {
+    const FlightLeg& leg = flight.legs[l];
+    const std::string name = "leg " + std::to_string(l);
+    LegSetup setup;
+    setup.from = leg.from;
+    setup.delta = leg.to - leg.from;
+    const double length = setup.delta.norm();
+    if (!(length > 0.0)) return make_error(ErrorCode::kInvalidInput, name + " has zero length");
+    setup.reference_velocity = (flight.speed / length) * setup.delta;
+    const double duration = length / flight.speed;
+    setup.substeps = substep_count(duration, context.scenario.navigation.substep_s);
+    setup.h = duration / double(setup.substeps);
+    setup.start_time_s = t;
+    t += duration;
+    setup.navigation = leg.navigation;
+    setup.landmarks = leg.landmarks;
+
+    const GuidanceModeDescriptor& mode = descriptor(leg.guidance);
+    GuidanceLeg spec;
+    spec.from = leg.from;
+    spec.to = leg.to;
+    spec.reference_velocity = setup.reference_velocity;
+    if (mode.needs_edge_reference) {
+      if (!leg.reference || leg.reference->mode() != leg.guidance) {
+        return make_error(ErrorCode::kInvalidInput, name + " flies " + std::string(mode.label) +
+                                                        " but has " +
+                                                        std::string(mode.unavailable_text));
+      }
+      spec.reference = &*leg.reference;
+    }
+    Result<std::unique_ptr<GuidanceLaw>> law = guidance[std::size_t(leg.guidance)]->prepare(spec);
+    if (!law) return make_error(law.error().code, name + ": " + law.error().message);
+    setup.guidance = std::move(*law);
+    legs.push_back(std::move(setup));
+  }
+  return legs;
 }
 
 // A square root F of a covariance (F F^T = P) that also works when P is only semi-definite.
@@ -79,43 +136,19 @@ Mat6 covariance_factor(const Mat6& P) {
 
 class ClosedLoop {
  public:
-  ClosedLoop(const PlanningContext& context, const Flight& flight, const SimulationOptions& options)
+  // `legs`: leg_setups(context, flight).
+  ClosedLoop(const PlanningContext& context, const Flight& flight, const SimulationOptions& options,
+             std::vector<LegSetup> legs)
       : context_(context),
         flight_(flight),
         options_(options),
-        kp_(context.scenario.guidance.kp),
-        kd_(context.scenario.guidance.derivative_gain()),
-        range_std_(context.scenario.guidance.range_std),
         process_std_(context.scenario.guidance.process_std),
         accel_std_(context.scenario.navigation.accel_std),
-        flow_std_(context.scenario.navigation.optical_flow_std),
         safety_shape_(safety_shape(context.scenario.vehicle.safety_distance)),
-        initial_factor_(covariance_factor(flight.initial_covariance)) {
+        initial_factor_(covariance_factor(flight.initial_covariance)),
+        legs_(std::move(legs)) {
     for (int m = 0; m < kNavigationModeCount; ++m) {
       sensors_[std::size_t(m)] = make_sensor(NavigationMode(m), context.scenario.navigation);
-    }
-    double t = 0.0;
-    for (const FlightLeg& leg : flight.legs) {
-      LegSetup setup;
-      setup.from = leg.from;
-      setup.delta = leg.to - leg.from;
-      const double length = setup.delta.norm();
-      setup.reference_velocity = (flight.speed / length) * setup.delta;
-      const double duration = length / flight.speed;
-      setup.substeps = substep_count(duration, context.scenario.navigation.substep_s);
-      setup.h = duration / double(setup.substeps);
-      setup.start_time_s = t;
-      t += duration;
-      setup.navigation = leg.navigation;
-      setup.guidance = leg.guidance;
-      if (leg.wall) {
-        setup.normal = leg.wall->normal;
-        setup.to_wall = wall_rotation(leg.wall->normal);
-        // The plane lies `distance` behind the end node along the normal.
-        setup.plane_offset = leg.wall->normal.dot(leg.to) - leg.wall->distance;
-      }
-      setup.landmarks = leg.landmarks;
-      legs_.push_back(setup);
     }
   }
 
@@ -148,11 +181,11 @@ class ClosedLoop {
       const double h = leg.h;
       const double sqrt_h = std::sqrt(h);
       for (int i = 1; i <= leg.substeps; ++i) {
-        const Vec3 reference = leg.from + (double(i - 1) / double(leg.substeps)) * leg.delta;
-        const Vec3 command = leg.guidance == GuidanceMode::kWaypoint
-                                 ? waypoint_command(estimate, reference, leg)
-                                 : wall_command(truth, reference, leg, random);
-        Vec3 acceleration = command;
+        GuidanceSubStep at;
+        at.truth = truth;
+        at.estimate = estimate;
+        at.reference_position = leg.from + (double(i - 1) / double(leg.substeps)) * leg.delta;
+        Vec3 acceleration = leg.guidance->command(at, random);
         if (process_std_ > 0.0) acceleration += (process_std_ / sqrt_h) * random.normal3();
 
         ++sample;
@@ -185,32 +218,6 @@ class ClosedLoop {
     error.e << truth.head<3>() - reference, truth.tail<3>() - reference_velocity;
     error.xtilde = estimate - truth;
     return error;
-  }
-
-  Vec3 waypoint_command(const Vec6& estimate, const Vec3& reference, const LegSetup& leg) const {
-    return -kp_ * (estimate.head<3>() - reference) -
-           kd_ * (estimate.tail<3>() - leg.reference_velocity);
-  }
-
-  // Range and optical flow of the wall, read at the start of the sub-step (paper eqs 13-16).
-  Vec3 wall_command(const Vec6& truth, const Vec3& reference, const LegSetup& leg,
-                    RunRandom& random) const {
-    // Within a metre of the wall's plane (or beyond it) the vehicle has long collided (S reaches
-    // several metres); sensing it as if at 1 m keeps the readings, and the run, finite.
-    const double distance =
-        std::max(leg.normal.dot(truth.head<3>()) - leg.plane_offset, kMinimumWallDistance);
-    const double range_reading = distance + range_std_ * random.normal();
-    // The wall camera's optical axis is the wall normal (wall y): its third noise component
-    // goes there, the first two along the wall and vertically.
-    const Vec3 flow_noise(flow_std_[0] * random.normal(), flow_std_[2] * random.normal(),
-                          flow_std_[1] * random.normal());
-    const Vec3 flow_reading = leg.to_wall * truth.tail<3>() / distance + flow_noise;
-    const Vec3 velocity_reading = range_reading * flow_reading;  // wall frame
-    const double reference_y = -(leg.normal.dot(reference) - leg.plane_offset);
-    const Vec3 reference_velocity = leg.to_wall * leg.reference_velocity;
-    Vec3 command_wall = -kd_ * (velocity_reading - reference_velocity);
-    command_wall.y() -= kp_ * (-range_reading - reference_y);
-    return leg.to_wall.transpose() * command_wall;
   }
 
   void predict_covariance(double h, Mat6& P) const {
@@ -271,12 +278,8 @@ class ClosedLoop {
   const PlanningContext& context_;
   const Flight& flight_;
   const SimulationOptions& options_;
-  double kp_;
-  double kd_;
-  double range_std_;
   double process_std_;
   double accel_std_;
-  std::array<double, 3> flow_std_;  // the wall camera's optical flow (wall following)
   // The simulated sensor of every registered mode, by mode id (resolved once).
   std::array<std::unique_ptr<SimulatedSensor>, kNavigationModeCount> sensors_;
   Mat3 safety_shape_;
@@ -348,18 +351,9 @@ Result<MonteCarloResult> simulate_flight(const PlanningContext& context, const F
     return make_error(ErrorCode::kInvalidInput,
                       "the simulation flies the 6-state filter only (filter.bias_state: false)");
   }
-  for (std::size_t l = 0; l < flight.legs.size(); ++l) {
-    const FlightLeg& leg = flight.legs[l];
-    if (!((leg.to - leg.from).norm() > 0.0)) {
-      return make_error(ErrorCode::kInvalidInput, "leg " + std::to_string(l) + " has zero length");
-    }
-    if (leg.guidance == GuidanceMode::kWallFollowing &&
-        (!leg.wall || !(leg.wall->distance > 0.0))) {
-      return make_error(ErrorCode::kInvalidInput,
-                        "leg " + std::to_string(l) + " follows a wall but has none");
-    }
-  }
   if (!(flight.speed > 0.0)) return make_error(ErrorCode::kInvalidInput, "speed must be > 0");
+  Result<std::vector<LegSetup>> legs = leg_setups(context, flight);
+  if (!legs) return legs.error();
 
   MonteCarloResult result;
   result.requested_runs = options.runs;
@@ -386,7 +380,7 @@ Result<MonteCarloResult> simulate_flight(const PlanningContext& context, const F
   result.node_count = flight.nodes.size();
   result.trajectories.resize(std::min(options.sample_trajectories, runs));
 
-  const ClosedLoop loop(context, flight, options);
+  const ClosedLoop loop(context, flight, options, std::move(*legs));
   const auto started = std::chrono::steady_clock::now();
   std::atomic<std::size_t> next_run{0};
   std::atomic<std::size_t> runs_flown{0};
@@ -460,8 +454,7 @@ Result<MonteCarloResult> simulate_flight(const PlanningContext& context, const F
   if (const auto why = SimulationStop(stop.load()); why != SimulationStop::kNone) {
     if (!options.keep_partial) {
       return make_error(ErrorCode::kBudgetExceeded,
-                        why == SimulationStop::kCancelled
-                            ? std::string("simulation interrupted")
+                        why == SimulationStop::kCancelled ? std::string("simulation interrupted")
                         : why == SimulationStop::kOutOfMemory
                             ? std::string("simulation stopped: out of memory")
                             : "simulation stopped: " + std::string(to_string(why)) + " reached");

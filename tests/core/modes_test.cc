@@ -69,9 +69,11 @@ TEST(ModeRegistry, CountsAndMasksDeriveFromTheList) {
 TEST(GuidanceRegistry, EveryDescriptorKeepsTheContract) {
   std::set<std::string> plan_keys{"index",    "position", "t_s", "navigation",
                                   "guidance", "P",        "E",   "lat_lon"};
+  std::set<std::string_view> short_labels{""};  // non-empty and unique
   for (int m = 0; m < kGuidanceModeCount; ++m) {
     const GuidanceModeDescriptor& d = descriptor(GuidanceMode(m));
     EXPECT_FALSE(d.label.empty()) << m;
+    EXPECT_TRUE(short_labels.insert(d.short_label).second) << m << " " << d.short_label;
     EXPECT_EQ(parse_guidance_mode(to_string(GuidanceMode(m))), GuidanceMode(m));
     if (!d.needs_edge_reference) {
       EXPECT_TRUE(d.plan_key.empty() && d.plan_fields.empty()) << m;

@@ -15,7 +15,7 @@ in src/CMakeLists.txt (CORRIDOR_MODULE_ORDER, passed with --order):
 Navigation and guidance modes are plug-ins (docs/extending.md): src/modes/<mode>/<layer>.cc is
 compiled into the library of its layer (cmake/CorridorModes.cmake: descriptor.cc into core,
 measurement.cc into navigation, closed_loop.cc into guidance, availability.cc into availability,
-sensor.cc into simulation) and is checked as a
+sensor.cc and simulated_guidance.cc into simulation) and is checked as a
 source of that module; a header in src/modes/<mode>/ is private to that folder and is checked as
 the lowest layer (core), since every layer's file of the mode may include it.
 
@@ -32,10 +32,11 @@ INCLUDE = re.compile(r'^\s*#\s*include\s*"([^"]+)"')
 SOURCE_SUFFIXES = ('.h', '.hpp', '.cc', '.cpp')
 # The file of a navigation mode per layer, and the module it is compiled into
 # (cmake/CorridorModes.cmake, corridor_add_mode_sources).
-# Guidance modes add closed_loop.cc (guidance); their descriptor.cc and availability.cc are as
-# above (corridor_add_guidance_mode_sources).
+# Guidance modes add closed_loop.cc (guidance) and simulated_guidance.cc (simulation); their
+# descriptor.cc and availability.cc are as above (corridor_add_guidance_mode_sources).
 MODE_LAYERS = {'descriptor': 'core', 'measurement': 'navigation', 'availability': 'availability',
-               'sensor': 'simulation', 'closed_loop': 'guidance'}
+               'sensor': 'simulation', 'closed_loop': 'guidance',
+               'simulated_guidance': 'simulation'}
 
 
 def module_of(relative, order, mode_layers=None):

@@ -71,8 +71,11 @@ struct GuidanceReferenceField {
 //   closed_loop.cc  (guidance)      make_guidance_model: its closed loop (guidance_model.h)
 //   availability.cc (availability)  edge_reference: where it can be flown, per edge, and with
 //                                   which reference (availability/availability_maps.h)
+//   simulated_guidance.cc (simulation)  make_simulated_guidance: how the simulated vehicle flies
+//                                   it (simulation/simulated_guidance.h)
 struct GuidanceModeDescriptor {
-  std::string_view label;  // "waypoint tracking guidance"
+  std::string_view label;        // "waypoint tracking guidance"
+  std::string_view short_label;  // table columns ("ins / wp" in simulation reports): "wp"
   // Whether the mode needs a per-edge reference (GuidanceReference): its availability hook is
   // then asked once per edge, and an edge without a reference cannot be flown in this mode.
   // Without one the mode is available wherever the navigation is, with no reference.

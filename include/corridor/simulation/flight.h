@@ -1,8 +1,9 @@
 // What the Monte Carlo flies: a polyline of straight legs, each with its pair of modes, and what
 // the two execution models predict for it (docs/model.md sections 3 to 5).
 //
-// A `Flight` is built from a plan path (the plan's walls, the landmarks the availability maps see
-// from each leg's end node) or from a list of path steps (walls from the availability maps), and
+// A `Flight` is built from a plan path (the plan's guidance references, such as its walls, and the
+// landmarks the availability maps see from each leg's end node) or from a list of path steps
+// (references from the availability maps), and
 // carries the predictions of both execution models for the same legs: P, E under `paper` and E
 // and C = Cov(e, x~) under `joint`, at every node and at every sub-step (the corridor of the
 // figure). The predictions come from the planner's own EdgePropagator, so they are exactly what
@@ -14,10 +15,10 @@
 #include <string>
 #include <vector>
 
+#include "corridor/core/guidance_reference.h"
 #include "corridor/core/modes.h"
 #include "corridor/core/result.h"
 #include "corridor/core/types.h"
-#include "corridor/core/wall.h"
 #include "corridor/pipeline/planning_session.h"
 #include "corridor/search/path_evaluation.h"
 #include "corridor/search/plan.h"
@@ -31,7 +32,9 @@ struct FlightLeg {
   Vec3 to = Vec3::Zero();
   NavigationMode navigation = NavigationMode::kIns;
   GuidanceMode guidance = GuidanceMode::kWaypoint;
-  std::optional<Wall> wall;     // under wall following: the wall of the plan node `to`
+  // The guidance mode's reference on the leg (GuidanceModeDescriptor::needs_edge_reference; the
+  // followed wall under wall following): the plan node `to`'s, else the availability maps'.
+  std::optional<GuidanceReference> reference;
   std::vector<Vec3> landmarks;  // under landmark navigation: visible from `to`
 };
 
@@ -70,8 +73,9 @@ struct Flight {
   double ins_only_time_s() const;
 };
 
-// The flight of a plan path: positions from its node indices, modes of each node, walls from the
-// plan nodes (required under wall following), landmarks visible from each leg's end node.
+// The flight of a plan path: positions from its node indices, modes of each node, guidance
+// references from the plan nodes (a wall under wall following; the availability maps' when a
+// node has none), landmarks visible from each leg's end node.
 // Refuses a path that fails `evaluate_path` under the plan's own execution model (the plan does not
 // belong to this scenario, or is broken) and a scenario with the bias state (the simulation flies
 // the 6-state filter only).
@@ -87,8 +91,14 @@ Result<Flight> flight_from_plan(const PlanningSession& session, const PlanPath& 
 // `start` or P_start. The node indices are kept.
 void repredict(const PlanningSession& session, Flight& flight, const StartState* start = nullptr);
 
-// The flight of arbitrary steps (tests, the baseline): walls and landmarks from the availability
-// maps. No safety or availability check other than a wall being found under wall following.
+// A plan node's reference for the leg into it wins over the availability maps' (they should be
+// the same wall): sets `leg.reference` to `reference` when that is one of the leg's guidance
+// mode, which needs one; leaves the leg as it is otherwise.
+void use_plan_reference(const std::optional<GuidanceReference>& reference, FlightLeg& leg);
+
+// The flight of arbitrary steps (tests, the baseline): guidance references and landmarks from the
+// availability maps. No safety or availability check other than a reference being found for a
+// guidance mode that needs one ("no wall to follow on the leg into node ...").
 Result<Flight> flight_from_steps(const PlanningSession& session, std::span<const PathStep> steps,
                                  std::string name);
 

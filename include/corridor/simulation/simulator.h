@@ -5,7 +5,9 @@
 //
 // One run, per leg A -> B (n = ceil(T / h_max) sub-steps of h = T / n, reference
 // X*_i = A + (i/n)(B - A), V* = V0 u), per sub-step i = 1..n, in the order of docs/model.md section 5:
-//  1. guidance command from the readings at the start of the sub-step:
+//  1. guidance command from the readings at the start of the sub-step, by the leg's guidance
+//     mode's simulated loop (simulated_guidance.h, src/modes/<name>/simulated_guidance.cc),
+//     prepared once per leg with the leg's reference; the registered laws:
 //     waypoint:       a = -kp (X-hat - X*_{i-1}) - kd (V-hat - V*);
 //     wall following: in the wall frame W (x along the wall, y toward it, z up), from a range
 //       reading d_m = d + N(0, range_std^2) of the true distance d = (X - c) . n to the wall's
@@ -156,8 +158,9 @@ SimulationRecordBytes simulation_record_bytes(const Flight& flight,
 
 // Flies `options.runs` runs of `flight` in `context`'s world (terrain for the optical flow, the
 // safety test for collisions, the scenario's noises, gains and vehicle). Errors: no runs, an
-// empty flight, the bias state, a wall-following leg without a wall, a stop (cancel or a limit,
-// kBudgetExceeded) unless options.keep_partial.
+// empty flight, the bias state, a leg of a guidance mode that needs a reference without one (a
+// wall-following leg without a wall) or whose law refuses its reference, a stop (cancel or a
+// limit, kBudgetExceeded) unless options.keep_partial.
 Result<MonteCarloResult> simulate_flight(const PlanningContext& context, const Flight& flight,
                                          const SimulationOptions& options);
 

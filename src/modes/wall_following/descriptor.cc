@@ -14,6 +14,7 @@ const GuidanceModeDescriptor& descriptor() {
   };
   static constexpr GuidanceModeDescriptor kDescriptor{
       .label = "wall-following guidance",
+      .short_label = "wall",
       .needs_edge_reference = true,
       .reads_estimate = false,
       .loop_value_count = 4,  // normal and distance

@@ -7,6 +7,7 @@ namespace corridor::modes::waypoint {
 const GuidanceModeDescriptor& descriptor() {
   static constexpr GuidanceModeDescriptor kDescriptor{
       .label = "waypoint tracking guidance",
+      .short_label = "wp",
       .needs_edge_reference = false,
       .reads_estimate = true,
       .loop_value_count = 0,
