@@ -336,10 +336,23 @@ class ScenarioParser {
     reader_.vec3(initial, "velocity", kInitialVelocityStd, v.initial_velocity_std);
   }
 
-  // A non-empty list of mode names, without repeats, as a bit mask over the mode enum.
+  // Reads the list `modes.<key>` into `mask` (kept as it is, the paper's modes, when the key is
+  // absent; 0 after a refusal) and appends the names of the modes of `mask` to `spelling`.
   template <class Mode, class Parse>
-  std::uint8_t read_mode_list(const Fields& modes, const char* key, Parse parse_mode, int count,
-                              std::string& spelling) {
+  void read_mode_list(const Fields& modes, const char* key, Parse parse_mode, int count,
+                      std::uint8_t& mask, std::string& spelling) {
+    if (modes.has(key)) mask = listed_modes<Mode>(modes, key, parse_mode, count);
+    for (int m = 0; m < count; ++m) {
+      if ((mask & bit(Mode(m))) == 0) continue;
+      if (!spelling.empty() && spelling.back() != '=') spelling += ",";
+      spelling += to_string(Mode(m));
+    }
+  }
+
+  // The modes listed at `modes.<key>` (a non-empty list of mode names, without repeats) as a bit
+  // mask over the mode enum, 0 after a refusal.
+  template <class Mode, class Parse>
+  std::uint8_t listed_modes(const Fields& modes, const char* key, Parse parse_mode, int count) {
     const YAML::Node* list = reader_.value_of(modes, key);
     const std::string path = modes.path_of(key);
     if (list == nullptr || !reader_.expect_list(*list, path, "mode names", modes.find_key(key))) {
@@ -372,11 +385,6 @@ class ScenarioParser {
       }
       mask = std::uint8_t(mask | bit(*mode));
     }
-    for (int m = 0; m < count; ++m) {
-      if ((mask & bit(Mode(m))) == 0) continue;
-      if (!spelling.empty() && spelling.back() != '=') spelling += ",";
-      spelling += to_string(Mode(m));
-    }
     return mask;
   }
 
@@ -385,24 +393,11 @@ class ScenarioParser {
     const Fields modes = reader_.map(top, "modes", {"navigation", "guidance"});
     std::string navigation = "nav=";
     std::string guidance = "guid=";
-    if (modes.has("navigation")) {
-      set.navigation = read_mode_list<NavigationMode>(modes, "navigation", parse_navigation_mode,
-                                                      kNavigationModeCount, navigation);
-    } else {
-      // No list: the paper's modes (ModeSet::paper()); an extension must be listed.
-      for (int m = 0; m < kPaperNavigationModeCount; ++m) {
-        navigation += (m ? "," : "") + std::string(to_string(NavigationMode(m)));
-      }
-    }
-    if (modes.has("guidance")) {
-      set.guidance = read_mode_list<GuidanceMode>(modes, "guidance", parse_guidance_mode,
-                                                  kGuidanceModeCount, guidance);
-    } else {
-      // No list: the paper's guidance modes (ModeSet::paper()).
-      for (int m = 0; m < kPaperGuidanceModeCount; ++m) {
-        guidance += (m ? "," : "") + std::string(to_string(GuidanceMode(m)));
-      }
-    }
+    // No list: the paper's modes (ModeSet::paper()); an extension must be listed.
+    read_mode_list<NavigationMode>(modes, "navigation", parse_navigation_mode, kNavigationModeCount,
+                                   set.navigation, navigation);
+    read_mode_list<GuidanceMode>(modes, "guidance", parse_guidance_mode, kGuidanceModeCount,
+                                 set.guidance, guidance);
     // The same spelling parse_mode_set reads, so that a report can name the set.
     set.name = navigation + ";" + guidance;
   }
