@@ -1,5 +1,6 @@
 corridor_add_test(simulation_test
   SOURCES statistics_test.cc closed_loop_test.cc report_test.cc limits_test.cc determinism_test.cc
+    simulated_guidance_test.cc
   DEPENDS corridor::report nlohmann_json::nlohmann_json)
 
 # Opt-in, not registered with ctest: minutes of Monte Carlo behind docs/simulation.md.
