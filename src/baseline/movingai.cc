@@ -1,5 +1,6 @@
 #include "corridor/baseline/movingai.h"
 
+#include <array>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -8,9 +9,11 @@
 #include <fstream>
 #include <iterator>
 #include <limits>
+#include <span>
+#include <string>
 
-#include "corridor/core/text.h"
 #include "corridor/core/files.h"
+#include "corridor/core/text.h"
 
 namespace corridor::baseline {
 namespace {
@@ -103,6 +106,34 @@ Status parse_coordinate(std::string_view text, int size, const char* name,
   return Ok{};
 }
 
+// The fields of a record line, which must have `count` of them (`layout` names them: "'x y z' (a
+// blocked voxel)"), or the error naming the line.
+Result<Fields> record_fields(std::string_view line, std::size_t count, const char* layout,
+                             const std::string& source, int number) {
+  Fields fields = split(line);
+  if (fields.count != count) {
+    return invalid(source, number,
+                   "expected " + std::to_string(count) + " fields " + layout + ", got " +
+                       std::to_string(fields.count) + ": " + quoted(line));
+  }
+  return fields;
+}
+
+// The first coordinates.size() fields as integer coordinates, field f into *coordinates[f] in
+// [0, limits[f % 3]) and named names[f] in the error.
+Status parse_coordinates(const Fields& fields, std::span<int* const> coordinates,
+                         const std::array<int, 3>& limits, std::span<const char* const> names,
+                         const std::string& source, int line) {
+  for (std::size_t f = 0; f < coordinates.size(); ++f) {
+    if (Status s = parse_coordinate(fields.field[f], limits[f % 3], names[f], source, line,
+                                    *coordinates[f]);
+        !s) {
+      return s;
+    }
+  }
+  return Ok{};
+}
+
 std::string index_text(const NodeIndex& n) {
   return "(" + std::to_string(n.i) + ", " + std::to_string(n.j) + ", " + std::to_string(n.k) + ")";
 }
@@ -147,23 +178,17 @@ Result<VoxelGrid> parse_movingai_map(std::string_view text, const std::string& s
   auto grid = VoxelGrid::create(size, max_voxels);
   if (!grid) return invalid(source, lines.number(), grid.error().message);
 
+  const std::array<int, 3> limits = {size.i, size.j, size.k};
+  constexpr std::array<const char*, 3> kNames = {"x", "y", "z"};
   while (lines.next(line)) {
-    const Fields fields = split(line);
-    if (fields.count != 3) {
-      return invalid(source, lines.number(),
-                     "expected 3 fields 'x y z' (a blocked voxel), got " +
-                         std::to_string(fields.count) + ": " + quoted(line));
-    }
+    const Result<Fields> fields =
+        record_fields(line, 3, "'x y z' (a blocked voxel)", source, lines.number());
+    if (!fields) return fields.error();
     NodeIndex voxel;
-    int* coordinates[3] = {&voxel.i, &voxel.j, &voxel.k};
-    const int limits[3] = {size.i, size.j, size.k};
-    const char* const names[3] = {"x", "y", "z"};
-    for (std::size_t axis = 0; axis < 3; ++axis) {
-      if (Status s = parse_coordinate(fields.field[axis], limits[axis], names[axis], source,
-                                      lines.number(), *coordinates[axis]);
-          !s) {
-        return s.error();
-      }
+    const std::array<int*, 3> coordinates = {&voxel.i, &voxel.j, &voxel.k};
+    if (Status s = parse_coordinates(*fields, coordinates, limits, kNames, source, lines.number());
+        !s) {
+      return s.error();
     }
     grid->set_blocked(voxel, true);
   }
@@ -209,25 +234,20 @@ Result<MovingAiScenario> parse_movingai_scenario(std::string_view text, const st
   }
 
   const NodeIndex& size = grid.size();
-  const int limits[3] = {size.i, size.j, size.k};
-  const char* const names[6] = {"sx", "sy", "sz", "gx", "gy", "gz"};
+  const std::array<int, 3> limits = {size.i, size.j, size.k};
+  constexpr std::array<const char*, 6> kNames = {"sx", "sy", "sz", "gx", "gy", "gz"};
   while (lines.next(line)) {
-    const Fields fields = split(line);
-    if (fields.count != 8) {
-      return invalid(source, lines.number(),
-                     "expected 8 fields 'sx sy sz gx gy gz optimal_cost ratio', got " +
-                         std::to_string(fields.count) + ": " + quoted(line));
-    }
+    const Result<Fields> record =
+        record_fields(line, 8, "'sx sy sz gx gy gz optimal_cost ratio'", source, lines.number());
+    if (!record) return record.error();
+    const Fields& fields = *record;
     MovingAiProblem problem;
     problem.line = lines.number();
-    int* coordinates[6] = {&problem.start.i, &problem.start.j, &problem.start.k,
-                           &problem.goal.i,  &problem.goal.j,  &problem.goal.k};
-    for (std::size_t f = 0; f < 6; ++f) {
-      if (Status s = parse_coordinate(fields.field[f], limits[f % 3], names[f], source,
-                                      lines.number(), *coordinates[f]);
-          !s) {
-        return s.error();
-      }
+    const std::array<int*, 6> coordinates = {&problem.start.i, &problem.start.j, &problem.start.k,
+                                             &problem.goal.i,  &problem.goal.j,  &problem.goal.k};
+    if (Status s = parse_coordinates(fields, coordinates, limits, kNames, source, lines.number());
+        !s) {
+      return s.error();
     }
     if (!parse_number(fields.field[6], problem.optimal_cost) || problem.optimal_cost < 0.0) {
       return invalid(source, lines.number(),

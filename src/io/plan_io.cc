@@ -274,11 +274,10 @@ class Reader : public StrictJsonReader<Json> {
 
   std::optional<Georeference> georeference(const Json* v, const std::string& key) {
     if (v == nullptr) return std::nullopt;
-    if (!v->is_object()) {
-      fail(key, "an object");
+    if (!object(*v, key,
+                {"crs", "origin_crs", "origin_lat_lon_h", "height_datum", "local_frame"})) {
       return std::nullopt;
     }
-    only_keys(*v, key, {"crs", "origin_crs", "origin_lat_lon_h", "height_datum", "local_frame"});
     Georeference g;
     g.crs = text(member(*v, key, "crs"), join(key, "crs"));
     g.origin_crs = vec3(member(*v, key, "origin_crs"), join(key, "origin_crs"));
@@ -355,11 +354,7 @@ class Reader : public StrictJsonReader<Json> {
 
   PlanNode node(const Json& j, const std::string& where, bool first) {
     PlanNode n;
-    if (!j.is_object()) {
-      fail(where, "an object");
-      return n;
-    }
-    only_keys(j, where, node_keys());
+    if (!object(j, where, node_keys())) return n;
     const Json* index = member(j, where, "index");
     if (index != nullptr) {
       const auto in_range = [](const Json& x) {
@@ -402,11 +397,7 @@ class Reader : public StrictJsonReader<Json> {
   PlanPath path(const Json* j, const std::string& where) {
     PlanPath p;
     if (j == nullptr) return p;
-    if (!j->is_object()) {
-      fail(where, "an object");
-      return p;
-    }
-    only_keys(*j, where, {"cost_m3", "length_m", "nodes"});
+    if (!object(*j, where, {"cost_m3", "length_m", "nodes"})) return p;
     p.cost_m3 = number(member(*j, where, "cost_m3"), join(where, "cost_m3"));
     p.length_m = number(member(*j, where, "length_m"), join(where, "length_m"));
     const Json* nodes = member(*j, where, "nodes");
@@ -424,11 +415,7 @@ class Reader : public StrictJsonReader<Json> {
 
   ReplanOrigin replan_origin(const Json& j) {
     ReplanOrigin o;
-    if (!j.is_object()) {
-      fail("replan", "an object");
-      return o;
-    }
-    only_keys(j, "replan", {"from_node", "from_t_s", "observations", "C", "kept"});
+    if (!object(j, "replan", {"from_node", "from_t_s", "observations", "C", "kept"})) return o;
     o.from_node = std::size_t(count(member(j, "replan", "from_node"), "replan.from_node"));
     o.from_t_s = number(member(j, "replan", "from_t_s"), "replan.from_t_s");
     if (!failed() && o.from_t_s < 0.0) fail("replan.from_t_s", "a time >= 0 s");
@@ -452,11 +439,7 @@ class Reader : public StrictJsonReader<Json> {
 
   ContingencySummary contingency(const Json& j) {
     ContingencySummary c;
-    if (!j.is_object()) {
-      fail("contingency", "an object");
-      return c;
-    }
-    only_keys(j, "contingency", {"fallback_share", "tolerance", "candidates"});
+    if (!object(j, "contingency", {"fallback_share", "tolerance", "candidates"})) return c;
     c.fallback_share =
         number(member(j, "contingency", "fallback_share"), "contingency.fallback_share");
     if (!failed() && !(c.fallback_share >= 0.0 && c.fallback_share <= 1.0)) {
@@ -575,10 +558,10 @@ Result<Plan> parse_plan(const std::string& json_text, const std::string& source)
   if (!j.is_object()) {
     return make_error(ErrorCode::kInvalidInput, source + ": expected a JSON object at top level");
   }
-  r.only_keys(j, "",
-              {"format", "scenario", "modes", "execution_model", "georeference", "status",
-               "message", "cost_m3", "length_m", "raw", "smoothed", "stats", "replan",
-               "contingency"});
+  r.only_keys(
+      j, "",
+      {"format", "scenario", "modes", "execution_model", "georeference", "status", "message",
+       "cost_m3", "length_m", "raw", "smoothed", "stats", "replan", "contingency"});
   Plan plan;
   const std::string format = r.text(r.member(j, "", "format"), "format");
   if (!r.failed() && format != kPlanFormat) {

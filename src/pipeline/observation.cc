@@ -274,11 +274,8 @@ class EventReader : public StrictJsonReader<Json> {
 
   Observation event(const Json& j, const std::string& where) {
     Observation o;
-    if (!j.is_object()) {
-      fail(where, "an object");
+    if (!object(j, where, {"t_s", "event", "box", "landmark", "near", "radius_m", "mode"}))
       return o;
-    }
-    only_keys(j, where, {"t_s", "event", "box", "landmark", "near", "radius_m", "mode"});
     o.t_s = number(member(j, where, "t_s", true), where + ".t_s");
     if (!failed() && o.t_s < 0.0) fail(where + ".t_s", "a time >= 0 s");
     const std::string kind = text(member(j, where, "event", true), where + ".event");

@@ -5,12 +5,13 @@
 #include <filesystem>
 #include <map>
 #include <set>
+#include <utility>
 #include <vector>
 
 #include "corridor/core/files.h"
+#include "corridor/core/text.h"
 #include "corridor/pipeline/planning_session.h"
 #include "corridor/report/figures.h"
-#include "corridor/core/text.h"
 
 namespace corridor {
 namespace {
@@ -47,6 +48,15 @@ std::vector<ExecutionModelKind> models_in(const BenchmarkResult& result) {
 
 std::string model_name(ExecutionModelKind model) { return std::string(to_string(model)); }
 
+// A claim about `scenario` in words, its verdict and evidence still to find.
+Finding claim(ClaimKind kind, std::string scenario, std::string what) {
+  Finding f;
+  f.kind = kind;
+  f.scenario = std::move(scenario);
+  f.claim = std::move(what);
+  return f;
+}
+
 void nested_cost_findings(const BenchmarkResult& result, std::vector<Finding>& out) {
   for (const std::string& scenario : scenarios_in_order(result)) {
     for (ExecutionModelKind model : models_in(result)) {
@@ -56,11 +66,10 @@ void nested_cost_findings(const BenchmarkResult& result, std::vector<Finding>& o
       // The search's own result (raw path) and the reported plan (smoothed) are claims of their
       // own: the nesting argument covers the first; smoothing is a greedy pass over each raw path.
       for (const bool smoothed : {false, true}) {
-        Finding f;
-        f.kind = smoothed ? ClaimKind::kSmoothedNested : ClaimKind::kSearchNested;
-        f.scenario = scenario;
-        f.claim = std::string(smoothed ? "smoothed plan" : "search (raw path)") +
-                  ": TEST4 costs at most TEST1 (" + model_name(model) + ")";
+        Finding f =
+            claim(smoothed ? ClaimKind::kSmoothedNested : ClaimKind::kSearchNested, scenario,
+                  std::string(smoothed ? "smoothed plan" : "search (raw path)") +
+                      ": TEST4 costs at most TEST1 (" + model_name(model) + ")");
         if (!found(t1)) {
           f.holds = true;
           f.evidence = "TEST1 found no path; TEST4: " + std::string(to_string(t4->plan.status));
@@ -87,12 +96,10 @@ void canyon_findings(const BenchmarkResult& result, std::vector<Finding>& out) {
                                 find_row(result, "canyon", "TEST4", model)};
     for (int k = 1; k <= 2; ++k) {
       if (!t[k]) continue;
-      Finding f;
-      f.kind = ClaimKind::kCanyonNoGpsDenied;
-      f.scenario = "canyon";
-      f.claim = "TEST" + std::to_string(k) +
-                " does not fly the GPS-denied canyon at the flight level (" + model_name(model) +
-                ")";
+      Finding f = claim(ClaimKind::kCanyonNoGpsDenied, "canyon",
+                        "TEST" + std::to_string(k) +
+                            " does not fly the GPS-denied canyon at the flight level (" +
+                            model_name(model) + ")");
       const double denied = t[k]->exposure.gps_denied_at_flight_level_m;
       f.holds = found(t[k]) ? denied < 2.0 : true;
       f.evidence = found(t[k]) ? fixed(denied, 1) + " m GPS-denied at the flight level, length " +
@@ -102,13 +109,12 @@ void canyon_findings(const BenchmarkResult& result, std::vector<Finding>& out) {
     }
     for (int k = 3; k <= 4; ++k) {
       if (!t[k]) continue;
-      Finding f;
-      f.kind = ClaimKind::kCanyonWallFollowing;
-      f.scenario = "canyon";
-      f.claim = "TEST" + std::to_string(k) +
-                " flies the canyon at the flight level with wall following, on a shorter path "
-                "than TEST1 and TEST2 (" +
-                model_name(model) + ")";
+      Finding f =
+          claim(ClaimKind::kCanyonWallFollowing, "canyon",
+                "TEST" + std::to_string(k) +
+                    " flies the canyon at the flight level with wall following, on a shorter "
+                    "path than TEST1 and TEST2 (" +
+                    model_name(model) + ")");
       if (!found(t[k])) {
         f.evidence = std::string(to_string(t[k]->plan.status));
         out.push_back(std::move(f));
@@ -133,10 +139,8 @@ void field_findings(const BenchmarkResult& result, std::vector<Finding>& out) {
   for (ExecutionModelKind model : models_in(result)) {
     const BenchmarkRow* t4 = find_row(result, "field", "TEST4", model);
     if (!t4) continue;
-    Finding f;
-    f.kind = ClaimKind::kFieldLandmark;
-    f.scenario = "field";
-    f.claim = "TEST4 uses landmark navigation somewhere (" + model_name(model) + ")";
+    Finding f = claim(ClaimKind::kFieldLandmark, "field",
+                      "TEST4 uses landmark navigation somewhere (" + model_name(model) + ")");
     const double share = t4->shares.navigation[std::size_t(NavigationMode::kLandmark)];
     f.holds = found(t4) && share > 0.0;
     f.evidence = found(t4) ? fixed(100.0 * share, 1) + " % of the path on landmark/INS"
@@ -382,7 +386,8 @@ std::string benchmark_report(const BenchmarkResult& result) {
             "following; the shaded band is the 2-sigma execution corridor, its thin outline the "
             "augmented (safety) corridor; yellow marks GPS-denied nodes at the flight level.*\n\n";
     }
-    md += "![" + scenario + " availability](figures/" + availability_figure_name(scenario) + ")\n\n";
+    md +=
+        "![" + scenario + " availability](figures/" + availability_figure_name(scenario) + ")\n\n";
     md += "3D view of the TEST4 `joint` plan with 30 simulated flights: [viewer/";
     md += scenario;
     md += ".html](viewer/";

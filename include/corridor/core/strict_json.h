@@ -63,6 +63,22 @@ class StrictJsonReader {
     }
   }
 
+  // Whether `value` is an object (else a failure, "an object"); its keys outside `allowed` are
+  // refused.
+  bool object(const Json& value, const std::string& where,
+              std::initializer_list<std::string_view> allowed) {
+    return object(value, where, std::span<const std::string_view>(allowed.begin(), allowed.size()));
+  }
+  bool object(const Json& value, const std::string& where,
+              std::span<const std::string_view> allowed) {
+    if (!value.is_object()) {
+      fail(where, "an object");
+      return false;
+    }
+    only_keys(value, where, allowed);
+    return true;
+  }
+
   // The value of `key` in `object`, or null (a failure when `required`).
   const Json* member(const Json& object, const std::string& where, const char* key,
                      bool required = true) {

@@ -2,6 +2,7 @@
 #include <memory>
 
 #include "corridor/navigation/navigation_model.h"
+#include "landmark.h"
 
 namespace corridor::modes::landmark {
 namespace {
@@ -14,11 +15,8 @@ class LandmarkModel final : public MeasurementModel {
 
   void append_measurements(const SubStep& s, std::vector<ScalarMeasurement>& out) const override {
     for (const Vec3& landmark : s.landmarks) {
-      const Vec3 relative = landmark - s.position;
-      // Camera frame of a nadir camera: x along world x, y along -y, z (optical axis) down.
-      const Vec3 camera(relative.x(), -relative.y(), -relative.z());
-      // A landmark at or above the camera plane has no projection: skip it.
-      if (!(camera.z() > 0.0)) continue;
+      const Vec3 camera = camera_point(landmark, s.position);
+      if (!in_view(camera)) continue;
       const double inverse_depth = 1.0 / camera.z();
       const double px = camera.x() * inverse_depth;
       const double py = camera.y() * inverse_depth;

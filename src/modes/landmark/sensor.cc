@@ -3,6 +3,8 @@
 
 #include <memory>
 
+#include "landmark.h"
+
 namespace corridor::modes::landmark {
 namespace {
 
@@ -15,12 +17,10 @@ class LandmarkCamera final : public SimulatedSensor {
     for (const Vec3& landmark : c.landmarks) {
       const double noise_u = std_ * random.normal();
       const double noise_v = std_ * random.normal();
-      // Nadir camera: c = (r_x, -r_y, -r_z), r = L - X; image (c_x / c_z, c_y / c_z).
-      const Vec3 r_true = landmark - c.truth.head<3>();
-      const Vec3 r_prior = landmark - c.prior.head<3>();
-      const Vec3 c_true(r_true.x(), -r_true.y(), -r_true.z());
-      const Vec3 c_prior(r_prior.x(), -r_prior.y(), -r_prior.z());
-      if (!(c_true.z() > 0.0) || !(c_prior.z() > 0.0)) continue;  // no image
+      // Image (c_x / c_z, c_y / c_z) of the landmark's position c in the camera frame.
+      const Vec3 c_true = camera_point(landmark, c.truth.head<3>());
+      const Vec3 c_prior = camera_point(landmark, c.prior.head<3>());
+      if (!in_view(c_true) || !in_view(c_prior)) continue;  // no image
       const double depth = c_prior.z();
       const double px = c_prior.x() / depth;
       const double py = c_prior.y() / depth;

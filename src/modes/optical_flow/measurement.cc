@@ -1,9 +1,9 @@
 // The measurement model of the mode (docs/model.md section 4), compiled into corridor_navigation.
 #include <array>
-#include <cmath>
 #include <memory>
 
 #include "corridor/navigation/navigation_model.h"
+#include "optical_flow.h"
 
 namespace corridor::modes::optical_flow {
 namespace {
@@ -20,8 +20,7 @@ class OpticalFlowModel final : public MeasurementModel {
 
   void append_measurements(const SubStep& s, std::vector<ScalarMeasurement>& out) const override {
     const double height = s.height_above_terrain;
-    // At or below the terrain the flow is undefined (the model divides by h_g): no measurement.
-    if (!(height > 0.0) || !std::isfinite(height)) return;
+    if (!flow_defined(height)) return;
     const double inverse_height = 1.0 / height;
     for (int k = 0; k < 3; ++k) {
       ScalarMeasurement m;

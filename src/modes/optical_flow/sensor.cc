@@ -2,8 +2,9 @@
 #include "corridor/simulation/sensor.h"
 
 #include <array>
-#include <cmath>
 #include <memory>
+
+#include "optical_flow.h"
 
 namespace corridor::modes::optical_flow {
 namespace {
@@ -15,12 +16,13 @@ class FlowCamera final : public SimulatedSensor {
   void measure(const SensorContext& c, RunRandom& random, SensorFilter& filter) const override {
     const double true_height = c.map->height_above_terrain(c.truth.head<3>());
     const double prior_height = c.map->height_above_terrain(c.prior.head<3>());
-    const Vec3 noise(std_[0] * random.normal(), std_[1] * random.normal(),
-                     std_[2] * random.normal());
-    if (!(true_height > 0.0) || !(prior_height > 0.0) || !std::isfinite(true_height) ||
-        !std::isfinite(prior_height)) {
-      return;  // at or below the terrain the flow is undefined
-    }
+    // Drawn in sequence (z, y, x: the order GCC evaluated the former one-call form in, so that
+    // runs keep their draws) and before the test below, so that every sub-step draws three.
+    const double z_draw = random.normal();
+    const double y_draw = random.normal();
+    const double x_draw = random.normal();
+    const Vec3 noise(std_[0] * x_draw, std_[1] * y_draw, std_[2] * z_draw);
+    if (!flow_defined(true_height) || !flow_defined(prior_height)) return;
     for (int k = 0; k < 3; ++k) {
       const double reading = c.truth(3 + k) / true_height + noise(k);
       RowVec6 H = RowVec6::Zero();
