@@ -243,15 +243,12 @@ class Reader : public StrictJsonReader<Json> {
       return out;
     }
     for (int r = 0; r < 6; ++r) {
-      const Json& row = (*v)[std::size_t(r)];
-      if (!row.is_array() || row.size() != 6) {
-        fail(key + "[" + std::to_string(r) + "]", "a row of 6 numbers");
+      std::array<double, 6> row{};
+      if (!numbers(&(*v)[std::size_t(r)], key + "[" + std::to_string(r) + "]", row,
+                   "a row of 6 numbers")) {
         return out;
       }
-      for (int c = 0; c < 6; ++c) {
-        out(r, c) = number(&row[std::size_t(c)],
-                           key + "[" + std::to_string(r) + "][" + std::to_string(c) + "]");
-      }
+      for (int c = 0; c < 6; ++c) out(r, c) = row[std::size_t(c)];
     }
     return out;
   }
@@ -259,13 +256,9 @@ class Reader : public StrictJsonReader<Json> {
   // [lat, lon] in WGS84 degrees: latitude in [-90, 90], longitude in [-180, 180].
   Vec2 lat_lon_pair(const Json* v, const std::string& key) {
     Vec2 out = Vec2::Zero();
-    if (v == nullptr) return out;
-    if (!v->is_array() || v->size() != 2) {
-      fail(key, "[latitude, longitude] in degrees");
+    if (!numbers(v, key, std::span<double>(out.data(), 2), "[latitude, longitude] in degrees")) {
       return out;
     }
-    out.x() = number(&(*v)[0], key + "[0]");
-    out.y() = number(&(*v)[1], key + "[1]");
     if (!failed() && (std::abs(out.x()) > 90.0 || std::abs(out.y()) > 180.0)) {
       fail(key, "a latitude in [-90, 90] and a longitude in [-180, 180]");
     }
@@ -341,12 +334,9 @@ class Reader : public StrictJsonReader<Json> {
       const std::string at = join(where, key);
       if (field.count == 1) {
         values[field.offset] = number(v, at);
-      } else if (!v->is_array() || v->size() != field.count) {
-        fail(at, "a list of " + std::to_string(field.count) + " numbers");
       } else {
-        for (std::size_t i = 0; i < field.count; ++i) {
-          values[field.offset + i] = number(&(*v)[i], at + "[" + std::to_string(i) + "]");
-        }
+        numbers(v, at, std::span<double>(values.data() + field.offset, field.count),
+                "a list of " + std::to_string(field.count) + " numbers");
       }
     }
     return GuidanceReference(mode, std::span<const double>(values.data(), size));

@@ -125,18 +125,27 @@ class StrictJsonReader {
     return out;
   }
 
+  // The list `v` of exactly values.size() numbers into `values`, each named "key[i]"; a list of
+  // another size or a non-list is a failure saying `expected` ("a list of 3 numbers"). False when
+  // `v` is null (nothing read) or not such a list (`values` unchanged).
+  bool numbers(const Json* v, const std::string& key, std::span<double> values,
+               const std::string& expected) {
+    if (v == nullptr) return false;
+    if (!v->is_array() || v->size() != values.size()) {
+      fail(key, expected);
+      return false;
+    }
+    for (std::size_t i = 0; i < values.size(); ++i) {
+      values[i] = number(&(*v)[i], key + "[" + std::to_string(i) + "]");
+    }
+    return true;
+  }
+
   // [x, y, z]; `expected` says what the list is ("a list of 3 numbers (metres)").
   Vec3 vec3(const Json* v, const std::string& key,
             const std::string& expected = "a list of 3 numbers") {
     Vec3 out = Vec3::Zero();
-    if (v == nullptr) return out;
-    if (!v->is_array() || v->size() != 3) {
-      fail(key, expected);
-      return out;
-    }
-    for (int i = 0; i < 3; ++i) {
-      out[i] = number(&(*v)[std::size_t(i)], key + "[" + std::to_string(i) + "]");
-    }
+    numbers(v, key, std::span<double>(out.data(), 3), expected);
     return out;
   }
 

@@ -1,8 +1,8 @@
 // A wall face as wall-following guidance sees it (paper section IV.B, docs/model.md section 2):
 // the reference of the wall_following guidance mode (core/guidance_reference.h). Only that
-// mode's code (src/modes/wall_following/), the availability maps that find faces, the simulator
-// and the exports name it; the search, the smoother and the plan files carry it as an opaque
-// GuidanceReference.
+// mode's code (src/modes/wall_following/: its closed loop and its simulated loop), the
+// availability maps that find faces and the exports name it; the search, the smoother, the
+// simulator and the plan files carry it as an opaque GuidanceReference.
 #pragma once
 
 #include <array>
