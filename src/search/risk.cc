@@ -44,6 +44,11 @@ double band(double level, double delta, double var) {
   return std::max(0.0, tail_at(level - delta, var) - tail_at(level, var));
 }
 
+Mat3 reach_shape(const Mat3& S, const Vec3& cell_half_extent) {
+  if (!(cell_half_extent.maxCoeff() > 0.0)) return S;
+  return cell_widened_shape(S, cell_half_extent, cell_trace_optimal_p(S, cell_half_extent));
+}
+
 }  // namespace
 
 double upcrossing_rate(double level, double level_rate, double var_z, double var_dz,
@@ -66,9 +71,12 @@ double upcrossing_rate(double level, double level_rate, double var_z, double var
 CollisionRiskBound::CollisionRiskBound(const PlanningContext& context)
     : field_(dynamic_cast<const DistanceFieldSafetyTest*>(&context.safety)),
       geometry_(&context.geometry()),
-      S_(safety_shape(context.scenario.vehicle.safety_distance)),
-      cell_half_extent_(context.map.occupied_cell_half_extent()),
-      s_max_(context.scenario.vehicle.safety_distance.maxCoeff()) {
+      reach_shape_(reach_shape(safety_shape(context.scenario.vehicle.safety_distance),
+                               context.map.occupied_cell_half_extent())),
+      s_max_(std::sqrt(std::max(
+          0.0, Eigen::SelfAdjointEigenSolver<Mat3>(reach_shape_, Eigen::EigenvaluesOnly)
+                   .eigenvalues()
+                   .maxCoeff()))) {
   if (field_ == nullptr) {
     own_ = std::make_unique<DistanceFieldSafetyTest>(context.map);
     field_ = own_.get();
@@ -78,7 +86,7 @@ CollisionRiskBound::CollisionRiskBound(const PlanningContext& context)
 CollisionRiskBound::~CollisionRiskBound() = default;
 
 double CollisionRiskBound::support(const Vec3& n) const {
-  return std::sqrt(std::max(0.0, n.dot(S_ * n))) + cell_half_extent_.dot(n.cwiseAbs());
+  return std::sqrt(std::max(0.0, n.dot(reach_shape_ * n)));
 }
 
 // Finite differences of the field at the node nearest p, one lattice step per axis: side 0

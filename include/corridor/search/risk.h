@@ -89,14 +89,17 @@ class CollisionRiskBound {
 
  private:
   Vec3 gradient(const Vec3& p, int side) const;
-  double support(const Vec3& n) const;  // S's and an occupied cell's extent along n
+  double support(const Vec3& n) const;  // the reach shape's extent along n
 
   std::unique_ptr<DistanceFieldSafetyTest> own_;
   const DistanceFieldSafetyTest* field_ = nullptr;
   const LatticeGeometry* geometry_ = nullptr;
-  Mat3 S_ = Mat3::Zero();
-  Vec3 cell_half_extent_ = Vec3::Zero();
-  double s_max_ = 0.0;
+  // S, or where occupied nodes stand for cells, S widened for them exactly as the safety test
+  // widens a pose (cell_widened_shape with the trace-optimal p): the simulator's collision event
+  // is that test failing at the true position, and the widened shape contains S + cell, so the
+  // bound covers both that event and the true contact with a cell.
+  Mat3 reach_shape_ = Mat3::Zero();
+  double s_max_ = 0.0;  // the reach shape's largest semi-axis
 };
 
 struct PathRisk {
