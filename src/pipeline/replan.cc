@@ -4,6 +4,7 @@
 #include <string>
 
 #include "clock.h"
+#include "drift_bound.h"
 
 namespace corridor {
 namespace {
@@ -246,7 +247,26 @@ Result<ReplanResult> ReplanSession::replan(const Plan& plan, const ReplanRequest
     out = *request.prepared;  // its times continue the mission clock already
     result.prepared = true;
   } else if (!result.kept) {
-    out = plan_in_context(context, options);
+    std::optional<internal::DriftBound> bound;
+    if (request.drift_bound) {
+      const double t_bound = now_ms();
+      bound = internal::drift_bound(context, options.modes.intersect(scenario.modes),
+                                    options.execution_model);
+      result.bound_ms = now_ms() - t_bound;
+    }
+    if (bound) {
+      result.ins_only_nodes = bound->ins_only_nodes;
+      result.drift_blocked_nodes = bound->blocked_nodes;
+    }
+    if (bound && bound->table) {
+      result.drift_bound = true;
+      const PlanningContext bounded{context.scenario, context.map,  context.availability,
+                                    context.safety,   context.cost, &*bound->table,
+                                    context.start};
+      out = plan_in_context(bounded, options);
+    } else {
+      out = plan_in_context(context, options);
+    }
   }
   if (!result.prepared) {
     shift_times(out.raw, t_k);

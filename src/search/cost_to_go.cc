@@ -1,6 +1,7 @@
 #include "corridor/search/cost_to_go.h"
 
 #include <queue>
+#include <utility>
 
 #include "corridor/safety/safety.h"
 #include "moves.h"
@@ -48,6 +49,13 @@ CostToGo CostToGo::compute(const PlanningContext& context, NodeId goal, const St
       open.push({next, nb});
     });
   }
+  return table;
+}
+
+CostToGo CostToGo::from_table(std::vector<double> cost, NodeId goal) {
+  CostToGo table;
+  table.cost_ = std::move(cost);
+  table.goal_ = goal;
   return table;
 }
 

@@ -48,12 +48,22 @@ struct ReplanRequest {
   // search (ReplanResult::prepared); so is a prepared no_path result when the belief is the
   // plan's own; otherwise it is ignored and the search runs.
   const Plan* prepared = nullptr;
+  // Search from K with the event-aware cost-to-go (docs/replanning.md, "A bound that knows the
+  // event"): the same plan as the S-only table gives, for fewer expansions where the
+  // observations leave regions with INS alone. false: the S-only table (to compare).
+  bool drift_bound = true;
 };
 
 struct ReplanResult {
   Plan plan;
   bool kept = false;       // the rest of the original plan was kept (no search)
   bool prepared = false;   // ReplanRequest::prepared was valid and returned (no search)
+  // The search from K ran with the event-aware cost-to-go; INS-only nodes it found and those of
+  // them where no belief fits (no state can be there).
+  bool drift_bound = false;
+  std::size_t ins_only_nodes = 0;
+  std::size_t drift_blocked_nodes = 0;
+  double bound_ms = 0.0;   // computing that table (part of search_ms)
   double maps_ms = 0.0;    // copying the availability maps and applying the observations
   double search_ms = 0.0;  // repair check, search, evaluation and smoothing
   double total_ms = 0.0;

@@ -26,6 +26,10 @@ class CostToGo {
   // useless), and the caller must not plan with it (check stop->stopped()).
   static CostToGo compute(const PlanningContext& context, NodeId goal,
                           const StopCondition* stop = nullptr);
+  // A table computed elsewhere (one lower bound per node of the lattice, +infinity where the goal
+  // cannot be reached): a tighter bound for a special case, such as a replan's after an event
+  // (pipeline/replan.h). The caller answers for it being admissible and consistent.
+  static CostToGo from_table(std::vector<double> cost, NodeId goal);
 
   // Lower bound (m^3) of the cost from `node` to the goal; +infinity when even S alone cannot
   // reach the goal from there.
