@@ -4,9 +4,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <type_traits>
 #include <limits>
 #include <queue>
+#include <type_traits>
 #include <utility>
 
 #include "corridor/search/edge_evaluator.h"
@@ -30,7 +30,8 @@ std::array<Move, 26> lattice_moves(const LatticeGeometry& g) {
       for (int di = -1; di <= 1; ++di) {
         if (di == 0 && dj == 0 && dk == 0) continue;
         moves[m].delta = {di, dj, dk};
-        moves[m].delta_m = Vec3(di * g.resolution.x(), dj * g.resolution.y(), dk * g.resolution.z());
+        moves[m].delta_m =
+            Vec3(di * g.resolution.x(), dj * g.resolution.y(), dk * g.resolution.z());
         ++m;
       }
     }
@@ -97,8 +98,8 @@ std::vector<double> drift_floors(const PlanningContext& context, ExecutionModelK
   };
   std::vector<Class> classes;
   const auto fly = [&](const Class& c, Belief<6> belief) {
-    evaluator.propagate_along(c.a, c.b, NavigationMode::kIns, GuidanceMode::kWaypoint,
-                              std::nullopt, belief);
+    evaluator.propagate_along(c.a, c.b, NavigationMode::kIns, GuidanceMode::kWaypoint, std::nullopt,
+                              belief);
     return belief;
   };
   for (Move& move : moves) {
@@ -121,7 +122,8 @@ std::vector<double> drift_floors(const PlanningContext& context, ExecutionModelK
     const Class& c = classes[std::size_t(move.duration_class)];
     const Belief<6> zero;
     const Belief<6> filled = fly(c, fly(c, zero));
-    if (!same_belief(fly(c, zero), fly(own, zero)) || !same_belief(fly(c, filled), fly(own, filled))) {
+    if (!same_belief(fly(c, zero), fly(own, zero)) ||
+        !same_belief(fly(c, filled), fly(own, filled))) {
       return {};
     }
   }

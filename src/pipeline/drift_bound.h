@@ -1,31 +1,30 @@
 // The event-aware cost-to-go of a replan (issue 18, docs/replanning.md "A bound that knows the
-// event"): a lower bound on the cost from every node to the goal that knows which nodes the
-// observations left with INS alone, so that the exact search from K stops expanding the region
-// where only dead reckoning is left, and a replan whose every route needs more INS drift than the
-// passages allow is answered no_path at once.
+// event"): the S-only table of search/cost_to_go.h without the nodes where, after the
+// observations, no belief can be, and without every node they cut off from the goal. A replan
+// whose goal, or every route to it, lies past what INS alone can reach is then answered no_path
+// after one expansion instead of a search of the whole reachable belief space.
 //
-// Why it is a bound. The modes of an edge are those of its end node (docs/model.md section 3),
-// so every edge into an *INS-only* node (the run's navigation modes available there: INS alone;
-// no wall in range for wall following) is flown INS-only under waypoint tracking. Under the joint
-// execution model that edge maps the joint covariance J of [e; x~] by a fixed congruence plus
-// the edge's noise, J' = T J T^T + Q (docs/performance.md, the run transfers), which keeps the
-// Loewner order; so the last d edges of a path, all into INS-only nodes, leave at least the
-// covariance they produce from J = 0, whatever came before. A node whose INS-only chains from any
-// other node (or from K) are at least d edges long has E_X >= sigma2(d) I, sigma2(d) the smallest
-// eigenvalue of that E_X over every sequence of d lattice moves (bounded below by induction
-// over the moves' durations, drift_bound.cc). Every augmented ellipsoid
-// contains S + 4 E_X (docs/model.md section 6), so the node's shapes are at least
-// L_d = S + 4 sigma2(d) I: the edge cost, non-decreasing in both shapes (safety/cost.h), is at
-// least its cost between the two ends' L, and a node where L_d is not posable holds no state. A
-// backward Dijkstra from the goal with those edge floors is admissible and consistent; its
-// maximum with the S-only table (search/cost_to_go.h) is the replan's heuristic. The search's
-// labels, and so its plan, are the plain search's: a consistent heuristic changes only which
-// states are expanded before the goal (tested: tests/pipeline/drift_bound_test.cc).
+// Why those nodes hold no state. The modes of an edge are those of its end node (docs/model.md
+// section 3), so every edge into an *INS-only* node (of the run's navigation modes only INS is
+// available there, and no wall is in range for wall following) is flown INS-only under waypoint
+// tracking. Under the joint execution model such an edge maps the joint covariance J of
+// [e; x~] by a fixed congruence plus the edge's noise, J' = T J T^T + Q (the run transfers of
+// docs/performance.md, tabled by the move's duration), which keeps the Loewner order; so the last
+// d edges of a path, all into INS-only nodes, leave at least what they produce from J = 0,
+// whatever came before. At a node whose chains of INS-only nodes from any other node (or from K)
+// are at least d edges long, E_X >= sigma2(d) I, sigma2(d) a lower bound on the smallest
+// eigenvalue of that E_X over every sequence of d lattice moves (an induction over the moves'
+// durations, drift_bound.cc). Every augmented ellipsoid contains S + 4 E_X (docs/model.md
+// section 6), so where S + 4 sigma2(d) I is not posable no belief is: the node is blocked. The
+// table is infinite there and wherever the goal is cut off by blocked nodes (a flood over the
+// lattice's moves, a relaxation of the search's edges), and the S-only table elsewhere: still
+// admissible and consistent, so the search's labels, and its plan, are the plain replan's; only
+// the states it expands change (tests/pipeline/drift_bound_test.cc).
 //
 // Where it does not apply (nullopt: the replan keeps the S-only table): the `paper` execution
 // model (its Euler step of E is not a congruence), the bias-state filter, guidance modes beyond
-// waypoint and wall following, a run without INS, or moves of equal duration whose INS transfers
-// differ (then the duration classes below would not cover every sequence).
+// waypoint and wall following, a run without INS or waypoint tracking, moves of one duration
+// whose INS transfers differ. When no node is blocked the table is not built (`table` empty).
 #pragma once
 
 #include <cstdint>
@@ -43,12 +42,11 @@ namespace corridor::internal {
 inline constexpr int kDriftDepth = 32;
 
 struct DriftBound {
-  // The table; none when no node is blocked (the S-only table then serves: the edge floors alone
-  // change too little to pay for the Dijkstra).
-  std::optional<CostToGo> table;
-  std::vector<double> sigma2_m2;  // sigma2(d), d = 0 .. kDriftDepth (sigma2(0) = 0)
+  std::optional<CostToGo> table;  // none when no node is blocked: the S-only table serves
+  // sigma2(d), m^2, d = 0 .. the deepest chain found (at most kDriftDepth); sigma2(0) = 0.
+  std::vector<double> sigma2_m2;
   std::size_t ins_only_nodes = 0;
-  std::size_t blocked_nodes = 0;  // INS-only nodes where L_d is not posable
+  std::size_t blocked_nodes = 0;  // INS-only nodes where S + 4 sigma2(d) I is not posable
 };
 
 // `context` is the replan's (edited availability maps, start at K, the S-only table); `modes` the

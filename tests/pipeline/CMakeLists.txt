@@ -6,3 +6,8 @@ corridor_add_test(pipeline_test
 corridor_add_test(pipeline_replan_test
   SOURCES replan_test.cc observation_test.cc
   DEPENDS corridor::pipeline corridor::io corridor::simulation)
+# The event-aware cost-to-go of a replan (its private header, src/pipeline/drift_bound.h).
+corridor_add_test(pipeline_drift_bound_test
+  SOURCES drift_bound_test.cc
+  DEPENDS corridor::pipeline corridor::io)
+target_include_directories(pipeline_drift_bound_test PRIVATE ${PROJECT_SOURCE_DIR}/src)
