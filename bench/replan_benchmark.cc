@@ -6,10 +6,13 @@
 //   Scratch/<scenario>/<event>: the same replan by a planner that has nothing: a new session
 //     (map, availability maps, distance field, cost-to-go), then the replan.
 //   Prepared/<scenario>/gps-lost: the replan given the same replan prepared ahead of the event.
-// Events: `none` (the rest of the plan still flies: kept, no search) and `gps-lost` (GPS lost
+// Events: `none` (the rest of the plan still flies: kept, no search), `gps-lost` (GPS lost
 // everywhere from the node on: a search), exact and weighted (`/w=2`: the search from K with
-// PlannerOptions::suboptimality 2, a plan costing at most twice the exact one's). Medians of
-// repetitions are what docs/replanning.md reports.
+// PlannerOptions::suboptimality 2, a plan costing at most twice the exact one's), and
+// `gps-lost,mode-failed:optical_flow` (GPS and optical flow lost everywhere). `/plain`: the same
+// replan without the event-aware cost-to-go (ReplanRequest::drift_bound false: the S-only
+// table, the search before issue 18's bound), in the same run. Medians of repetitions are what
+// docs/replanning.md reports.
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
@@ -47,13 +50,16 @@ const Prepared* prepared(const std::string& name) {
   return slot.get();
 }
 
-// `event` is `none`, or an event text with an optional `/w=W` for a weighted search from K.
+// `event` is `none`, or an event text with an optional `/w=W` for a weighted search from K or
+// `/plain` for the search with the S-only table.
 ReplanRequest request_for(const Plan& plan, const std::string& event) {
   ReplanRequest request;
   request.at_node = plan.smoothed.nodes.size() / 3;
-  const std::size_t slash = event.find("/w=");
+  const std::size_t slash = event.find('/');
   const std::string text = event.substr(0, slash);
-  if (slash != std::string::npos) request.search.suboptimality = std::stod(event.substr(slash + 3));
+  const std::string option = slash == std::string::npos ? "" : event.substr(slash + 1);
+  if (option.starts_with("w=")) request.search.suboptimality = std::stod(option.substr(2));
+  request.drift_bound = option != "plain";
   if (text != "none") request.observations = *parse_observations(text);
   return request;
 }
@@ -130,8 +136,11 @@ const bool registered = [] {
   for (const char* scenario : {"wall", "gap", "canyon", "field", "downtown"}) {
     const std::string name = scenario;
     const bool large = name == "downtown";
-    for (const char* event : {"none", "gps-lost", "gps-lost/w=2"}) {
+    for (const char* event :
+         {"none", "gps-lost", "gps-lost/plain", "gps-lost/w=2", "gps-lost,mode-failed:optical_flow",
+          "gps-lost,mode-failed:optical_flow/plain"}) {
       for (const bool scratch : {false, true}) {
+        if (scratch && std::string(event).ends_with("/plain")) continue;  // Scratch/<event>
         auto* b = benchmark::RegisterBenchmark(
             ((scratch ? "Scratch/" : "Replan/") + name + "/" + event).c_str(),
             scratch ? BM_Scratch : BM_Replan, name, std::string(event));
