@@ -56,8 +56,8 @@ struct ReplanRequest {
 
 struct ReplanResult {
   Plan plan;
-  bool kept = false;       // the rest of the original plan was kept (no search)
-  bool prepared = false;   // ReplanRequest::prepared was valid and returned (no search)
+  bool kept = false;      // the rest of the original plan was kept (no search)
+  bool prepared = false;  // ReplanRequest::prepared was valid and returned (no search)
   // The search from K ran with the event-aware cost-to-go; INS-only nodes it found and those of
   // them where no belief fits (no state can be there).
   bool drift_bound = false;
