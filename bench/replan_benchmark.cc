@@ -73,6 +73,8 @@ void BM_Replan(benchmark::State& state, const std::string& name, const std::stri
   const ReplanSession replanner(*p->session);
   const ReplanRequest request = request_for(p->plan, event);
   bool kept = false;
+  bool found = false;
+  double expanded = 0.0;
   for (auto _ : state) {
     Result<ReplanResult> result = replanner.replan(p->plan, request);
     if (!result) {
@@ -80,9 +82,14 @@ void BM_Replan(benchmark::State& state, const std::string& name, const std::stri
       return;
     }
     kept = result->kept;
+    found = result->plan.status == PlanStatus::kFound;
+    expanded = double(result->plan.stats.expanded);
     benchmark::DoNotOptimize(result->plan.smoothed.cost_m3);
   }
   state.counters["kept"] = kept ? 1 : 0;
+  // found 0: the answer is no_path (downtown after GPS loss: it must stay no_path).
+  state.counters["found"] = found ? 1 : 0;
+  state.counters["expanded"] = expanded;
 }
 
 // The replan with the same replan prepared ahead of the event (ReplanRequest::prepared, made once
