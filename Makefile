@@ -96,12 +96,13 @@ replan-check: build
 	@timeout 3600 scripts/replan_check.py $(CORRIDOR) results/replan $(REPLAN_RUNS) $(SUITE) \
 	  scenarios/delfshaven.yaml
 
-# Chance constraint (issue 17, docs/risk.md): 2-sigma and --risk plans flown RISK_RUNS times per
-# scenario of the suite; results/risk/risk-check.md. Each plan and simulation has a timeout.
+# Chance constraint (issue 17, docs/risk.md): 2-sigma and --risk R plans flown RISK_RUNS times
+# (and at least 100 / R times) per scenario of the suite and real city; results/risk/risk-check.md.
+# Each plan and simulation has a timeout.
 RISK_RUNS ?= 10000
 risk-check: build
-	@timeout 7200 scripts/risk_check.py $(CORRIDOR) results/risk $(RISK_RUNS) 300 600 $(SUITE) \
-	  -- 1e-2 3e-3 1e-3
+	@timeout 10800 scripts/risk_check.py $(CORRIDOR) results/risk $(RISK_RUNS) 300 600 $(SUITE) \
+	  $(CITIES) -- 1e-2 3e-3 1e-3
 
 clean:
 	rm -rf $(BUILD)

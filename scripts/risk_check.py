@@ -7,6 +7,11 @@ the plan's bound, the observed collision rate and its exact (Clopper-Pearson) 95
 and whether the interval's upper end lies below R. Every command runs under a timeout, so the
 check ends; a plan that is not found within it is a row saying so.
 
+A plan for the limit R flies at least 100 / R flights (RUNS at the least): fewer cannot confirm
+it. With the true rate at 0.7 R, the interval's upper end is expected below R only from about
+30 / R flights (10 000 flights cannot confirm R = 1e-3 for a plan whose true rate is 7e-4,
+docs/risk.md); 100 / R confirms rates up to about 0.8 R. The simulation's timeout grows with it.
+
 usage: risk_check.py CORRIDOR OUTDIR RUNS PLAN_TIMEOUT_S SIM_TIMEOUT_S SCENARIO... [-- R...]
 """
 import json
@@ -99,9 +104,11 @@ def main():
             row["cost"] = path.get("cost_m3")
             row["length"] = path.get("length_m")
             report = os.path.join(outdir, f"{name}-{tag}-sim")
+            flights = runs if limit is None else max(runs, math.ceil(100.0 / float(limit)))
             rc, out, sim_s = run([corridor, "simulate", plan_file, "--scenario", scenario,
-                                  "--runs", str(runs), "--threads", "2", "-q", "--no-baseline",
-                                  "--trajectories", "0", "-o", report], sim_timeout)
+                                  "--runs", str(flights), "--threads", "2", "-q", "--no-baseline",
+                                  "--trajectories", "0", "-o", report],
+                                 sim_timeout * flights / runs)
             row["sim_s"] = sim_s
             if rc is None or not os.path.exists(report + ".json"):
                 row["status"] = "simulation timeout" if rc is None else "simulation exit %s" % rc
@@ -119,8 +126,8 @@ def main():
         return "%.3f %%" % (100.0 * x)
 
     lines = ["# Chance constraint: Monte Carlo check (`make risk-check`)", "",
-             f"TEST4, joint model, {runs} flights per plan (`corridor simulate`, seed 1, nominal "
-             "filter). Interval: exact Clopper-Pearson 95 %. `bound` is the plan's "
+             f"TEST4, joint model, {runs} flights per plan and at least 100 / R for a limit R "
+             "(`corridor simulate`, seed 1, nominal filter). Interval: exact Clopper-Pearson 95 %. `bound` is the plan's "
              "`stats.risk_bound` (docs/model.md section 8b); `ok` says whether the interval's "
              "upper end lies below the limit R.", "",
              "| scenario | plan | bound | collisions | rate | 95 % interval | upper < R | "
