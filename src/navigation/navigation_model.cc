@@ -7,7 +7,8 @@
 
 #include "corridor/core/symmetrize.h"
 
-// The measurement models and the EKF of MODEL.md section 4, on the nominal trajectory of an edge.
+// The measurement models and the EKF of docs/model.md section 4, on the nominal trajectory of an
+// edge.
 //
 // Every measurement row is linearized on the edge's nominal trajectory (SubStep), never on an
 // estimate, so the covariance a plan predicts depends only on the plan. Rows are written over

@@ -12,7 +12,7 @@ namespace corridor {
 namespace {
 
 // Whether `mode` may be flown on the leg into `to` under `maps`: at every lattice node the leg
-// passes near (the planner's rule for smoothed segments, MODEL.md section 9).
+// passes near (the planner's rule for smoothed segments, docs/model.md section 9).
 bool navigation_holds(const AvailabilityMaps& maps, const NodeIndex& from, const NodeIndex& to,
                       NavigationMode mode) {
   const LatticeGeometry& g = maps.geometry();

@@ -1,5 +1,5 @@
 // Navigation modes: how the localization covariance P evolves along an edge (paper section III,
-// MODEL.md sections 3 and 4).
+// docs/model.md sections 3 and 4).
 //
 // Every mode shares the INS prediction of a double integrator driven by noisy acceleration; the
 // modes differ in the measurement that corrects it: none (INS-only), GPS position and velocity,
@@ -26,7 +26,7 @@
 
 namespace corridor {
 
-// Noise and timing of the navigation filter; defaults are MODEL.md's benchmark values.
+// Noise and timing of the navigation filter; defaults are docs/model.md's benchmark values.
 struct NavigationParams {
   double substep_s = 0.1;         // h_max: edges are split into ceil(T / substep_s) sub-steps
   double accel_std = 1.0;         // m/s^2, the INS acceleration noise (Qa = accel_std^2 I)
@@ -43,7 +43,7 @@ struct NavigationParams {
       ModeParameterValues::defaults(ModeParameter::Section::kNoise);
 };
 
-// Where the vehicle nominally is during one sub-step of an edge (MODEL.md section 3).
+// Where the vehicle nominally is during one sub-step of an edge (docs/model.md section 3).
 struct SubStep {
   int index = 1;                      // i = 1..n within the edge
   double h = 0.1;                     // sub-step length, s
@@ -69,7 +69,7 @@ class MeasurementModel {
   virtual void append_measurements(const SubStep& s, std::vector<ScalarMeasurement>& out) const = 0;
 };
 
-// The model of each mode (MODEL.md section 4), one class per mode in
+// The model of each mode (docs/model.md section 4), one class per mode in
 // src/modes/<name>/measurement.cc (docs/extending.md):
 //  - kIns: no measurement.
 //  - kGps: the six rows of H = I6 when s.index % gps_period_substeps == 0 (a period < 1 counts as
@@ -115,7 +115,7 @@ struct FilterTransfer {
   std::vector<FilterGain<N>>* gains = nullptr;
 };
 
-// The EKF of MODEL.md section 4 for a state of dimension N (6 or 9).
+// The EKF of docs/model.md section 4 for a state of dimension N (6 or 9).
 template <int N>
 class NavigationFilter {
  public:

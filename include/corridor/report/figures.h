@@ -21,7 +21,7 @@
 //    translucent; along an edge E_X is interpolated linearly between its nodes;
 //  - the outline of the augmented corridor: the union of the projected augmented ellipsoids,
 //    M = augmented_shape(E_X, safety_shape(safety distance)) at the nodes and M interpolated
-//    linearly along each edge, exactly the swept set MODEL.md section 6 checks; thin line;
+//    linearly along each edge, exactly the swept set docs/model.md section 6 checks; thin line;
 //  - start and goal (labelled in the top view) and landmarks (beneath the paths: on the ground).
 // A panel of a plan that was not found draws the map, any partial path it holds, and a note with
 // its status and message. The side view's vertical exaggeration is the smallest integer (at most

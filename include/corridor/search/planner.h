@@ -29,7 +29,7 @@
 
 namespace corridor {
 
-// How many labels a state keeps (MODEL.md section 8, docs/model.md "Multi-label search").
+// How many labels a state keeps (docs/model.md sections 8 and 8a, "Multi-label search").
 //  - kSingle: the paper's search, the cheapest label per state (the default).
 //  - kPareto: every label no other label at its state dominates: cost no higher, accumulated
 //    risk no higher, and the joint covariance [P C^T; C E] no larger in the positive
