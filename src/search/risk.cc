@@ -73,10 +73,10 @@ CollisionRiskBound::CollisionRiskBound(const PlanningContext& context)
       geometry_(&context.geometry()),
       reach_shape_(reach_shape(safety_shape(context.scenario.vehicle.safety_distance),
                                context.map.occupied_cell_half_extent())),
-      s_max_(std::sqrt(std::max(
-          0.0, Eigen::SelfAdjointEigenSolver<Mat3>(reach_shape_, Eigen::EigenvaluesOnly)
-                   .eigenvalues()
-                   .maxCoeff()))) {
+      s_max_(std::sqrt(
+          std::max(0.0, Eigen::SelfAdjointEigenSolver<Mat3>(reach_shape_, Eigen::EigenvaluesOnly)
+                            .eigenvalues()
+                            .maxCoeff()))) {
   if (field_ == nullptr) {
     own_ = std::make_unique<DistanceFieldSafetyTest>(context.map);
     field_ = own_.get();

@@ -9,8 +9,8 @@
 // planner, which is optimal only when cost-to-come fully orders the beliefs.
 //
 // Outcomes are values: a `SearchResult` whose status is found, no_path (with a reason a person can
-// act on) or budget_exceeded (with the path to the state closest to the goal). Ties in the open list
-// are broken by (f, h, state id), so the same input always gives the same plan.
+// act on) or budget_exceeded (with the path to the state closest to the goal). Ties in the open
+// list are broken by (f, h, state id), so the same input always gives the same plan.
 //
 // Thread safety: `solve` is const and may run concurrently on the same planner.
 #pragma once
@@ -88,9 +88,9 @@ std::string budget_words(PlanReason reason, const PlannerOptions& options);
 struct SearchResult {
   PlanStatus status = PlanStatus::kNoPath;
   PlanReason reason = PlanReason::kSearchExhausted;
-  std::string message;           // why, when not found
-  ModeSet modes;                 // the modes searched: the run's set within the vehicle's
-  std::vector<PathStep> path;    // start to goal (found), or to the closest state (budget)
+  std::string message;         // why, when not found
+  ModeSet modes;               // the modes searched: the run's set within the vehicle's
+  std::vector<PathStep> path;  // start to goal (found), or to the closest state (budget)
   PlanStats stats;
 };
 

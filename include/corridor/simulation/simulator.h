@@ -1,10 +1,11 @@
 // Monte Carlo flight of the closed loop along a Flight: true motion, simulated sensors, the
 // navigation filter filtering them and the guidance law acting on its estimate or on the wall
-// readings, at the sub-steps of docs/model.md section 3. An implementation of the vehicle, not of the
-// covariance models: nothing here reads P or E of a model.
+// readings, at the sub-steps of docs/model.md section 3. An implementation of the vehicle, not of
+// the covariance models: nothing here reads P or E of a model.
 //
 // One run, per leg A -> B (n = ceil(T / h_max) sub-steps of h = T / n, reference
-// X*_i = A + (i/n)(B - A), V* = V0 u), per sub-step i = 1..n, in the order of docs/model.md section 5:
+// X*_i = A + (i/n)(B - A), V* = V0 u), per sub-step i = 1..n, in the order of docs/model.md
+// section 5:
 //  1. guidance command from the readings at the start of the sub-step, by the leg's guidance
 //     mode's simulated loop (simulated_guidance.h, src/modes/<name>/simulated_guidance.cc),
 //     prepared once per leg with the leg's reference; the registered laws:
@@ -58,8 +59,8 @@ namespace corridor {
 // Where the vehicle's filter linearizes its measurements (GPS is linear: no difference).
 enum class FilterLinearization {
   // On the plan's reference (nominal position and V0 u at the sub-step): the linearized Kalman
-  // filter of docs/model.md section 4, whose gains are the planner's, applied to the real, nonlinear
-  // readings. The default: it flies the filter the plan's P describes.
+  // filter of docs/model.md section 4, whose gains are the planner's, applied to the real,
+  // nonlinear readings. The default: it flies the filter the plan's P describes.
   kNominal,
   // At the filter's own prior estimate of the sub-step: an extended Kalman filter. With the
   // benchmark's accelerometer noise its optical-flow scale (height and speed) drifts: the
