@@ -174,10 +174,6 @@ namespace {
 
 bool has_cells(const Vec3& h) { return h.maxCoeff() > 0.0; }
 
-Mat3 widened_pose(const Mat3& M, const Vec3& h) {
-  return has_cells(h) ? cell_widened_shape(M, h, cell_trace_optimal_p(M, h)) : M;
-}
-
 // Both ends of an edge widened with one p (safety.h: the widening then commutes with the
 // interpolation of the swept test).
 std::pair<Mat3, Mat3> widened_edge(const Mat3& M_a, const Mat3& M_b, const Vec3& h) {
@@ -189,7 +185,7 @@ std::pair<Mat3, Mat3> widened_edge(const Mat3& M_a, const Mat3& M_b, const Vec3&
 }  // namespace
 
 bool DistanceFieldSafetyTest::certainly_posable(const Vec3& c, const Mat3& shape) const {
-  const Mat3 M = widened_pose(shape, cell_half_extent_);
+  const Mat3 M = cell_widened_pose(shape, cell_half_extent_);
   // The ellipsoid lies strictly inside the ball of radius clearance about c, so even a node on
   // the ellipsoid's (inclusive) boundary would be closer than the nearest occupied node.
   return safety_internal::positive_definite(M) &&
@@ -197,7 +193,7 @@ bool DistanceFieldSafetyTest::certainly_posable(const Vec3& c, const Mat3& shape
 }
 
 bool DistanceFieldSafetyTest::certainly_not_posable(const Vec3& c, const Mat3& shape) const {
-  const Mat3 M = widened_pose(shape, cell_half_extent_);
+  const Mat3 M = cell_widened_pose(shape, cell_half_extent_);
   // The nearest occupied node is within the ball of radius clearance_upper_at(c), which lies
   // strictly inside the ellipsoid.
   return safety_internal::ball_inside_shape(M, clearance_upper_at(c));
@@ -224,7 +220,7 @@ bool DistanceFieldSafetyTest::raw_certainly_sweep_clear(const Vec3& a, const Mat
 
 bool DistanceFieldSafetyTest::posable(const Vec3& c, const Mat3& M) const {
   if (!has_cells(cell_half_extent_)) return raw_posable(c, M);
-  return raw_posable(c, widened_pose(M, cell_half_extent_));
+  return raw_posable(c, cell_widened_pose(M, cell_half_extent_));
 }
 
 bool DistanceFieldSafetyTest::raw_posable(const Vec3& c, const Mat3& M) const {

@@ -149,9 +149,7 @@ ExactSafetyTest::ExactSafetyTest(const OccupancyMap& map, bool widen_for_cells)
       next_occupied_(safety_internal::next_occupied_index(map)) {}
 
 bool ExactSafetyTest::posable(const Vec3& c, const Mat3& M) const {
-  if (!(cell_half_extent_.maxCoeff() > 0.0)) return raw_posable(c, M);
-  return raw_posable(
-      c, cell_widened_shape(M, cell_half_extent_, cell_trace_optimal_p(M, cell_half_extent_)));
+  return raw_posable(c, cell_widened_pose(M, cell_half_extent_));
 }
 
 bool ExactSafetyTest::sweep_clear(const Vec3& a, const Mat3& M_a, const Vec3& b,

@@ -29,6 +29,11 @@ Mat3 cell_widened_shape(const Mat3& M, const Vec3& cell_half_extent, double p) {
   return (1.0 + 1.0 / p) * M + (1.0 + p) * B;
 }
 
+Mat3 cell_widened_pose(const Mat3& M, const Vec3& cell_half_extent) {
+  if (!(cell_half_extent.maxCoeff() > 0.0)) return M;
+  return cell_widened_shape(M, cell_half_extent, cell_trace_optimal_p(M, cell_half_extent));
+}
+
 double cell_trace_optimal_p(const Mat3& M, const Vec3& cell_half_extent) {
   const double trace_cell = 3.0 * cell_half_extent.squaredNorm();
   const double trace_shape = M.trace();

@@ -44,11 +44,6 @@ double band(double level, double delta, double var) {
   return std::max(0.0, tail_at(level - delta, var) - tail_at(level, var));
 }
 
-Mat3 reach_shape(const Mat3& S, const Vec3& cell_half_extent) {
-  if (!(cell_half_extent.maxCoeff() > 0.0)) return S;
-  return cell_widened_shape(S, cell_half_extent, cell_trace_optimal_p(S, cell_half_extent));
-}
-
 }  // namespace
 
 double upcrossing_rate(double level, double level_rate, double var_z, double var_dz,
@@ -71,8 +66,8 @@ double upcrossing_rate(double level, double level_rate, double var_z, double var
 CollisionRiskBound::CollisionRiskBound(const PlanningContext& context)
     : field_(dynamic_cast<const DistanceFieldSafetyTest*>(&context.safety)),
       geometry_(&context.geometry()),
-      reach_shape_(reach_shape(safety_shape(context.scenario.vehicle.safety_distance),
-                               context.map.occupied_cell_half_extent())),
+      reach_shape_(cell_widened_pose(safety_shape(context.scenario.vehicle.safety_distance),
+                                     context.map.occupied_cell_half_extent())),
       s_max_(std::sqrt(
           std::max(0.0, Eigen::SelfAdjointEigenSolver<Mat3>(reach_shape_, Eigen::EigenvaluesOnly)
                             .eigenvalues()

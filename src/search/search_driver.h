@@ -356,6 +356,10 @@ class SearchDriver {
     const Vec3 pb = pa + moves_[std::size_t(static_cast<unsigned char>(entry.move))].delta_m;
     // Once per move and mode, and only when a state of that mode is relaxed.
     MoveReferences references(context_.availability, g_, pa, nb);
+    // The planes of the edge into the parent (the risk bound's entry term): the same for every
+    // state of the move, found at the first edge that needs them.
+    std::optional<EdgePlanes> previous;
+    bool previous_found = false;
     // Each state is relaxed once here, so whether it can take a label was settled above.
     for (int k = 0; k < count; ++k) {
       const StateId state = states[std::size_t(k)];
@@ -382,8 +386,12 @@ class SearchDriver {
       if (!context_.safety.sweep_clear(pa, from.shape, pb, shape)) continue;
       if constexpr (Store::kLabelSets) {
         if (risk_) {
-          candidate.risk = parent.risk + edge_risk(entry.label, from, from_node, nb, nav, guid,
-                                                   reference, pa, pb);
+          if (!previous_found) {
+            previous = planes_into(entry.label, pa);
+            previous_found = true;
+          }
+          candidate.risk = parent.risk + edge_risk(from, from_node, nb, nav, guid, reference, pa,
+                                                   pb, previous ? &*previous : nullptr);
           if (!(candidate.risk <= *options_.risk)) continue;
           if (store_.dominated(state, candidate)) continue;
         }
@@ -395,25 +403,26 @@ class SearchDriver {
     }
   }
 
+  // The faces of the edge into a label's node, recomputed from its geometry (the entry term of
+  // search/risk.h); none for the root.
+  std::optional<EdgePlanes> planes_into(std::int32_t label, const Vec3& position) const {
+    const std::int32_t parent = store_.label(label).parent;
+    if (parent == kNoLabel) return std::nullopt;
+    return risk_->bound().planes(g_.position(store_.label(parent).node), position);
+  }
+
   // The edge's collision bound from its traced sub-steps (a traced copy: the label's belief is
-  // the untraced one that evaluate_path reproduces bit for bit); the faces of the edge into the
-  // parent are recomputed from its geometry (the entry term of search/risk.h).
-  double edge_risk(std::int32_t from_label, const StoredBelief<N>& from, NodeId from_node,
-                   NodeId nb, NavigationMode nav, GuidanceMode guid,
-                   const std::optional<GuidanceReference>& reference, const Vec3& pa,
-                   const Vec3& pb) {
-    const std::int32_t grandparent = store_.label(from_label).parent;
-    std::optional<EdgePlanes> previous;
-    if (grandparent != kNoLabel) {
-      previous = risk_->bound().planes(g_.position(store_.label(grandparent).node), pa);
-    }
+  // the untraced one that evaluate_path reproduces bit for bit).
+  double edge_risk(const StoredBelief<N>& from, NodeId from_node, NodeId nb, NavigationMode nav,
+                   GuidanceMode guid, const std::optional<GuidanceReference>& reference,
+                   const Vec3& pa, const Vec3& pb, const EdgePlanes* previous) {
     return *risk_->edge(
         pa, pb, from.belief,
         [&](Belief<N>& traced, std::vector<Belief<N>>* sub_steps) {
           evaluator_.propagate_along(from_node, nb, nav, guid, reference, traced, sub_steps);
           return true;
         },
-        previous ? &*previous : nullptr);
+        previous);
   }
 
   std::vector<PathStep> trace(std::int32_t label) const {
@@ -448,21 +457,17 @@ class SearchDriver {
       return "the goal is unreachable even with no uncertainty: the safety distance alone blocks "
              "every route (reduce vehicle.safety_distance or move the start or goal)";
     }
-    return "the goal is unreachable with modes " + modes_.name +
-           ": every route either needs a mode this set lacks where it is available, or "
-           "accumulates more uncertainty than its passages allow (try a larger mode set, e.g. "
-           "TEST4)";
+    return "the goal is unreachable with modes " + modes_.name + kNeedsMoreModes;
   }
+
+  static constexpr const char* kNeedsMoreModes =
+      ": every route either needs a mode this set lacks where it is available, or accumulates "
+      "more uncertainty than its passages allow (try a larger mode set, e.g. TEST4)";
 
   // Why the label search found nothing, the risk limit included.
   std::string unreachable_within_limits(NodeId start) {
     std::string message = "the goal is unreachable with modes " + modes_.name;
-    if (!risk_) {
-      return message +
-             ": every route either needs a mode this set lacks where it is available, or "
-             "accumulates more uncertainty than its passages allow (try a larger mode set, e.g. "
-             "TEST4)";
-    }
+    if (!risk_) return message + kNeedsMoreModes;
     message += " within the risk limit " + format_probability(*options_.risk);
     // The start belief alone: no flight from it can have a smaller bound.
     const Mat6& start_E = store_.belief(0).belief.E;

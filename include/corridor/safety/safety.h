@@ -42,6 +42,9 @@ Mat3 safety_shape(const Vec3& safety_distance);
 // `cell_trace_optimal_p(M, h)` = sqrt(tr M / tr B) minimizes the widened trace. h = 0 returns M.
 Mat3 cell_widened_shape(const Mat3& M, const Vec3& cell_half_extent, double p);
 double cell_trace_optimal_p(const Mat3& M, const Vec3& cell_half_extent);
+// A pose's shape as the safety tests check it: M widened with its trace-optimal p, or M itself
+// when nodes are points (h = 0).
+Mat3 cell_widened_pose(const Mat3& M, const Vec3& cell_half_extent);
 
 // min over t in [0, 1] of (x - c(t))^T M(t)^-1 (x - c(t)), c and M interpolated linearly from
 // (a, M_a) to (b, M_b). The function of t is convex (matrix-fractional), so the minimum is found
