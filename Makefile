@@ -102,7 +102,7 @@ replan-check: build
 RISK_RUNS ?= 10000
 risk-check: build
 	@timeout 10800 scripts/risk_check.py $(CORRIDOR) results/risk $(RISK_RUNS) 300 600 $(SUITE) \
-	  $(CITIES) -- 1e-2 3e-3 1e-3
+	  $(CITIES) -- 1e-2 3e-3 1e-3 --curve 1e-1 3e-2 5e-3 2e-3
 
 clean:
 	rm -rf $(BUILD)
