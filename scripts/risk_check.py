@@ -128,7 +128,7 @@ def curve_figure(curves, width=640, height=400):
     hi = math.ceil(math.log10(max(p["limit"] for p in points)))
     hi = max(hi, lo + 1)
     y_hi = max(1.05, max(p["cost_ratio"] for p in points) * 1.02)
-    y_lo = 1.0
+    y_lo = min(1.0, min(p["cost_ratio"] for p in points) * 0.98)
     w, h = width - left - right, height - top - bottom
 
     def x_of(limit):  # larger R to the left: stricter limits to the right
@@ -146,9 +146,12 @@ def curve_figure(curves, width=640, height=400):
         x = x_of(10.0 ** e)
         out.append(f'<line x1="{x:.1f}" y1="{top}" x2="{x:.1f}" y2="{top + h}" stroke="#ddd"/>')
         out.append(f'<text x="{x:.1f}" y="{top + h + 16}" text-anchor="middle">1e{e}</text>')
-    steps = 5
-    for i in range(steps + 1):
-        ratio = y_lo + (y_hi - y_lo) * i / steps
+    step = next((t for t in (0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1.0, 2.0, 5.0, 10.0)
+                 if (y_hi - y_lo) / t <= 6), 10.0 ** math.ceil(math.log10((y_hi - y_lo) / 6)))
+    y_lo = step * math.floor(y_lo / step + 1e-9)
+    y_hi = y_lo + step * math.ceil((y_hi - y_lo) / step - 1e-9)
+    for i in range(int(round((y_hi - y_lo) / step)) + 1):
+        ratio = y_lo + step * i
         y = y_of(ratio)
         out.append(f'<line x1="{left}" y1="{y:.1f}" x2="{left + w}" y2="{y:.1f}" stroke="#eee"/>')
         out.append(f'<text x="{left - 6}" y="{y + 4:.1f}" text-anchor="end">{ratio:.2f}</text>')
