@@ -280,6 +280,9 @@ def main():
     with open(os.path.join(outdir, "risk-check.md"), "w") as f:
         f.write("\n".join(lines) + "\n")
     print("\n".join(lines))
+    with open(os.path.join(outdir, "risk-check.json"), "w") as f:
+        json.dump(rows, f, indent=1, sort_keys=True)
+        f.write("\n")
     curve_rows = risk_cost_curve(rows)
     with open(os.path.join(outdir, "risk-cost.md"), "w") as f:
         f.write("\n".join(curve_table(curve_rows)) + "\n")
