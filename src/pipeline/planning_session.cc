@@ -159,8 +159,10 @@ Plan plan_in_context(const PlanningContext& context, const PlannerOptions& optio
   plan.raw = std::move(raw.path);
   if (plan.status == PlanStatus::kFound) {
     if (options.smooth) {
+      SmoothingOptions smoothing;
+      smoothing.risk_limit = options.risk;
       SmoothingResult smoothed =
-          smooth_path(context, search.path, search.modes, options.execution_model);
+          smooth_path(context, search.path, search.modes, options.execution_model, smoothing);
       plan.smoothed = std::move(smoothed.evaluation.path);
       keep_raw_unless_smoothing_pays(context, options, search.path, smoothed.steps, plan);
     } else {

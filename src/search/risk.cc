@@ -71,7 +71,9 @@ CollisionRiskBound::CollisionRiskBound(const PlanningContext& context)
       s_max_(std::sqrt(
           std::max(0.0, Eigen::SelfAdjointEigenSolver<Mat3>(reach_shape_, Eigen::EigenvaluesOnly)
                             .eigenvalues()
-                            .maxCoeff()))) {
+                            .maxCoeff()))),
+      // A lattice move spans at most one step per axis; the margin keeps every move one piece.
+      max_piece_m_(context.geometry().resolution.norm() * (1.0 + 1e-9)) {
   if (field_ == nullptr) {
     own_ = std::make_unique<DistanceFieldSafetyTest>(context.map);
     field_ = own_.get();
@@ -145,6 +147,35 @@ EdgePlanes CollisionRiskBound::planes(const Vec3& a, const Vec3& b) const {
 double CollisionRiskBound::edge(const Vec3& a, const Vec3& b, double duration_s,
                                 std::span<const Mat6> E, const EdgePlanes* previous,
                                 EdgePlanes* out) const {
+  // A lattice move is one track. A longer edge (a smoothed shortcut) is charged as consecutive
+  // pieces no longer than a move, each with the faces near it: one plane read off the edge's
+  // closest point would stand for every obstacle along a long edge (a wall's plane carried back
+  // to the start, where E is widest; a second building not covered at all).
+  const std::size_t n = E.size() >= 2 ? E.size() - 1 : 0;
+  const auto pieces = std::size_t(std::ceil((b - a).norm() / max_piece_m_));
+  if (pieces <= 1 || n < 2) return track(a, b, duration_s, E, previous, out);
+  const std::size_t count = std::min(pieces, n);
+  std::array<EdgePlanes, 2> faces{};
+  const EdgePlanes* before = previous;
+  double total = 0.0;
+  std::size_t j0 = 0;
+  for (std::size_t piece = 1; piece <= count; ++piece) {
+    const std::size_t j1 = piece * n / count;  // pieces end on samples
+    const Vec3 pa = a + (double(j0) / double(n)) * (b - a);
+    const Vec3 pb = a + (double(j1) / double(n)) * (b - a);
+    EdgePlanes& here = faces[piece % 2];
+    total += track(pa, pb, duration_s * double(j1 - j0) / double(n), E.subspan(j0, j1 - j0 + 1),
+                   before, &here);
+    before = &here;
+    j0 = j1;
+  }
+  if (out != nullptr) *out = *before;
+  return total;
+}
+
+double CollisionRiskBound::track(const Vec3& a, const Vec3& b, double duration_s,
+                                 std::span<const Mat6> E, const EdgePlanes* previous,
+                                 EdgePlanes* out) const {
   const EdgePlanes here = planes(a, b);
   if (out != nullptr) *out = here;
   if (E.size() < 2) return 1.0;

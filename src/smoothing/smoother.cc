@@ -1,8 +1,12 @@
 #include "corridor/smoothing/smoother.h"
 
+#include <algorithm>
+#include <numeric>
 #include <optional>
+#include <tuple>
 
 #include "corridor/search/edge_evaluator.h"
+#include "corridor/search/risk.h"
 
 namespace corridor {
 namespace {
@@ -35,7 +39,12 @@ class Smoother {
  public:
   Smoother(const PlanningContext& context, std::span<const PathStep> raw, const ModeSet& modes,
            ExecutionModelKind kind, const SmoothingOptions& options)
-      : raw_(raw), modes_(modes), evaluator_(context, kind), options_(options) {}
+      : context_(context),
+        kind_(kind),
+        raw_(raw),
+        modes_(modes),
+        evaluator_(context, kind),
+        options_(options) {}
 
   // Greedy Theta*-like walk. From each kept node, every raw node j in line of sight (some pair
   // of modes can fly the segment) is a candidate when the rest of the raw path still flies from
@@ -73,8 +82,8 @@ class Smoother {
         bool any_segment = false;
         std::optional<Candidate> best_pair;
         for (const PathStep& pair : candidate_pairs(raw_[j], modes_)) {
-          internal::SegmentOutcome<N> flown = evaluator_.fly(anchor.step, anchor.belief,
-                                                             anchor.shape, pair);
+          internal::SegmentOutcome<N> flown =
+              evaluator_.fly(anchor.step, anchor.belief, anchor.shape, pair);
           if (!flown.ok()) continue;
           any_segment = true;
           const Anchor<N> end{pair, flown.belief, flown.shape};
@@ -82,7 +91,11 @@ class Smoother {
           if (!rest) continue;
           const double total = prefix_cost + flown.cost + *rest;
           if (total > cost_bound) continue;
-          if (!best_pair || total < best_pair->total) best_pair = Candidate{end, j, flown.cost, total};
+          if (options_.risk_limit) {
+            candidates.push_back(Candidate{end, j, flown.cost, total});
+          } else if (!best_pair || total < best_pair->total) {
+            best_pair = Candidate{end, j, flown.cost, total};
+          }
         }
         if (best_pair) candidates.push_back(std::move(*best_pair));
         // Theta*'s line of sight: once no pair can fly the segment at all, stop extending it.
@@ -95,8 +108,17 @@ class Smoother {
       double cheapest = candidates.front().total;
       for (const Candidate& c : candidates) cheapest = std::min(cheapest, c.total);
       const Candidate* chosen = nullptr;
-      for (const Candidate& c : candidates) {
-        if (c.total <= cheapest + step_tolerance) chosen = &c;  // the farthest such
+      if (options_.risk_limit) {
+        chosen = first_within_risk(candidates, cheapest + step_tolerance, kept);
+        if (chosen == nullptr) {
+          fallback = "no continuation from raw node " + std::to_string(a) +
+                     " keeps the collision bound within the limit";
+          return std::nullopt;
+        }
+      } else {
+        for (const Candidate& c : candidates) {
+          if (c.total <= cheapest + step_tolerance) chosen = &c;  // the farthest such
+        }
       }
       kept.push_back(chosen->end.step);
       prefix_cost += chosen->segment_cost;
@@ -107,6 +129,33 @@ class Smoother {
   }
 
  private:
+  // The smoother's preference under a risk limit: the candidates within the step tolerance of
+  // the cheapest first, farthest first and cheapest among equals, then the others in the same
+  // order; the first whose whole path (kept nodes, candidate, raw rest) has a collision bound
+  // within the limit. nullptr when none has.
+  template <class Candidate>
+  const Candidate* first_within_risk(const std::vector<Candidate>& candidates, double tolerated,
+                                     const std::vector<PathStep>& kept) {
+    std::vector<std::size_t> order(candidates.size());
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    const auto rank = [&](std::size_t i) {
+      const Candidate& c = candidates[i];
+      return std::tuple(c.total > tolerated, ~c.j, c.total);
+    };
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t x, std::size_t y) { return rank(x) < rank(y); });
+    std::vector<PathStep> steps;
+    for (const std::size_t i : order) {
+      const Candidate& c = candidates[i];
+      steps.assign(kept.begin(), kept.end());
+      steps.push_back(c.end.step);
+      steps.insert(steps.end(), raw_.begin() + std::ptrdiff_t(c.j) + 1, raw_.end());
+      const PathRisk risk = path_risk_bound(context_, steps, kind_);
+      if (risk.ok() && risk.bound <= *options_.risk_limit) return &c;
+    }
+    return nullptr;
+  }
+
   // Cost of flying the raw path from its node `j`, reached with `from`, to its end; nullopt when
   // some edge of it fails from that belief.
   std::optional<double> rest_cost(const Anchor<N>& from, std::size_t j) {
@@ -121,6 +170,8 @@ class Smoother {
     return cost;
   }
 
+  const PlanningContext& context_;
+  ExecutionModelKind kind_;
   std::span<const PathStep> raw_;
   ModeSet modes_;
   internal::EdgeEvaluator<N> evaluator_;
@@ -141,12 +192,14 @@ SmoothingResult smooth(const PlanningContext& context, std::span<const PathStep>
   };
   if (raw.size() <= 2) return keep_raw("nothing to shorten");
   std::string fallback;
-  std::optional<std::vector<PathStep>> kept = Smoother<N>(context, raw, modes, kind, options).run(fallback);
+  std::optional<std::vector<PathStep>> kept =
+      Smoother<N>(context, raw, modes, kind, options).run(fallback);
   if (!kept) return keep_raw(fallback);
   result.steps = std::move(*kept);
   result.shortcuts = raw.size() - result.steps.size();
   result.evaluation = evaluate_path(context, result.steps, kind);
-  if (!result.evaluation.valid) return keep_raw("re-evaluation failed: " + result.evaluation.problem);
+  if (!result.evaluation.valid)
+    return keep_raw("re-evaluation failed: " + result.evaluation.problem);
   return result;
 }
 

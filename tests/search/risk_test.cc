@@ -14,6 +14,7 @@
 
 #include "../support/scenarios.h"
 #include "corridor/io/plan_io.h"
+#include "corridor/io/scenario.h"
 #include "corridor/pipeline/planning_session.h"
 #include "corridor/search/edge_evaluator.h"
 #include "corridor/search/path_evaluation.h"
@@ -199,6 +200,91 @@ TEST(Risk, PathEvaluationCarriesTheBoundOfEveryEdge) {
   const PathRisk refused = path_risk_bound(context, through, kind);
   EXPECT_FALSE(refused.ok());
   EXPECT_NE(refused.problem.find("occupied"), std::string::npos) << refused.problem;
+}
+
+// A long edge (a smoothed shortcut) is charged in pieces no longer than a lattice move, each
+// with the faces near it. One plane for the whole edge would carry a building's face at its far
+// end back to its start, where E is widest (here a 2 m sigma that a fix has cut to 0.5 m by the
+// time the building is near).
+TEST(Risk, ALongEdgeIsChargedInPiecesWithTheFacesNearEach) {
+  Scenario s = testing::empty_scenario({41, 66, 11}, Vec3(2, 2, 3));
+  s.lattice.origin = Vec3(-40, -20, 0);
+  s.boxes.push_back({Vec3(14, 70, 0), Vec3(40, 100, 30), Label::kBuilding});
+  s.start = Vec3(0, 2, 15);
+  s.goal = Vec3(0, 98, 15);
+  const PlanningSession session(std::move(s));
+  const CollisionRiskBound bound(session.context());
+  const Vec3 a(0, 2, 15), b(0, 98, 15);
+  const EdgePlanes whole = bound.planes(a, b);
+  ASSERT_EQ(whole.count, 1);
+  const RiskPlane& wall = whole.planes[0];
+  EXPECT_GT(wall.normal.x(), 0.9);  // the building's face, not the ground 15 m below
+  // 96 m in 32 sub-steps; the horizontal sigma falls from 2 m to 0.5 m over the first 8.
+  std::vector<Mat6> samples;
+  for (int j = 0; j <= 32; ++j) {
+    const double sigma = j >= 8 ? 0.5 : 2.0 - 1.5 * j / 8.0;
+    Mat6 E = Mat6::Zero();
+    E.topLeftCorner<3, 3>() = Vec3(sigma * sigma, sigma * sigma, 0.25).asDiagonal();
+    E.bottomRightCorner<3, 3>() = Vec3(0.01, 0.01, 0.01).asDiagonal();
+    samples.push_back(E);
+  }
+  // What the wall's plane alone charges at the start, with a reach (7.5 m) below S's real extent
+  // along its normal (7.9 m): a floor of the one-plane bound.
+  const double one_plane_floor = normal_tail((wall.offset - wall.normal.dot(a) - 7.5) / 2.0);
+  EXPECT_GT(one_plane_floor, 5e-4);
+  EdgePlanes last;
+  const double pieces = bound.edge(a, b, 27.4, samples, nullptr, &last);
+  EXPECT_LT(pieces, 1e-2 * one_plane_floor);
+  EXPECT_GT(pieces, 0.0);
+  // `out` is the last piece's faces (the next edge's `previous`): 96 m in pieces of at most a
+  // move, |(2, 2, 3)| = 4.12 m, make 24 pieces ending on the samples floor(k 32 / 24), so the
+  // last one starts at sample 30.
+  const EdgePlanes near_b = bound.planes(a + (b - a) * (30.0 / 32.0), b);
+  ASSERT_EQ(last.count, near_b.count);
+  EXPECT_EQ(last.clearance_m, near_b.clearance_m);
+  EXPECT_EQ(last.planes[0].normal, near_b.planes[0].normal);
+  // A lattice move is one piece: its faces are the move's own.
+  const Vec3 c = a + Vec3(2, 2, 3);
+  const std::vector<Mat6> move(12, samples.back());
+  EdgePlanes move_planes;
+  bound.edge(a, c, 1.2, move, nullptr, &move_planes);
+  const EdgePlanes direct = bound.planes(a, c);
+  EXPECT_EQ(move_planes.count, direct.count);
+  EXPECT_EQ(move_planes.clearance_m, direct.clearance_m);
+}
+
+// Under a risk limit the smoother keeps a shortcut only when the whole path's bound stays
+// within the limit: the smoothed plan is shorter than the raw one, costs no more, and its
+// re-evaluated bound is within R.
+TEST(Risk, SmoothingKeepsTheBoundWithinTheLimit) {
+  auto scenario = load_scenario(std::string(CORRIDOR_SOURCE_DIR) + "/scenarios/gap.yaml");
+  ASSERT_TRUE(scenario.ok()) << scenario.error().message;
+  const PlanningSession session(std::move(*scenario));
+  PlannerOptions options;
+  options.modes = *parse_mode_set("TEST4");
+  options.execution_model = ExecutionModelKind::kJoint;
+  options.risk = 1e-2;
+  const Plan plan = session.plan(options);
+  ASSERT_EQ(plan.status, PlanStatus::kFound) << plan.message;
+  EXPECT_LT(plan.smoothed.nodes.size(), plan.raw.nodes.size());
+  EXPECT_LE(plan.smoothed.cost_m3, plan.raw.cost_m3);
+  ASSERT_TRUE(plan.stats.risk_bound.has_value());
+  EXPECT_LE(*plan.stats.risk_bound, 1e-2);
+  const PathRisk flown =
+      path_risk_bound(session.context(), steps_of(plan.smoothed), options.execution_model);
+  ASSERT_TRUE(flown.ok()) << flown.problem;
+  EXPECT_EQ(flown.bound, *plan.stats.risk_bound);
+  // The smoother's cheapest shortcuts (the 2-sigma plan's) break the limit here: GPS from the
+  // start is cheaper than optical flow but leaves the start's height error, which the ground
+  // face charges.
+  PlannerOptions two_sigma = options;
+  two_sigma.risk.reset();
+  const Plan unbounded = session.plan(two_sigma);
+  ASSERT_EQ(unbounded.status, PlanStatus::kFound);
+  const PathRisk unbounded_risk =
+      path_risk_bound(session.context(), steps_of(unbounded.smoothed), options.execution_model);
+  ASSERT_TRUE(unbounded_risk.ok());
+  EXPECT_GT(unbounded_risk.bound, 1e-2);
 }
 
 }  // namespace

@@ -83,11 +83,17 @@ class CollisionRiskBound {
   // n, E[j] the flown-error covariance [X - X*; V - V*] at sample j (0: at a, n: at b).
   // `previous` are the planes of the edge into a (nullptr for the first edge of a flight: then
   // the start is charged in full); the edge's own planes are returned through `out` when given.
+  // An edge longer than a lattice move (a smoothed shortcut) is charged as consecutive pieces of
+  // at most a move's length, each a track with the faces near it; `out` is then the last
+  // piece's.
   double edge(const Vec3& a, const Vec3& b, double duration_s, std::span<const Mat6> E,
               const EdgePlanes* previous, EdgePlanes* out = nullptr) const;
   double safety_radius_m() const { return s_max_; }
 
  private:
+  // One track: the edge's faces (planes(a, b)), charged at its entry and for up-crossings.
+  double track(const Vec3& a, const Vec3& b, double duration_s, std::span<const Mat6> E,
+               const EdgePlanes* previous, EdgePlanes* out) const;
   Vec3 gradient(const Vec3& p, int side) const;
   double support(const Vec3& n) const;  // the reach shape's extent along n
 
@@ -99,7 +105,8 @@ class CollisionRiskBound {
   // is that test failing at the true position, and the widened shape contains S + cell, so the
   // bound covers both that event and the true contact with a cell.
   Mat3 reach_shape_ = Mat3::Zero();
-  double s_max_ = 0.0;  // the reach shape's largest semi-axis
+  double s_max_ = 0.0;        // the reach shape's largest semi-axis
+  double max_piece_m_ = 0.0;  // the longest lattice move: longer edges are charged in pieces
 };
 
 struct PathRisk {

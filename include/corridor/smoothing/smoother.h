@@ -8,10 +8,12 @@
 // the greedy walk never strands itself), and from each kept node the farthest shortcut is taken
 // only if it costs at most `step_cost_tolerance` more than the cheapest one, the total never
 // rising more than `max_cost_increase` above the raw path's (a long segment's tube interpolates
-// its cross-section linearly, so it can cost slightly more than the lattice path it replaces). Every
-// shortcut is checked by `evaluate_path`'s rules, so the smoothed path never holds a segment
+// its cross-section linearly, so it can cost slightly more than the lattice path it replaces).
+// Every shortcut is checked by `evaluate_path`'s rules, so the smoothed path never holds a segment
 // that those checks reject; when no valid continuation exists the raw path is returned.
 #pragma once
+
+#include <optional>
 
 #include "corridor/guidance/execution_model.h"
 #include "corridor/search/path_evaluation.h"
@@ -22,6 +24,12 @@ namespace corridor {
 struct SmoothingOptions {
   double max_cost_increase = 0.01;     // total, relative to the raw path's cost
   double step_cost_tolerance = 0.001;  // per kept node, relative to the raw path's cost
+  // Under a chance constraint (`--risk R`): a shortcut is kept only when the whole path it
+  // leads to (the kept nodes, the shortcut, the raw rest) keeps its collision-probability bound
+  // (search/risk.h) within R; the mode pair of a shortcut is then chosen among every pair that
+  // flies it, not only the cheapest (near the ground a cheaper GPS leg can be riskier than the
+  // optical flow the search chose). Without a limit the smoother is the paper's.
+  std::optional<double> risk_limit;
 };
 
 struct SmoothingResult {
