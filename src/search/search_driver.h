@@ -181,8 +181,10 @@ class SearchDriver {
     std::int32_t closest = root;
     std::optional<PlanReason> budget;
     std::uint64_t expansions = 0;
+    double key_reached = 0.0;
     while (!open_.empty()) {
       const OpenEntry top = open_.pop();
+      key_reached = std::max(key_reached, top.f);
       if (top.move >= 0) {
         relax(top);
         continue;
@@ -205,6 +207,7 @@ class SearchDriver {
       peak_bytes_ = std::max(peak_bytes_, bytes_in_use());
     }
 
+    result.key_reached = key_reached;
     result.stats.expanded = expansions;
     result.stats.generated = generated_;
     result.stats.edges_evaluated = edges_evaluated_;
@@ -326,6 +329,7 @@ class SearchDriver {
       // No belief makes the edge cheaper than the one ending in S alone (the cost is monotone in
       // both shapes and every augmented ellipsoid contains S).
       const double g_floor = from_g + context_.cost.edge_cost(pa, from_shape, pb, S_);
+      if (g_floor + h >= options_.cost_bound) return;  // no cheaper plan than the incumbent's
       StateList first;
       if (open_states(nb, g_floor, first, 1) == 0) return;
       store_.queued_move(from_label);
@@ -378,6 +382,7 @@ class SearchDriver {
       const double g = from_g + context_.cost.edge_cost(pa, from.shape, pb, shape);
       // Not finite: an overflow, never an edge to fly (finite_belief says why).
       if (!std::isfinite(g) || !finite_belief(belief)) continue;
+      if (g + entry.h >= options_.cost_bound) continue;
       Candidate<N> candidate{entry.label, nb, nav, guid, g, entry.h, 0.0, belief, shape};
       // Without a risk limit every candidate's risk is 0: dominance is settled before the safety
       // tests, which cost more.

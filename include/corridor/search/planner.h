@@ -17,6 +17,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <string_view>
 
@@ -55,6 +56,10 @@ struct PlannerOptions {
   // default) finds on the same graph, for far fewer expansions on large maps. w >= 1; the plan
   // records it (PlanStats::suboptimality).
   double suboptimality = 1.0;
+  // Prune every label and lazy move whose g + h is at least this (an incumbent's cost: the
+  // anytime replan of pipeline/replan.h, whose later passes only look for a cheaper plan).
+  // Infinity (the default): no pruning, the search as without it.
+  double cost_bound = std::numeric_limits<double>::infinity();
   SearchKind search = SearchKind::kSingle;
   // Pareto search only: a label is also dropped when another at its state has a covariance no
   // larger and a cost at most (1 + epsilon) times its own (epsilon-dominance). 0: exact. The
@@ -92,6 +97,10 @@ struct SearchResult {
   ModeSet modes;               // the modes searched: the run's set within the vehicle's
   std::vector<PathStep> path;  // start to goal (found), or to the closest state (budget)
   PlanStats stats;
+  // The largest key g + w h popped from the open list. The keys come out in non-decreasing order
+  // (consistent h), so with w = 1 every path the search had not yet found when it stopped costs
+  // at least this: a lower bound on the exact search's cost, for an anytime search's factor.
+  double key_reached = 0.0;
 };
 
 class StrategyPlanner {
