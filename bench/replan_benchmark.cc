@@ -6,6 +6,9 @@
 //   Scratch/<scenario>/<event>: the same replan by a planner that has nothing: a new session
 //     (map, availability maps, distance field, cost-to-go), then the replan.
 //   Prepared/<scenario>/gps-lost: the replan given the same replan prepared ahead of the event.
+//   Deadline/<scenario>/<event>/ms=D: the replan within D ms of wall clock (ReplanRequest::
+//     deadline: anytime passes, else the fallback descent), D the target: 100 on the suite, 1000
+//     on downtown; counters: the factor proven (0: no plan to the goal), plan, descent, passes.
 // Events: `none` (the rest of the plan still flies: kept, no search), `gps-lost` (GPS lost
 // everywhere from the node on: a search), exact and weighted (`/w=2`: the search from K with
 // PlannerOptions::suboptimality 2, a plan costing at most twice the exact one's), and
@@ -15,6 +18,7 @@
 // docs/replanning.md reports.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -121,6 +125,46 @@ void BM_Prepared(benchmark::State& state, const std::string& name, const std::st
   state.counters["prepared"] = used ? 1 : 0;
 }
 
+// The replan within a deadline (ReplanRequest::deadline: `ms` of wall clock from the call):
+// what came back and the factor it proves.
+void BM_Deadline(benchmark::State& state, const std::string& name, const std::string& event,
+                 double ms) {
+  const Prepared* p = prepared(name);
+  if (p == nullptr || p->plan.status != PlanStatus::kFound) {
+    state.SkipWithError("no plan");
+    return;
+  }
+  const ReplanSession replanner(*p->session);
+  ReplanRequest request = request_for(p->plan, event);
+  request.deadline = ReplanDeadline{};
+  request.deadline->ms = ms;
+  double factor = 0.0, plan = 0.0, descent = 0.0, passes = 0.0, expanded = 0.0, late = 0.0;
+  for (auto _ : state) {
+    Result<ReplanResult> result = replanner.replan(p->plan, request);
+    if (!result) {
+      state.SkipWithError(result.error().message.c_str());
+      return;
+    }
+    const DeadlineSummary& d = *result->plan.replan->deadline;
+    factor = d.factor.value_or(0.0);
+    plan = result->plan.status == PlanStatus::kFound ? 1 : 0;
+    descent = d.outcome == "descent" ? 1 : 0;
+    passes = double(d.passes);
+    expanded = double(d.expanded);
+    late = std::max(late, result->total_ms - ms);
+    benchmark::DoNotOptimize(result->plan.smoothed.cost_m3);
+  }
+  // factor 0: no plan to the goal came back; plan 1: one did (or the kept rest); descent 1: the
+  // INS-only fallback descent came back instead; late_ms: how far past the deadline the replan
+  // returned (wall clock, the worst iteration; 0 when always on time).
+  state.counters["factor"] = factor;
+  state.counters["plan"] = plan;
+  state.counters["descent"] = descent;
+  state.counters["passes"] = passes;
+  state.counters["expanded"] = expanded;
+  state.counters["late_ms"] = std::max(0.0, late);
+}
+
 void BM_Scratch(benchmark::State& state, const std::string& name, const std::string& event) {
   const Prepared* p = prepared(name);
   if (p == nullptr || p->plan.status != PlanStatus::kFound) {
@@ -154,6 +198,15 @@ const bool registered = [] {
         b->Unit(benchmark::kMillisecond)->Repetitions(large ? 3 : 5)->ReportAggregatesOnly(true);
         if (large) b->Iterations(1);
       }
+    }
+    // The targets: 100 ms on the 101 x 101 x 14 maps, 1 s on downtown.
+    const double deadline_ms = large ? 1000.0 : 100.0;
+    for (const char* event : {"gps-lost", "gps-lost,mode-failed:optical_flow"}) {
+      auto* b = benchmark::RegisterBenchmark(
+          ("Deadline/" + name + "/" + event + "/ms=" + std::to_string(int(deadline_ms))).c_str(),
+          BM_Deadline, name, std::string(event), deadline_ms);
+      b->Unit(benchmark::kMillisecond)->Repetitions(large ? 3 : 5)->ReportAggregatesOnly(true);
+      b->Iterations(large ? 1 : 3);
     }
     benchmark::RegisterBenchmark(("Prepared/" + name + "/gps-lost").c_str(), BM_Prepared, name,
                                  std::string("gps-lost"))

@@ -27,6 +27,9 @@ struct ReplanFlags {
   bool record_time = false;
   double time_limit_s = 0.0;
   double suboptimality = 1.0;
+  double deadline_ms = 0.0;               // --deadline-ms: anytime replan with a fallback
+  std::uint64_t deadline_expansions = 0;  // --deadline-expansions: the same, deterministic
+  std::vector<double> deadline_weights;   // --deadline-weights: its passes (default 3,1)
   int threads = default_map_threads();
   std::size_t max_nodes = default_max_nodes();
 };
@@ -97,6 +100,25 @@ int run_replan(const ReplanFlags& flags) {
   request.search.time_limit_s = flags.time_limit_s;
   request.search.suboptimality = flags.suboptimality;
   request.search.cancel = &interrupted();
+  if (flags.deadline_ms > 0.0 || flags.deadline_expansions > 0 || !flags.deadline_weights.empty()) {
+    ReplanDeadline deadline;
+    deadline.ms = flags.deadline_ms;
+    deadline.expansions = flags.deadline_expansions;
+    if (!flags.deadline_weights.empty()) {
+      for (std::size_t i = 1; i < flags.deadline_weights.size(); ++i) {
+        if (!(flags.deadline_weights[i] < flags.deadline_weights[i - 1])) {
+          return fail("--deadline-weights: expected decreasing weights >= 1 (e.g. 3,1.5,1)");
+        }
+      }
+      deadline.weights = flags.deadline_weights;
+    }
+    if (flags.suboptimality != 1.0) {
+      return fail(
+          "--suboptimality and --deadline-*: give one (the deadline replan chooses its "
+          "weights, --deadline-weights)");
+    }
+    request.deadline = std::move(deadline);
+  }
 
   const double t0 =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now().time_since_epoch())
@@ -122,6 +144,18 @@ int run_replan(const ReplanFlags& flags) {
       : result->prepared ? "the prepared replan still holds, no search"
                          : "searched again",
       setup_ms, result->total_ms, result->maps_ms);
+  if (out.replan && out.replan->deadline) {
+    const DeadlineSummary& d = *out.replan->deadline;
+    std::printf("deadline   %s; %zu pass(es), %llu states expanded", d.outcome.c_str(), d.passes,
+                static_cast<unsigned long long>(d.expanded));
+    if (d.factor) std::printf("; cost at most %.3f x the exact replan's", *d.factor);
+    std::printf("\n");
+    for (const ReplanPass& pass : result->passes) {
+      std::printf("pass       w = %g: %s, %llu expanded, %.1f ms\n", pass.weight,
+                  std::string(to_string(pass.status)).c_str(),
+                  static_cast<unsigned long long>(pass.expanded), pass.ms);
+    }
+  }
   print_plan_summary(out, stdout);
   if (!flags.output.empty()) {
     if (Status written = write_plan(out, flags.output, {.record_time = flags.record_time});
@@ -182,6 +216,18 @@ void add_replan_command(CLI::App& app) {
                   "times the exact replan's (1: exact; docs/replanning.md)")
       ->check(CLI::Range(1.0, 1e6))
       ->capture_default_str();
+  cmd->add_option("--deadline-ms", flags->deadline_ms,
+                  "Answer within this many ms: anytime passes of decreasing weight, the best plan "
+                  "with the factor it proves, else the fallback (prepared path, INS-only descent; "
+                  "docs/replanning.md)")
+      ->check(number_in(0.0, kMaxSeconds * 1e3));
+  cmd->add_option("--deadline-expansions", flags->deadline_expansions,
+                  "The same within this many expansions over all passes (deterministic bytes)")
+      ->check(integer_in(0, std::numeric_limits<int>::max()));
+  cmd->add_option("--deadline-weights", flags->deadline_weights,
+                  "The deadline replan's pass weights, decreasing, each >= 1 (default 3,1)")
+      ->delimiter(',')
+      ->check(CLI::Range(1.0, 1e6));
   cmd->add_flag("--record-time", flags->record_time,
                 "Write the replanning time into the plan file (stats.time_ms)");
   cmd->add_option("--threads", flags->threads, "Threads for the availability maps")

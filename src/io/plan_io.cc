@@ -405,7 +405,9 @@ class Reader : public StrictJsonReader<Json> {
 
   ReplanOrigin replan_origin(const Json& j) {
     ReplanOrigin o;
-    if (!object(j, "replan", {"from_node", "from_t_s", "observations", "C", "kept"})) return o;
+    if (!object(j, "replan", {"from_node", "from_t_s", "observations", "C", "kept", "deadline"})) {
+      return o;
+    }
     o.from_node = std::size_t(count(member(j, "replan", "from_node"), "replan.from_node"));
     o.from_t_s = number(member(j, "replan", "from_t_s"), "replan.from_t_s");
     if (!failed() && o.from_t_s < 0.0) fail("replan.from_t_s", "a time >= 0 s");
@@ -424,7 +426,35 @@ class Reader : public StrictJsonReader<Json> {
     if (!failed() && o.kept != "kept" && o.kept != "replanned") {
       fail("replan.kept", "\"kept\" or \"replanned\", got '" + escaped_excerpt(o.kept, 40) + "'");
     }
+    if (const Json* d = member(j, "replan", "deadline", false); d != nullptr && !failed()) {
+      o.deadline = deadline(*d);
+    }
     return o;
+  }
+
+  DeadlineSummary deadline(const Json& j) {
+    DeadlineSummary d;
+    const char* where = "replan.deadline";
+    if (!object(j, where, {"ms", "expansions", "outcome", "factor", "passes", "expanded"})) {
+      return d;
+    }
+    d.ms = number(member(j, where, "ms"), "replan.deadline.ms");
+    if (!failed() && !(d.ms >= 0.0)) fail("replan.deadline.ms", "a time >= 0 ms");
+    d.expansions = count(member(j, where, "expansions"), "replan.deadline.expansions");
+    d.outcome = text(member(j, where, "outcome"), "replan.deadline.outcome");
+    if (!failed() && d.outcome != "plan" && d.outcome != "prepared" && d.outcome != "no_path" &&
+        d.outcome != "descent" && d.outcome != "none") {
+      fail("replan.deadline.outcome",
+           "\"plan\", \"prepared\", \"no_path\", \"descent\" or \"none\", got '" +
+               escaped_excerpt(d.outcome, 40) + "'");
+    }
+    if (const Json* f = member(j, where, "factor", false); f != nullptr && !failed()) {
+      d.factor = number(f, "replan.deadline.factor");
+      if (!failed() && !(*d.factor >= 1.0)) fail("replan.deadline.factor", "a factor >= 1");
+    }
+    d.passes = std::size_t(count(member(j, where, "passes"), "replan.deadline.passes"));
+    d.expanded = count(member(j, where, "expanded"), "replan.deadline.expanded");
+    return d;
   }
 
   ContingencySummary contingency(const Json& j) {
@@ -483,6 +513,15 @@ std::string plan_to_json(const Plan& plan, const PlanWriteOptions& options) {
                    {"observations", plan.replan->observations},
                    {"C", matrix_json(plan.replan->C)},
                    {"kept", plan.replan->kept}};
+    if (const auto& d = plan.replan->deadline) {
+      Json block = {{"ms", d->ms},
+                    {"expansions", d->expansions},
+                    {"outcome", d->outcome},
+                    {"passes", d->passes},
+                    {"expanded", d->expanded}};
+      if (d->factor) block["factor"] = *d->factor;
+      j["replan"]["deadline"] = std::move(block);
+    }
   }
   if (plan.contingency) {
     j["contingency"] = {{"fallback_share", plan.contingency->fallback_share},

@@ -32,23 +32,39 @@ std::vector<PathStep> descent(const PlanningContext& context, const NodeIndex& t
 
 }  // namespace
 
+std::optional<FallbackDescent> fallback_descent(const PlanningContext& context,
+                                                ExecutionModelKind execution_model) {
+  if (context.start == nullptr) return std::nullopt;
+  std::vector<PathStep> down = descent(context, context.start->node);
+  if (down.empty()) return std::nullopt;
+  PathEvaluation flown = evaluate_path(context, down, execution_model);
+  // Clear edges before the first that is not (all of them when valid).
+  const std::size_t clear = flown.valid ? down.size() - 1 : flown.failed_edge;
+  FallbackDescent out;
+  out.reaches_approach = flown.valid;
+  out.clear_s = double(clear) * context.geometry().resolution.z() / context.scenario.vehicle.speed;
+  if (!out.reaches_approach && (clear == 0 || out.clear_s < kFallbackDescentS)) {
+    return std::nullopt;
+  }
+  if (!flown.valid) {
+    // The clear part only: re-evaluated, it passes every check.
+    down.resize(clear + 1);
+    flown = evaluate_path(context, down, execution_model);
+    if (!flown.valid) return std::nullopt;
+  }
+  out.path = std::move(flown.path);
+  return out;
+}
+
 std::vector<bool> fallback_nodes(const PlanningContext& context, const PlanPath& path,
                                  ExecutionModelKind execution_model) {
   std::vector<bool> out(path.nodes.size(), false);
   const std::vector<PathStep> steps = steps_of(path);
   const std::vector<StartState> beliefs = beliefs_along(context, steps, execution_model);
   for (std::size_t i = 0; i < beliefs.size(); ++i) {
-    const std::vector<PathStep> down = descent(context, beliefs[i].node);
-    if (down.empty()) continue;
     PlanningContext at = context;
     at.start = &beliefs[i];
-    const PathEvaluation flown = evaluate_path(at, down, execution_model);
-    // Clear edges before the first that is not (all of them when valid).
-    const std::size_t clear = flown.valid ? down.size() - 1 : flown.failed_edge;
-    const double clear_s =
-        double(clear) * context.geometry().resolution.z() / context.scenario.vehicle.speed;
-    const bool reached = flown.valid;
-    out[i] = reached || (clear > 0 && clear_s >= kFallbackDescentS);
+    out[i] = fallback_descent(at, execution_model).has_value();
   }
   return out;
 }

@@ -26,8 +26,7 @@ AvailabilityMaps compute_availability(const Scenario& s, const OccupancyMap& map
   return AvailabilityMaps::compute(physical, s.landmarks, params, options.threads, options.stop);
 }
 
-// A georeferenced scenario's plan records its frame and every node's WGS84 position.
-void georeference_plan(const Scenario& s, Plan& plan) {
+void georeference_plan_nodes(const Scenario& s, Plan& plan) {
   if (!s.georeference) return;
   plan.georeference = s.georeference;
   if (!s.city || !s.city->frame) return;
@@ -132,6 +131,11 @@ Plan PlanningSession::plan(const PlannerOptions& options) const {
 }
 
 Plan plan_in_context(const PlanningContext& context, const PlannerOptions& options) {
+  return plan_from_search(context, options, StrategyPlanner(context).solve(options));
+}
+
+Plan plan_from_search(const PlanningContext& context, const PlannerOptions& options,
+                      const SearchResult& search) {
   const Scenario& scenario = context.scenario;
   Plan plan;
   plan.scenario = scenario.name;
@@ -139,7 +143,6 @@ Plan plan_in_context(const PlanningContext& context, const PlannerOptions& optio
   plan.execution_model = options.execution_model;
   if (scenario.georeference) plan.georeference = scenario.georeference;
 
-  const SearchResult search = StrategyPlanner(context).solve(options);
   plan.status = search.status;
   plan.reason = search.reason;
   plan.message = search.message;
@@ -172,9 +175,13 @@ Plan plan_in_context(const PlanningContext& context, const PlannerOptions& optio
       plan.stats.risk_bound = flown.ok() ? flown.bound : 1.0;
     }
   }
-  georeference_plan(scenario, plan);
+  georeference_plan_nodes(scenario, plan);
   plan.stats.time_ms += now_ms() - t0;
   return plan;
+}
+
+void georeference_plan(const Scenario& scenario, Plan& plan) {
+  georeference_plan_nodes(scenario, plan);
 }
 
 }  // namespace corridor

@@ -1,9 +1,13 @@
 #include "corridor/pipeline/replan.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "clock.h"
+#include "corridor/core/text.h"
+#include "corridor/pipeline/contingency.h"
 #include "drift_bound.h"
 
 namespace corridor {
@@ -131,6 +135,183 @@ bool prepared_still_holds(const PlanningContext& context, const Plan& prepared, 
          close(a.P, b.P, 1e-9) && close(a.E, b.E, 1e-9);
 }
 
+// The replan within `deadline` (replan.h): anytime passes, then the fallback. `t0_ms` is when
+// the replan began (the time budget counts from it); `prepared`, when given, is a replan of the
+// same plan and modes (its path is tried as the first incumbent).
+struct DeadlineAnswer {
+  Plan plan;
+  DeadlineSummary summary;
+  std::vector<ReplanPass> passes;
+};
+
+DeadlineAnswer replan_within_deadline(const PlanningContext& context, const PlannerOptions& options,
+                                      const ReplanDeadline& deadline, const Plan* prepared,
+                                      std::size_t k, double t0_ms) {
+  constexpr double kInfinity = std::numeric_limits<double>::infinity();
+  const LatticeGeometry& g = context.geometry();
+  const NodeId start = g.id(context.start->node);
+  DeadlineAnswer answer;
+  DeadlineSummary& summary = answer.summary;
+  summary.ms = deadline.ms;
+  summary.expansions = deadline.expansions;
+
+  // A lower bound on the cost of every plan from K, the exact replan's included: the search's
+  // own heuristic at K (admissible after any event).
+  double lower = context.cost_to_go != nullptr ? context.cost_to_go->at(start) : 0.0;
+  if (const auto goal = g.nearest(context.scenario.goal)) {
+    lower =
+        std::max(lower, context.cost.heuristic(g.position(context.start->node), g.position(*goal)));
+  }
+  std::optional<Plan> best;
+  double best_cost = kInfinity;    // the raw path's: what the passes must beat
+  double best_weight = kInfinity;  // the factor its pass proves (none for the prepared path)
+
+  // The prepared replan's path, when it still flies from this belief under these observations.
+  if (prepared != nullptr && prepared->status == PlanStatus::kFound &&
+      !prepared->smoothed.empty() &&
+      prepared->smoothed.nodes.front().index == context.start->node) {
+    PathEvaluation smoothed =
+        evaluate_path(context, steps_of(prepared->smoothed), options.execution_model);
+    if (smoothed.valid) {
+      Plan p = *prepared;
+      p.stats = PlanStats{};
+      p.smoothed = std::move(smoothed.path);
+      p.raw = p.smoothed;
+      if (!prepared->raw.empty() && prepared->raw.nodes.front().index == context.start->node) {
+        if (PathEvaluation raw =
+                evaluate_path(context, steps_of(prepared->raw), options.execution_model);
+            raw.valid && raw.path.cost_m3 <= p.raw.cost_m3) {
+          p.raw = std::move(raw.path);
+        }
+      }
+      georeference_plan(context.scenario, p);
+      best_cost = p.raw.cost_m3;
+      best = std::move(p);
+      summary.outcome = "prepared";
+    }
+  }
+
+  std::uint64_t expanded = 0;
+  std::optional<PlanReason> stopped;  // the budget that ended the passes
+  bool proved = false;                // the exact pass ran to its end
+  std::optional<Plan> no_path;        // its answer when nothing at all was found
+  bool exact_only = false;            // a weighted pass found nothing: only the exact one is left
+  for (const double weight : deadline.weights) {
+    if (weight >= best_weight || (exact_only && weight != 1.0)) continue;
+    PlannerOptions pass = options;
+    pass.suboptimality = weight;
+    pass.cost_bound = best_cost;
+    if (deadline.ms > 0.0) {
+      const double left_ms = t0_ms + deadline.ms - deadline.reserve_ms - now_ms();
+      if (left_ms <= 0.0) {
+        stopped = PlanReason::kTimeLimit;
+        break;
+      }
+      pass.time_limit_s = options.time_limit_s > 0.0 ? std::min(options.time_limit_s, left_ms / 1e3)
+                                                     : left_ms / 1e3;
+    }
+    if (deadline.expansions > 0) {
+      if (expanded >= deadline.expansions) {
+        stopped = PlanReason::kExpansionLimit;
+        break;
+      }
+      const std::uint64_t left = deadline.expansions - expanded;
+      pass.max_expansions =
+          options.max_expansions > 0 ? std::min(options.max_expansions, left) : left;
+    }
+    const double t_pass = now_ms();
+    const SearchResult search = StrategyPlanner(context).solve(pass);
+    expanded += search.stats.expanded;
+    ReplanPass report{weight, search.status, search.stats.expanded, 0.0, 0.0};
+    if (weight == 1.0 && search.status != PlanStatus::kFound) {
+      lower = std::max(lower, search.key_reached);
+    }
+    if (search.status == PlanStatus::kFound) {
+      Plan p = plan_from_search(context, pass, search);
+      report.status = p.status;
+      if (p.status == PlanStatus::kFound && p.raw.cost_m3 < best_cost) {
+        best_cost = p.raw.cost_m3;
+        best_weight = weight;
+        best = std::move(p);
+        summary.outcome = "plan";
+      }
+      report.cost_m3 = best_cost;
+    } else if (search.status == PlanStatus::kNoPath) {
+      if (search.reason != PlanReason::kSearchExhausted || weight == 1.0) {
+        // The exact pass ran out of states (or the start itself fails): nothing cheaper than the
+        // incumbent exists, or no plan at all.
+        proved = true;
+        if (!best) no_path = plan_from_search(context, pass, search);
+      } else {
+        exact_only = true;
+      }
+    } else {
+      stopped = search.reason;
+    }
+    report.ms = now_ms() - t_pass;
+    answer.passes.push_back(report);
+    if (proved || stopped) break;
+  }
+  summary.passes = answer.passes.size();
+  summary.expanded = expanded;
+
+  std::string passes_text;
+  for (const ReplanPass& pass : answer.passes) {
+    passes_text += (passes_text.empty() ? "w = " : ", ") + shortest_number(pass.weight);
+  }
+  const std::string within =
+      "within the deadline (" +
+      (deadline.ms > 0.0 ? shortest_number(deadline.ms) + " ms" : std::string()) +
+      (deadline.ms > 0.0 && deadline.expansions > 0 ? ", " : "") +
+      (deadline.expansions > 0 ? std::to_string(deadline.expansions) + " expansions" : "") + "; " +
+      std::to_string(answer.passes.size()) + " pass(es)" +
+      (passes_text.empty() ? "" : " " + passes_text) + ", " + std::to_string(expanded) +
+      " states expanded)";
+  if (best) {
+    const double factor =
+        proved ? 1.0
+               : std::max(1.0, std::min(best_weight, lower > 0.0 ? best_cost / lower : kInfinity));
+    summary.factor = std::isfinite(factor) ? std::optional<double>(factor) : std::nullopt;
+    answer.plan = std::move(*best);
+    answer.plan.stats.suboptimality = factor;
+    answer.plan.stats.expanded = expanded;
+    return answer;
+  }
+  if (no_path) {
+    summary.outcome = "no_path";
+    answer.plan = std::move(*no_path);
+    answer.plan.stats.expanded = expanded;
+    return answer;
+  }
+  // No plan to the goal within the budget: the fallback descent from K, if it is safe.
+  Plan& p = answer.plan;
+  p.scenario = context.scenario.name;
+  p.modes = options.modes.name;
+  p.execution_model = options.execution_model;
+  p.status = PlanStatus::kBudgetExceeded;
+  p.reason = stopped.value_or(PlanReason::kTimeLimit);
+  p.stats.expanded = expanded;
+  const std::string from = "node " + std::to_string(k);
+  if (std::optional<FallbackDescent> descent = fallback_descent(context, options.execution_model)) {
+    summary.outcome = "descent";
+    const NodeIndex& bottom = descent->path.nodes.back().index;
+    p.message = "no plan to the goal " + within + "; fallback: the INS-only descent from " + from +
+                " to node (" + std::to_string(bottom.i) + "," + std::to_string(bottom.j) + "," +
+                std::to_string(bottom.k) + "), " +
+                (descent->reaches_approach ? "down to the landing approach"
+                                           : fixed_decimals(descent->clear_s, 1) +
+                                                 " s clear (then the autopilot's failsafe)");
+    p.raw = descent->path;
+    p.smoothed = std::move(descent->path);
+  } else {
+    summary.outcome = "none";
+    p.message = "no plan to the goal " + within + ", and no safe fallback: the INS-only descent " +
+                "from " + from + " is not clear for 3 s";
+  }
+  georeference_plan(context.scenario, p);
+  return answer;
+}
+
 }  // namespace
 
 Result<StartState> ReplanSession::belief_at(const Plan& plan, std::size_t node) const {
@@ -242,6 +423,7 @@ Result<ReplanResult> ReplanSession::replan(const Plan& plan, const ReplanRequest
   for (const Observation& o : *previous) observed.push_back(observation_text(o));
   for (const Observation& o : fresh) observed.push_back(observation_text(o));
   const double t_k = plan.smoothed.nodes[k].t_s;
+  std::optional<DeadlineSummary> deadline;
   if (!result.kept && request.prepared != nullptr &&
       prepared_still_holds(context, *request.prepared, plan, k, observed, request, options)) {
     out = *request.prepared;  // its times continue the mission clock already
@@ -258,14 +440,37 @@ Result<ReplanResult> ReplanSession::replan(const Plan& plan, const ReplanRequest
       result.ins_only_nodes = bound->ins_only_nodes;
       result.drift_blocked_nodes = bound->blocked_nodes;
     }
-    if (bound && bound->table) {
-      result.drift_bound = true;
-      const PlanningContext bounded{context.scenario, context.map,  context.availability,
-                                    context.safety,   context.cost, &*bound->table,
-                                    context.start};
-      out = plan_in_context(bounded, options);
+    result.drift_bound = bound && bound->table;
+    const PlanningContext bounded{
+        context.scenario, context.map,  context.availability,
+        context.safety,   context.cost, result.drift_bound ? &*bound->table : context.cost_to_go,
+        context.start};
+    if (request.deadline) {
+      const Plan* prepared = request.prepared != nullptr &&
+                                     request.prepared->scenario == plan.scenario &&
+                                     request.prepared->modes == plan.modes &&
+                                     request.prepared->execution_model == plan.execution_model
+                                 ? request.prepared
+                                 : nullptr;
+      DeadlineAnswer answer =
+          replan_within_deadline(bounded, options, *request.deadline, prepared, k, t0);
+      out = std::move(answer.plan);
+      deadline = std::move(answer.summary);
+      result.passes = std::move(answer.passes);
     } else {
-      out = plan_in_context(context, options);
+      out = plan_in_context(bounded, options);
+    }
+  }
+  if (request.deadline && !deadline) {
+    // Kept or prepared: no search ran. The kept rest is what the exact replan would find (events
+    // only remove options); a prepared replan proves what its own search proved.
+    deadline.emplace();
+    deadline->ms = request.deadline->ms;
+    deadline->expansions = request.deadline->expansions;
+    deadline->outcome =
+        out.status == PlanStatus::kFound ? (result.kept ? "plan" : "prepared") : "no_path";
+    if (out.status == PlanStatus::kFound) {
+      deadline->factor = result.kept ? 1.0 : out.stats.suboptimality;
     }
   }
   if (!result.prepared) {
@@ -278,6 +483,7 @@ Result<ReplanResult> ReplanSession::replan(const Plan& plan, const ReplanRequest
   origin.observations = std::move(observed);
   if (start.C.rows() == 6 && start.C.cols() >= 6) origin.C = start.C.leftCols<6>();
   origin.kept = result.kept ? "kept" : "replanned";
+  origin.deadline = std::move(deadline);
   out.replan = std::move(origin);
   result.plan = std::move(out);
   const double t_end = now_ms();

@@ -11,3 +11,7 @@ corridor_add_test(pipeline_drift_bound_test
   SOURCES drift_bound_test.cc
   DEPENDS corridor::pipeline corridor::io)
 target_include_directories(pipeline_drift_bound_test PRIVATE ${PROJECT_SOURCE_DIR}/src)
+# The replan with a deadline: anytime passes, their factor, the fallback, determinism.
+corridor_add_test(pipeline_replan_deadline_test
+  SOURCES replan_deadline_test.cc
+  DEPENDS corridor::pipeline corridor::io)

@@ -22,6 +22,7 @@
 // share reported.
 #pragma once
 
+#include <optional>
 #include <vector>
 
 #include "corridor/pipeline/planning_session.h"
@@ -32,6 +33,16 @@ struct ContingencyOptions {
   double tolerance = 0.10;  // relative cost a fallback may buy
   int rounds = 6;           // re-searches at most
 };
+
+// The fallback of the context's start node (PlanningContext::start, with its belief): the
+// INS-only descent above, or none when it is not safe (or the context has no start).
+struct FallbackDescent {
+  PlanPath path;                  // from the start node down; every edge passes every check
+  bool reaches_approach = false;  // the whole column to the landing approach (else >= 3 s of it)
+  double clear_s = 0.0;           // the time the path flies
+};
+std::optional<FallbackDescent> fallback_descent(const PlanningContext& context,
+                                                ExecutionModelKind execution_model);
 
 // Per smoothed node of `path`: whether its INS-only landing is safe (see above).
 std::vector<bool> fallback_nodes(const PlanningContext& context, const PlanPath& path,

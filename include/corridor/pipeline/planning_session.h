@@ -47,6 +47,12 @@ struct SessionOptions {
 // session's own, or one a replan derives from it (pipeline/replan.h: edited availability maps, a
 // start in flight).
 Plan plan_in_context(const PlanningContext& context, const PlannerOptions& options);
+// The steps after the search: the plan of `search`, a result of StrategyPlanner::solve over
+// `context` with `options` (plan_in_context is this on a fresh search).
+Plan plan_from_search(const PlanningContext& context, const PlannerOptions& options,
+                      const SearchResult& search);
+// A georeferenced scenario's plan records its frame and every node's WGS84 position.
+void georeference_plan(const Scenario& scenario, Plan& plan);
 
 class PlanningSession {
  public:

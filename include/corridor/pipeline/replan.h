@@ -33,6 +33,41 @@
 
 namespace corridor {
 
+// A replan that must answer within a budget (docs/replanning.md, "A replan with a deadline"):
+// an anytime search from K. Weighted A* passes run with decreasing weights while the budget
+// lasts, each pruned by the best plan so far (PlannerOptions::cost_bound: a later pass only
+// looks for a cheaper one); the best plan found is returned with the factor it proves over the
+// exact replan's cost: the weight of the pass that found it, or its cost over a lower bound on
+// the exact cost (h at K, or the key the exact pass reached), whichever is smaller. A weighted
+// pass that ends without a path skips to the exact pass (only it proves no_path). Without a plan
+// to the goal the answer is the fallback: the prepared replan's path when it still flies from
+// this belief under these observations, else the INS-only descent from K (pipeline/
+// contingency.h) when it is safe; the plan is then budget_exceeded and says which.
+struct ReplanDeadline {
+  // The wall-clock budget of the whole replan (maps, bound, passes, re-evaluation, smoothing),
+  // ms from the call; 0: none. A time budget cannot give the same bytes twice (how far a pass
+  // gets depends on the machine); the expansion budget does.
+  double ms = 0.0;
+  // States expanded over all passes; 0: none. With this budget alone the replan is deterministic.
+  std::uint64_t expansions = 0;
+  // The passes' weights, decreasing; the last should be 1 (the exact pass, the only one that
+  // proves the factor 1 or no_path).
+  // Two by default: every pass starts afresh (its set-up and smoothing cost a few ms), and an
+  // exact pass cut by the budget still proves a factor from the key it reached.
+  std::vector<double> weights = {3.0, 1.0};
+  // Time kept back from the last pass for re-evaluating and smoothing its path, ms.
+  double reserve_ms = 5.0;
+};
+
+// One search pass of a replan with a deadline.
+struct ReplanPass {
+  double weight = 1.0;
+  PlanStatus status = PlanStatus::kNoPath;
+  std::uint64_t expanded = 0;
+  double cost_m3 = 0.0;  // the raw path's, when found
+  double ms = 0.0;       // search, re-evaluation and smoothing
+};
+
 struct ReplanRequest {
   std::size_t at_node = 0;  // K, counting the smoothed nodes of the plan from 0
   // The belief the vehicle reports at K (P, E, optionally C; its node is ignored). None: the
@@ -52,6 +87,9 @@ struct ReplanRequest {
   // event"): the same plan as the S-only table gives, for fewer expansions where the
   // observations leave regions with INS alone. false: the S-only table (to compare).
   bool drift_bound = true;
+  // Answer within this budget (anytime search and fallback, above); none: the search of
+  // `search`, exact or weighted, to its end or its own limits.
+  std::optional<ReplanDeadline> deadline;
 };
 
 struct ReplanResult {
@@ -63,6 +101,9 @@ struct ReplanResult {
   bool drift_bound = false;
   std::size_t ins_only_nodes = 0;
   std::size_t drift_blocked_nodes = 0;
+  // With a deadline: the passes run and what came back (Plan::replan->deadline, the factor in
+  // plan.stats.suboptimality).
+  std::vector<ReplanPass> passes;
   double bound_ms = 0.0;   // computing that table (part of search_ms)
   double maps_ms = 0.0;    // copying the availability maps and applying the observations
   double search_ms = 0.0;  // repair check, search, evaluation and smoothing

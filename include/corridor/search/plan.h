@@ -105,12 +105,28 @@ struct PlanStats {
 // the mission time there, the observations it respects (all of them, older replans' included, in
 // the command line's spelling) and the joint model's Cov(e, x~) at its first node, which with that
 // node's P and E is the whole belief the re-evaluation of the plan starts from.
+// A replan made within a deadline (pipeline/replan.h, docs/replanning.md "A replan with a
+// deadline"): the budget it had, what came back and the factor it proves.
+struct DeadlineSummary {
+  double ms = 0.0;               // the time budget asked for (0: none)
+  std::uint64_t expansions = 0;  // the expansion budget asked for (0: none)
+  // "plan" (a plan to the goal from a search pass), "prepared" (the prepared replan's path, still
+  // flying), "no_path" (the exact pass proved none), "descent" (the INS-only fallback descent from
+  // K, no plan to the goal), "none" (nothing safe within the budget).
+  std::string outcome;
+  // For "plan" and "prepared": the raw path's cost is at most this times the exact replan's.
+  std::optional<double> factor;
+  std::size_t passes = 0;        // search passes run
+  std::uint64_t expanded = 0;    // states expanded over all of them
+};
+
 struct ReplanOrigin {
   std::size_t from_node = 0;  // smoothed node K of the plan replaced
   double from_t_s = 0.0;      // its nominal time; the new plan's times continue from it
   std::vector<std::string> observations;
   Mat6 C = Mat6::Zero();  // 6-state filter; zero under the paper model
   std::string kept;       // "kept" (the rest of the plan still flies) or "replanned"
+  std::optional<DeadlineSummary> deadline;  // only for a replan with a deadline
 };
 
 // The contingency summary of a plan made with PlannerOptions-level contingency (issue 18): the
