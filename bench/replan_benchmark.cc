@@ -138,7 +138,8 @@ void BM_Deadline(benchmark::State& state, const std::string& name, const std::st
   ReplanRequest request = request_for(p->plan, event);
   request.deadline = ReplanDeadline{};
   request.deadline->ms = ms;
-  double factor = 0.0, plan = 0.0, descent = 0.0, passes = 0.0, expanded = 0.0, late = 0.0;
+  double factor = 0.0, plan = 0.0, descent = 0.0, no_path = 0.0, passes = 0.0, expanded = 0.0,
+         late = 0.0;
   for (auto _ : state) {
     Result<ReplanResult> result = replanner.replan(p->plan, request);
     if (!result) {
@@ -149,17 +150,20 @@ void BM_Deadline(benchmark::State& state, const std::string& name, const std::st
     factor = d.factor.value_or(0.0);
     plan = result->plan.status == PlanStatus::kFound ? 1 : 0;
     descent = d.outcome == "descent" ? 1 : 0;
+    no_path = d.outcome == "no_path" ? 1 : 0;
     passes = double(d.passes);
     expanded = double(d.expanded);
     late = std::max(late, result->total_ms - ms);
     benchmark::DoNotOptimize(result->plan.smoothed.cost_m3);
   }
   // factor 0: no plan to the goal came back; plan 1: one did (or the kept rest); descent 1: the
-  // INS-only fallback descent came back instead; late_ms: how far past the deadline the replan
-  // returned (wall clock, the worst iteration; 0 when always on time).
+  // INS-only fallback descent came back instead; no_path 1: the exact pass proved none; late_ms:
+  // how far past the deadline the replan returned (wall clock, the worst iteration; 0 when always
+  // on time).
   state.counters["factor"] = factor;
   state.counters["plan"] = plan;
   state.counters["descent"] = descent;
+  state.counters["no_path"] = no_path;
   state.counters["passes"] = passes;
   state.counters["expanded"] = expanded;
   state.counters["late_ms"] = std::max(0.0, late);

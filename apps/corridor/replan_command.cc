@@ -144,6 +144,11 @@ int run_replan(const ReplanFlags& flags) {
       : result->prepared ? "the prepared replan still holds, no search"
                          : "searched again",
       setup_ms, result->total_ms, result->maps_ms);
+  if (result->ins_only_nodes > 0) {
+    std::printf("bound      %zu INS-only nodes, %zu of them blocked (no belief fits)%s, %.1f ms\n",
+                result->ins_only_nodes, result->drift_blocked_nodes,
+                result->drift_bound ? "" : ": the S-only table serves", result->bound_ms);
+  }
   if (out.replan && out.replan->deadline) {
     const DeadlineSummary& d = *out.replan->deadline;
     std::printf("deadline   %s; %zu pass(es), %llu states expanded", d.outcome.c_str(), d.passes,

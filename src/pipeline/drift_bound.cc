@@ -9,6 +9,7 @@
 #include <type_traits>
 #include <utility>
 
+#include "clock.h"
 #include "corridor/search/edge_evaluator.h"
 
 namespace corridor::internal {
@@ -154,7 +155,12 @@ std::vector<double> drift_floors(const PlanningContext& context, ExecutionModelK
 }  // namespace
 
 std::optional<DriftBound> drift_bound(const PlanningContext& context, const ModeSet& modes,
-                                      ExecutionModelKind execution_model) {
+                                      ExecutionModelKind execution_model, double stop_at_ms) {
+  // Polled every 4096 nodes of each pass over the map: past `stop_at_ms` the bound gives up.
+  std::uint32_t polls = 0;
+  const auto out_of_time = [&] {
+    return std::isfinite(stop_at_ms) && (++polls & 4095) == 0 && now_ms() > stop_at_ms;
+  };
   if (execution_model != ExecutionModelKind::kJoint || context.scenario.navigation.bias_state ||
       context.cost_to_go == nullptr || context.start == nullptr ||
       !modes.has(NavigationMode::kIns) || !modes.has(GuidanceMode::kWaypoint)) {
@@ -186,6 +192,7 @@ std::optional<DriftBound> drift_bound(const PlanningContext& context, const Mode
   std::vector<std::uint8_t> depth(count, 0);
   std::vector<NodeId> ins_only;
   for (NodeId n = 0; n < NodeId(count); ++n) {
+    if (out_of_time()) return std::nullopt;
     if (n == start || context.map.occupied(n)) continue;
     if ((context.availability.navigation_mask(n) & modes.navigation) == ins &&
         !(wall_following && context.availability.wall_in_range(n))) {
@@ -216,6 +223,7 @@ std::optional<DriftBound> drift_bound(const PlanningContext& context, const Mode
   for (std::uint8_t d = 1; d < kDriftDepth && !frontier.empty(); ++d) {
     std::vector<NodeId> next;
     for (const NodeId n : frontier) {
+      if (out_of_time()) return std::nullopt;
       each_neighbour(n, [&](NodeId nb) {
         if (depth[nb] != kUnset) return;
         depth[nb] = std::uint8_t(d + 1);
@@ -269,6 +277,7 @@ std::optional<DriftBound> drift_bound(const PlanningContext& context, const Mode
     std::vector<NodeId> stack{goal};
     reached[goal] = true;
     while (!stack.empty()) {
+      if (out_of_time()) return std::nullopt;
       const NodeId b = stack.back();
       stack.pop_back();
       cost[b] = base.at(b);

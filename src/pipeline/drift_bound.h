@@ -28,6 +28,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -50,8 +51,10 @@ struct DriftBound {
 };
 
 // `context` is the replan's (edited availability maps, start at K, the S-only table); `modes` the
-// run's (already intersected with the vehicle's).
+// run's (already intersected with the vehicle's). Past `stop_at_ms` (pipeline clock, clock.h; a
+// replan's deadline) it stops and returns nullopt: the S-only table, which is always admissible.
 std::optional<DriftBound> drift_bound(const PlanningContext& context, const ModeSet& modes,
-                                      ExecutionModelKind execution_model);
+                                      ExecutionModelKind execution_model,
+                                      double stop_at_ms = std::numeric_limits<double>::infinity());
 
 }  // namespace corridor::internal

@@ -196,7 +196,10 @@ DeadlineAnswer replan_within_deadline(const PlanningContext& context, const Plan
   bool proved = false;                // the exact pass ran to its end
   std::optional<Plan> no_path;        // its answer when nothing at all was found
   bool exact_only = false;            // a weighted pass found nothing: only the exact one is left
-  for (const double weight : deadline.weights) {
+  // The event-aware bound cut K off from the goal: the exact pass answers after one expansion,
+  // and only its answer is a proof.
+  const bool cut_off = !std::isfinite(lower);
+  for (const double weight : cut_off ? std::vector<double>{1.0} : deadline.weights) {
     if (weight >= best_weight || (exact_only && weight != 1.0)) continue;
     PlannerOptions pass = options;
     pass.suboptimality = weight;
@@ -432,8 +435,13 @@ Result<ReplanResult> ReplanSession::replan(const Plan& plan, const ReplanRequest
     std::optional<internal::DriftBound> bound;
     if (request.drift_bound) {
       const double t_bound = now_ms();
+      // With a deadline the bound gives up when the budget's time runs out (the first pass then
+      // has none left either: the fallback follows).
+      const double stop_at = request.deadline && request.deadline->ms > 0.0
+                                 ? t0 + request.deadline->ms - request.deadline->reserve_ms
+                                 : std::numeric_limits<double>::infinity();
       bound = internal::drift_bound(context, options.modes.intersect(scenario.modes),
-                                    options.execution_model);
+                                    options.execution_model, stop_at);
       result.bound_ms = now_ms() - t_bound;
     }
     if (bound) {

@@ -40,7 +40,8 @@ endforeach()
 
 
 # Issue 18: `corridor replan` and `corridor simulate --events` (tests/apps/replan_cli_test.sh).
-foreach(case CliReplan.BadInputsOneMessage CliReplan.NewPlanIsAcceptedEverywhere)
+foreach(case CliReplan.BadInputsOneMessage CliReplan.NewPlanIsAcceptedEverywhere
+             CliReplan.DeadlineAnswersWithFactorOrFallback)
   add_test(NAME ${case}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/replan_cli_test.sh ${case} $<TARGET_FILE:corridor>
             ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/${case})

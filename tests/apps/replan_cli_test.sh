@@ -81,6 +81,45 @@ PY
   return 0
 }
 
+CliReplan.DeadlineAnswersWithFactorOrFallback() {
+  plan_wall
+  local nodes
+  nodes=$(python3 -c "import json; print(len(json.load(open('wall.json'))['smoothed']['nodes']))")
+  # Too small a budget: exit 3, one line saying so, the fallback (or none) in the file; the same
+  # bytes twice with an expansion budget.
+  run 3 replan wall.json --scenario "$wall" --at-node 1 --event gps-lost --deadline-expansions 5 \
+    -o small.json
+  stderr_is_one_line_with "within the deadline" "5 expansions"
+  run 3 replan wall.json --scenario "$wall" --at-node 1 --event gps-lost --deadline-expansions 5 \
+    -o small2.json
+  cmp -s small.json small2.json || fail "the same deadline replan wrote different bytes"
+  # Enough budget near the goal: a plan with its factor, recorded twice.
+  run 0 replan wall.json --scenario "$wall" --at-node "$((nodes - 3))" --event gps-lost \
+    --deadline-expansions 100000 --deadline-ms 60000 -o big.json
+  grep -q "^deadline   plan" out.txt || fail "no deadline line: $(cat out.txt)"
+  python3 - <<'PY' || fail "deadline blocks wrong"
+import json
+s = json.load(open("small.json"))
+d = s["replan"]["deadline"]
+assert s["status"] == "budget_exceeded" and d["outcome"] in ("descent", "none"), d
+assert d["expansions"] == 5 and "factor" not in d and d["expanded"] <= 5
+if d["outcome"] == "descent":
+    col = [n["index"] for n in s["smoothed"]["nodes"]]
+    assert all(c[:2] == col[0][:2] and c[2] == col[0][2] - i for i, c in enumerate(col)), col
+b = json.load(open("big.json"))
+d = b["replan"]["deadline"]
+assert b["status"] == "found" and d["outcome"] == "plan" and d["factor"] >= 1.0, d
+assert b["stats"].get("suboptimality", 1.0) == d["factor"]
+PY
+  run 1 replan wall.json --scenario "$wall" --at-node 1 --event gps-lost --deadline-weights 1,3 \
+    -o bad.json
+  stderr_is_one_line_with "--deadline-weights"
+  run 1 replan wall.json --scenario "$wall" --at-node 1 --event gps-lost --deadline-ms 50 \
+    --suboptimality 2 -o bad.json
+  stderr_is_one_line_with "--suboptimality"
+  return 0
+}
+
 declare -F "$case_name" >/dev/null || { echo "unknown case $case_name" >&2; exit 2; }
 "$case_name"
 echo "PASS: $case_name"
