@@ -54,6 +54,16 @@ const Prepared* prepared(const std::string& name) {
   return slot.get();
 }
 
+// The scenario's session and plan, or null after marking the benchmark skipped.
+const Prepared* planned_or_skip(benchmark::State& state, const std::string& name) {
+  const Prepared* p = prepared(name);
+  if (p == nullptr || p->plan.status != PlanStatus::kFound) {
+    state.SkipWithError("no plan");
+    return nullptr;
+  }
+  return p;
+}
+
 // `event` is `none`, or an event text with an optional `/w=W` for a weighted search from K or
 // `/plain` for the search with the S-only table.
 ReplanRequest request_for(const Plan& plan, const std::string& event) {
@@ -69,11 +79,8 @@ ReplanRequest request_for(const Plan& plan, const std::string& event) {
 }
 
 void BM_Replan(benchmark::State& state, const std::string& name, const std::string& event) {
-  const Prepared* p = prepared(name);
-  if (p == nullptr || p->plan.status != PlanStatus::kFound) {
-    state.SkipWithError("no plan");
-    return;
-  }
+  const Prepared* p = planned_or_skip(state, name);
+  if (p == nullptr) return;
   const ReplanSession replanner(*p->session);
   const ReplanRequest request = request_for(p->plan, event);
   bool kept = false;
@@ -99,11 +106,8 @@ void BM_Replan(benchmark::State& state, const std::string& name, const std::stri
 // The replan with the same replan prepared ahead of the event (ReplanRequest::prepared, made once
 // outside the timing): its re-evaluation from the belief at K replaces the search.
 void BM_Prepared(benchmark::State& state, const std::string& name, const std::string& event) {
-  const Prepared* p = prepared(name);
-  if (p == nullptr || p->plan.status != PlanStatus::kFound) {
-    state.SkipWithError("no plan");
-    return;
-  }
+  const Prepared* p = planned_or_skip(state, name);
+  if (p == nullptr) return;
   const ReplanSession replanner(*p->session);
   ReplanRequest request = request_for(p->plan, event);
   Result<ReplanResult> ahead = replanner.replan(p->plan, request);
@@ -129,11 +133,8 @@ void BM_Prepared(benchmark::State& state, const std::string& name, const std::st
 // what came back and the factor it proves.
 void BM_Deadline(benchmark::State& state, const std::string& name, const std::string& event,
                  double ms) {
-  const Prepared* p = prepared(name);
-  if (p == nullptr || p->plan.status != PlanStatus::kFound) {
-    state.SkipWithError("no plan");
-    return;
-  }
+  const Prepared* p = planned_or_skip(state, name);
+  if (p == nullptr) return;
   const ReplanSession replanner(*p->session);
   ReplanRequest request = request_for(p->plan, event);
   request.deadline = ReplanDeadline{};
@@ -170,11 +171,8 @@ void BM_Deadline(benchmark::State& state, const std::string& name, const std::st
 }
 
 void BM_Scratch(benchmark::State& state, const std::string& name, const std::string& event) {
-  const Prepared* p = prepared(name);
-  if (p == nullptr || p->plan.status != PlanStatus::kFound) {
-    state.SkipWithError("no plan");
-    return;
-  }
+  const Prepared* p = planned_or_skip(state, name);
+  if (p == nullptr) return;
   const ReplanRequest request = request_for(p->plan, event);
   for (auto _ : state) {
     const PlanningSession session(p->scenario);
