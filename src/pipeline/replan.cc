@@ -145,8 +145,8 @@ struct DeadlineAnswer {
 };
 
 DeadlineAnswer replan_within_deadline(const PlanningContext& context, const PlannerOptions& options,
-                                      const ReplanDeadline& deadline, const Plan* prepared,
-                                      std::size_t k, double t0_ms) {
+                                      std::size_t k, const ReplanDeadline& deadline,
+                                      const Plan* prepared, double t0_ms) {
   constexpr double kInfinity = std::numeric_limits<double>::infinity();
   const LatticeGeometry& g = context.geometry();
   const NodeId start = g.id(context.start->node);
@@ -271,9 +271,12 @@ DeadlineAnswer replan_within_deadline(const PlanningContext& context, const Plan
       (passes_text.empty() ? "" : " " + passes_text) + ", " + std::to_string(expanded) +
       " states expanded)";
   if (best) {
-    const double factor =
-        proved ? 1.0
-               : std::max(1.0, std::min(best_weight, lower > 0.0 ? best_cost / lower : kInfinity));
+    double factor = 1.0;
+    if (!proved) {
+      double by_cost = kInfinity;
+      if (lower > 0.0) by_cost = best_cost / lower;
+      factor = std::max(1.0, std::min(best_weight, by_cost));
+    }
     summary.factor = std::isfinite(factor) ? std::optional<double>(factor) : std::nullopt;
     answer.plan = std::move(*best);
     answer.plan.stats.suboptimality = factor;
@@ -461,7 +464,7 @@ Result<ReplanResult> ReplanSession::replan(const Plan& plan, const ReplanRequest
                                  ? request.prepared
                                  : nullptr;
       DeadlineAnswer answer =
-          replan_within_deadline(bounded, options, *request.deadline, prepared, k, t0);
+          replan_within_deadline(bounded, options, k, *request.deadline, prepared, t0);
       out = std::move(answer.plan);
       deadline = std::move(answer.summary);
       result.passes = std::move(answer.passes);
