@@ -2,9 +2,12 @@
 
 // DistanceFieldSafetyTest of safety.h.
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <utility>
+#include <vector>
 
 #include "safety_internal.h"
 
@@ -18,11 +21,21 @@ constexpr double kInfinity = std::numeric_limits<double>::infinity();
 // arithmetic (~1e-10 relative), so that clearance_at stays a lower bound.
 constexpr double kClearanceSlack = 1e-6;
 
+// The value of the parabola rooted at `site` (value f_site there) at sample q, spacing h. The
+// transform below and the reconstruction of its results from their sites (the in-place field)
+// both evaluate it here, so a reconstructed value has the transform's bits.
+inline double parabola(int q, int site, double h, double f_site) {
+  const double offset = q * h - site * h;
+  return offset * offset + f_site;
+}
+
 // One-dimensional squared distance transform (Felzenszwalb and Huttenlocher, "Distance
 // transforms of sampled functions", 2012): d(q) = min_s ((q - s) h)^2 + f(s) over the n samples
 // at spacing h, by the lower envelope of the parabolas rooted at the finite samples. f = +inf
-// marks "no site". Work arrays: v (n ints), z (n + 1 doubles).
-void squared_distance_transform_1d(const double* f, int n, double h, double* d, int* v, double* z) {
+// marks "no site". Work arrays: v (n ints), z (n + 1 doubles). `from` (optional) receives the
+// site of each sample's minimum (-1 when there is no site at all).
+void squared_distance_transform_1d(const double* f, int n, double h, double* d, int* v, double* z,
+                                   int* from = nullptr) {
   int k = -1;
   for (int q = 0; q < n; ++q) {
     if (f[q] == kInfinity) continue;
@@ -52,14 +65,15 @@ void squared_distance_transform_1d(const double* f, int n, double h, double* d, 
   }
   if (k < 0) {
     std::fill(d, d + n, kInfinity);
+    if (from != nullptr) std::fill(from, from + n, -1);
     return;
   }
   int j = 0;
   for (int q = 0; q < n; ++q) {
     const double pq = q * h;
     while (z[j + 1] < pq) ++j;
-    const double offset = pq - v[j] * h;
-    d[q] = offset * offset + f[v[j]];
+    d[q] = parabola(q, v[j], h, f[v[j]]);
+    if (from != nullptr) from[q] = v[j];
   }
 }
 
@@ -70,48 +84,105 @@ float round_down(double x) {
   return value;
 }
 
+// The site of a node after the transforms along x and y of its layer: the y index s of the row
+// whose value won, and the x index of that row's site, packed (x in the low half); kNoSite when
+// the layer has no occupied node. From it the node's squared distance in its layer is rebuilt
+// with the transform's own arithmetic (parabola), so storing 4 bytes a node (or 8 for rows
+// longer than 65 535 nodes) instead of an 8-byte squared distance changes no bit of the field.
+template <class Packed>
+struct LayerSite {
+  static constexpr int kBits = int(sizeof(Packed)) * 4;
+  static constexpr Packed kNoSite = ~Packed(0);
+  static Packed pack(int x, int y) { return Packed(Packed(y) << kBits) | Packed(x); }
+  static double squared(Packed p, int i, int j, const Vec3& resolution) {
+    if (p == kNoSite) return kInfinity;
+    const int x = int(p & ((Packed(1) << kBits) - 1));
+    const int y = int(p >> kBits);
+    return parabola(j, y, resolution.y(), parabola(i, x, resolution.x(), 0.0));
+  }
+};
+
+// The exact transform of the occupied nodes, separable (x, then y, then z, as three 1-D
+// transforms), written as float bits into `clearance_bits` (rounded down). The x and y passes run
+// one layer at a time and leave each node's LayerSite in `sites`; the z pass rebuilds a column's
+// squared distances from them and writes the column's clearances. With Packed = uint32_t,
+// `sites` may be `clearance_bits` itself: a column is read whole before it is written, and the
+// field then needs no memory beyond itself. False when `stop` ended it.
+template <class Packed>
+bool transform_in_layers(const OccupancyMap& map, Packed* sites, std::uint32_t* clearance_bits,
+                         const StopCondition* stop) {
+  using Site = LayerSite<Packed>;
+  const LatticeGeometry& g = map.geometry();
+  const int ni = g.size.i, nj = g.size.j, nk = g.size.k;
+  const std::size_t layer_nodes = g.column_count();
+  const std::size_t longest = std::size_t(std::max({ni, nj, nk}));
+  std::vector<double> line(longest), out(longest), z(longest + 1);
+  std::vector<int> v(longest), from(longest);
+  std::vector<double> along_x(layer_nodes);  // the layer after the x pass
+  std::vector<int> site_x(layer_nodes);      // its sites' x index
+  for (int k = 0; k < nk; ++k) {
+    if (stop_requested(stop, "distance field")) return false;
+    const std::size_t layer = layer_nodes * std::size_t(k);
+    for (int j = 0; j < nj; ++j) {
+      const std::size_t row = std::size_t(j) * std::size_t(ni);
+      for (int i = 0; i < ni; ++i) {
+        line[std::size_t(i)] = map.occupied(NodeId(layer + row + std::size_t(i))) ? 0.0 : kInfinity;
+      }
+      squared_distance_transform_1d(line.data(), ni, g.resolution.x(), along_x.data() + row,
+                                    v.data(), z.data(), site_x.data() + row);
+    }
+    for (int i = 0; i < ni; ++i) {
+      for (int j = 0; j < nj; ++j) {
+        line[std::size_t(j)] = along_x[std::size_t(j) * std::size_t(ni) + std::size_t(i)];
+      }
+      squared_distance_transform_1d(line.data(), nj, g.resolution.y(), out.data(), v.data(),
+                                    z.data(), from.data());
+      for (int j = 0; j < nj; ++j) {
+        const int y = from[std::size_t(j)];
+        sites[layer + std::size_t(j) * std::size_t(ni) + std::size_t(i)] =
+            y < 0 ? Site::kNoSite
+                  : Site::pack(site_x[std::size_t(y) * std::size_t(ni) + std::size_t(i)], y);
+      }
+    }
+  }
+  for (int j = 0; j < nj; ++j) {
+    if (stop_requested(stop, "distance field")) return false;
+    for (int i = 0; i < ni; ++i) {
+      const std::size_t column = std::size_t(j) * std::size_t(ni) + std::size_t(i);
+      for (int k = 0; k < nk; ++k) {
+        line[std::size_t(k)] =
+            Site::squared(sites[column + layer_nodes * std::size_t(k)], i, j, g.resolution);
+      }
+      squared_distance_transform_1d(line.data(), nk, g.resolution.z(), out.data(), v.data(),
+                                    z.data());
+      for (int k = 0; k < nk; ++k) {
+        clearance_bits[column + layer_nodes * std::size_t(k)] =
+            std::bit_cast<std::uint32_t>(round_down(std::sqrt(out[std::size_t(k)])));
+      }
+    }
+  }
+  return true;
+}
+
 }  // namespace
 
 DistanceFieldSafetyTest::DistanceFieldSafetyTest(const OccupancyMap& map, const StopCondition* stop)
     : map_(map),
       cell_half_extent_(map.occupied_cell_half_extent()),
       exact_(map, /*widen_for_cells=*/false),
-      clearance_(map.geometry().node_count()) {
+      clearance_bits_(map.geometry().node_count()) {
   const LatticeGeometry& g = map.geometry();
-  const int size[3] = {g.size.i, g.size.j, g.size.k};
-  const std::size_t stride[3] = {1, std::size_t(g.size.i), std::size_t(g.size.i) * g.size.j};
-  std::vector<double> squared(g.node_count());
-  for (std::size_t id = 0; id < squared.size(); ++id) {
-    squared[id] = map.occupied(NodeId(id)) ? 0.0 : kInfinity;
+  bool done = false;
+  if (g.size.i <= 0xffff && g.size.j <= 0xffff) {
+    // Indices below 65 535 in both halves: kNoSite (both 0xffff) is no real site.
+    done = transform_in_layers<std::uint32_t>(map, clearance_bits_.data(), clearance_bits_.data(),
+                                              stop);
+  } else {
+    std::vector<std::uint64_t> sites(g.node_count());
+    done = transform_in_layers<std::uint64_t>(map, sites.data(), clearance_bits_.data(), stop);
   }
-  const std::size_t longest = std::size_t(std::max({size[0], size[1], size[2]}));
-  std::vector<double> line(longest);
-  std::vector<double> out(longest);
-  std::vector<double> z(longest + 1);
-  std::vector<int> v(longest);
-  // Separable: the squared Euclidean distance is the sum of per-axis squared offsets, so three
-  // 1-D transforms, one per axis, give the exact 3-D transform.
-  for (int axis = 0; axis < 3; ++axis) {
-    const int other1 = (axis + 1) % 3;
-    const int other2 = (axis + 2) % 3;
-    for (int b = 0; b < size[other2]; ++b) {
-      if (stop_requested(stop, "distance field")) return;
-      for (int a = 0; a < size[other1]; ++a) {
-        const std::size_t start = std::size_t(a) * stride[other1] + std::size_t(b) * stride[other2];
-        for (int q = 0; q < size[axis]; ++q) {
-          line[q] = squared[start + std::size_t(q) * stride[axis]];
-        }
-        squared_distance_transform_1d(line.data(), size[axis], g.resolution(axis), out.data(),
-                                      v.data(), z.data());
-        for (int q = 0; q < size[axis]; ++q) {
-          squared[start + std::size_t(q) * stride[axis]] = out[q];
-        }
-      }
-    }
-  }
-  for (std::size_t id = 0; id < squared.size(); ++id) {
-    clearance_[id] = round_down(std::sqrt(squared[id]));
-  }
+  // A stopped field proves nothing safe (clearance 0 everywhere); the caller must not plan with it.
+  if (!done) std::fill(clearance_bits_.begin(), clearance_bits_.end(), std::uint32_t(0));
 }
 
 namespace {
@@ -123,10 +194,11 @@ struct NearestClearance {
   double offset = 0.0;
 };
 
-NearestClearance nearest_clearance(const LatticeGeometry& g, const std::vector<float>& clearance,
+NearestClearance nearest_clearance(const LatticeGeometry& g,
+                                   const std::vector<std::uint32_t>& clearance_bits,
                                    const Vec3& p) {
   const NodeIndex n = safety_internal::clamped_nearest(g, p);
-  return {double(clearance[g.id(n)]), (p - g.position(n)).norm()};
+  return {double(std::bit_cast<float>(clearance_bits[g.id(n)])), (p - g.position(n)).norm()};
 }
 
 double lower_bound(const NearestClearance& c) {
@@ -141,7 +213,7 @@ double upper_bound(const NearestClearance& c) {
 
 double DistanceFieldSafetyTest::clearance_at(const Vec3& p) const {
   if (!p.allFinite()) return -kInfinity;
-  return lower_bound(nearest_clearance(map_.geometry(), clearance_, p));
+  return lower_bound(nearest_clearance(map_.geometry(), clearance_bits_, p));
 }
 
 double DistanceFieldSafetyTest::segment_clearance(const Vec3& a, const Vec3& b) const {
@@ -167,7 +239,7 @@ double DistanceFieldSafetyTest::segment_clearance(const Vec3& a, const Vec3& b) 
 
 double DistanceFieldSafetyTest::clearance_upper_at(const Vec3& p) const {
   if (!p.allFinite()) return kInfinity;
-  return upper_bound(nearest_clearance(map_.geometry(), clearance_, p));
+  return upper_bound(nearest_clearance(map_.geometry(), clearance_bits_, p));
 }
 
 namespace {
@@ -226,7 +298,7 @@ bool DistanceFieldSafetyTest::posable(const Vec3& c, const Mat3& M) const {
 bool DistanceFieldSafetyTest::raw_posable(const Vec3& c, const Mat3& M) const {
   // certainly_posable and certainly_not_posable, sharing the look-up of the nearest node.
   if (c.allFinite() && safety_internal::positive_definite(M)) {
-    const NearestClearance nearest = nearest_clearance(map_.geometry(), clearance_, c);
+    const NearestClearance nearest = nearest_clearance(map_.geometry(), clearance_bits_, c);
     if (safety_internal::shape_inside_ball(M, lower_bound(nearest))) return true;
     if (safety_internal::ball_inside_shape(M, upper_bound(nearest))) return false;
   }

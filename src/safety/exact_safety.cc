@@ -146,7 +146,9 @@ class EndTangents {
 ExactSafetyTest::ExactSafetyTest(const OccupancyMap& map, bool widen_for_cells)
     : map_(map),
       cell_half_extent_(widen_for_cells ? map.occupied_cell_half_extent() : Vec3::Zero()),
-      next_occupied_(safety_internal::next_occupied_index(map)) {}
+      occupied_rows_(std::make_unique<safety_internal::OccupiedRows>(map)) {}
+
+ExactSafetyTest::~ExactSafetyTest() = default;
 
 bool ExactSafetyTest::posable(const Vec3& c, const Mat3& M) const {
   return raw_posable(c, cell_widened_pose(M, cell_half_extent_));
@@ -166,7 +168,7 @@ bool ExactSafetyTest::raw_posable(const Vec3& c, const Mat3& M) const {
   if (!q.valid() || !c.allFinite()) return false;
   const Vec3 r = half_extent(M);
   const IndexBox box = index_box(map_.geometry(), c - r, c + r);
-  return !find_occupied(map_.geometry(), next_occupied_.data(), box, EllipsoidRows(c, M),
+  return !find_occupied(map_.geometry(), *occupied_rows_, box, EllipsoidRows(c, M),
                         [&](NodeId, const Vec3& x) { return q(x - c) <= 1.0; });
 }
 
@@ -195,7 +197,7 @@ bool ExactSafetyTest::raw_sweep_clear(const Vec3& a, const Mat3& M_a, const Vec3
   std::optional<EndTangents> tangents;
   std::optional<EdgeSweep> sweep;
   const bool swept_obstacle =
-      find_occupied(map_.geometry(), next_occupied_.data(), box, rows, [&](NodeId, const Vec3& x) {
+      find_occupied(map_.geometry(), *occupied_rows_, box, rows, [&](NodeId, const Vec3& x) {
         if (safety_internal::squared_distance_to_segment(x, a, b) > reach_squared) return false;
         if (!tangents) tangents.emplace(a, M_a, b, M_b);
         const EndTangents::Verdict verdict = tangents->classify(x);
@@ -231,7 +233,7 @@ std::optional<PosabilityViolation> ExactSafetyTest::posability_violation(const V
   double deepest_q = std::numeric_limits<double>::infinity();
   NodeId deepest = 0;
   Vec3 offset = Vec3::Zero();
-  find_occupied(map_.geometry(), next_occupied_.data(), box, EllipsoidRows(c, M),
+  find_occupied(map_.geometry(), *occupied_rows_, box, EllipsoidRows(c, M),
                 [&](NodeId id, const Vec3& x) {
                   const double value = q(x - c);
                   // Strict: ties keep the first node in storage order, so the answer is

@@ -86,20 +86,18 @@ NodeIndex clamped_nearest(const LatticeGeometry& g, const Vec3& p) {
           int(std::clamp(f.z(), 0.0, double(g.size.k - 1)))};
 }
 
-std::vector<std::uint32_t> next_occupied_index(const OccupancyMap& map) {
+OccupiedRows::OccupiedRows(const OccupancyMap& map) {
   const LatticeGeometry& g = map.geometry();
-  std::vector<std::uint32_t> next(g.node_count());
-  for (int k = 0; k < g.size.k; ++k) {
-    for (int j = 0; j < g.size.j; ++j) {
-      const NodeId row = g.id(NodeIndex{0, j, k});
-      std::uint32_t following = std::uint32_t(g.size.i);
-      for (int i = g.size.i - 1; i >= 0; --i) {
-        if (map.occupied(row + NodeId(i))) following = std::uint32_t(i);
-        next[row + NodeId(i)] = following;
-      }
+  words_per_row_ = (std::size_t(g.size.i) + 63) / 64;
+  const std::size_t rows = std::size_t(g.size.j) * std::size_t(g.size.k);
+  bits_.assign(rows * words_per_row_, 0);
+  for (std::size_t row = 0; row < rows; ++row) {
+    const NodeId first = NodeId(row * std::size_t(g.size.i));
+    std::uint64_t* words = bits_.data() + row * words_per_row_;
+    for (int i = 0; i < g.size.i; ++i) {
+      if (map.occupied(first + NodeId(i))) words[i >> 6] |= std::uint64_t(1) << (i & 63);
     }
   }
-  return next;
 }
 
 IndexBox index_box(const LatticeGeometry& g, const Vec3& box_min, const Vec3& box_max) {

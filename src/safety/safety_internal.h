@@ -3,6 +3,7 @@
 #pragma once
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -52,17 +53,42 @@ struct RowSpan {
   double hi = -1.0;
 };
 
-// For every node, the x index of the first occupied node at or after it in its x row (size.i
-// when none): the index the scans below walk.
-std::vector<std::uint32_t> next_occupied_index(const OccupancyMap& map);
+// The occupied nodes as bits, each x row (j, k) padded to whole 64-bit words (row j + k size.j):
+// the next occupied node of a row is a find-first-set over its words. An eighth of a byte a node,
+// where a 4-byte next-occupied index per node answered the same in one look-up (issue 16); the
+// scans below cover a few nodes per row, a word or two.
+class OccupiedRows {
+ public:
+  explicit OccupiedRows(const OccupancyMap& map);
+  // The x index of the first occupied node of row `row` in [i, limit] (limit < size.i), or
+  // limit + 1 when there is none.
+  std::uint32_t next(std::size_t row, std::uint32_t i, std::uint32_t limit) const {
+    if (i > limit) return limit + 1;
+    const std::uint64_t* words = bits_.data() + row * words_per_row_;
+    std::size_t w = i >> 6;
+    const std::size_t last_word = limit >> 6;
+    std::uint64_t word = words[w] & (~std::uint64_t(0) << (i & 63));
+    while (word == 0) {
+      if (++w > last_word) return limit + 1;
+      word = words[w];
+    }
+    const auto found = std::uint32_t(w * 64 + std::size_t(std::countr_zero(word)));
+    return found <= limit ? found : limit + 1;
+  }
+  std::size_t bytes() const { return bits_.capacity() * sizeof(std::uint64_t); }
+
+ private:
+  std::size_t words_per_row_ = 0;
+  std::vector<std::uint64_t> bits_;
+};
 
 // Calls visit(id, position) for every occupied node of the box whose x lies in
 // row_span(y, z) (padded like the box), x fastest, until visit returns true; returns whether it
-// did. A row without an occupied node in the box costs one lookup in next_occupied (from
-// next_occupied_index); row_span is evaluated only for the other rows.
+// did. A row without an occupied node in the box costs one search of its words in `occupied`;
+// row_span is evaluated only for the other rows.
 template <typename RowSpanOf, typename Visit>
-bool find_occupied(const LatticeGeometry& g, const std::uint32_t* next_occupied,
-                   const IndexBox& box, RowSpanOf&& row_span, Visit&& visit) {
+bool find_occupied(const LatticeGeometry& g, const OccupiedRows& occupied, const IndexBox& box,
+                   RowSpanOf&& row_span, Visit&& visit) {
   if (box.empty) return false;
   // Multiplying by the reciprocal may differ from dividing by an ulp: the pad, in index units,
   // covers it.
@@ -70,13 +96,13 @@ bool find_occupied(const LatticeGeometry& g, const std::uint32_t* next_occupied,
   constexpr double kPad = 1e-9;
   const std::uint32_t box_lo = std::uint32_t(box.lo[0]);
   const std::uint32_t box_hi = std::uint32_t(box.hi[0]);
-  const std::uint32_t row_end = std::uint32_t(g.size.i);
   for (int k = box.lo[2]; k <= box.hi[2]; ++k) {
     const double z = g.origin.z() + k * g.resolution.z();
     for (int j = box.lo[1]; j <= box.hi[1]; ++j) {
-      const NodeId row = g.id(NodeIndex{0, j, k});
-      const std::uint32_t first = next_occupied[row + box_lo];
+      const std::size_t row_index = std::size_t(k) * std::size_t(g.size.j) + std::size_t(j);
+      const std::uint32_t first = occupied.next(row_index, box_lo, box_hi);
       if (first > box_hi) continue;
+      const NodeId row = g.id(NodeIndex{0, j, k});
       const double y = g.origin.y() + j * g.resolution.y();
       const RowSpan span = row_span(y, z);
       // Clip in floating point before converting, so that huge spans cannot overflow int.
@@ -87,11 +113,11 @@ bool find_occupied(const LatticeGeometry& g, const std::uint32_t* next_occupied,
       if (!(lo <= hi)) continue;
       const std::uint32_t last = std::uint32_t(hi);
       std::uint32_t i = std::max(first, std::uint32_t(lo));
-      if (i != first) i = next_occupied[row + i];
+      if (i != first) i = occupied.next(row_index, i, last);
       while (i <= last) {
         const Vec3 x(g.origin.x() + i * g.resolution.x(), y, z);
         if (visit(row + i, x)) return true;
-        i = i + 1 < row_end ? next_occupied[row + i + 1] : row_end;
+        i = occupied.next(row_index, i + 1, last);
       }
     }
   }

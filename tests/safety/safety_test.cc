@@ -645,6 +645,51 @@ TEST(DistanceField, SingleObstacleGivesEuclideanDistance) {
   }
 }
 
+// Rows longer than a word of the exact test's occupancy bits (and a map wider than 65 535
+// nodes, where the field keeps 8-byte sites): the scans cross word boundaries, the field and
+// the exact test still agree with the brute force.
+TEST(DistanceField, LongRowsMatchTheBruteForce) {
+  for (const int width : {200, 65'541}) {
+    OccupancyMap map({Vec3(-3, 0, 0), Vec3(1.0, 2.0, 3.0), NodeIndex{width, 3, 4}});
+    const LatticeGeometry& g = map.geometry();
+    Rng rng{std::uint64_t(width)};
+    std::vector<Vec3> occupied;
+    // Clusters at the word boundaries (63, 64, 127, 128 ...) and a few far apart.
+    for (const int i : {0, 62, 63, 64, 65, 127, 128, 191, width - 1}) {
+      const NodeId id = g.id({i, int(rng() % 3), int(rng() % 4)});
+      map.set_label(id, Label::kBuilding);
+      occupied.push_back(g.position(id));
+    }
+    const auto brute = [&](const Vec3& p) {
+      double best = std::numeric_limits<double>::infinity();
+      for (const Vec3& o : occupied) best = std::min(best, (o - p).norm());
+      return best;
+    };
+    const DistanceFieldSafetyTest field(map);
+    const ExactSafetyTest exact(map);
+    int posable = 0, blocked = 0;
+    for (int sample = 0; sample < 3000; ++sample) {
+      const int i = int(rng() % std::uint64_t(sample < 1500 ? std::min(width, 260) : width));
+      const NodeIndex n{i, int(rng() % 3), int(rng() % 4)};
+      const Vec3 p = g.position(n);
+      const double expected = brute(p);
+      const double got = field.clearance(g.id(n));
+      ASSERT_LE(got, expected * (1.0 + 1e-12)) << i;
+      ASSERT_NEAR(got, expected, 1e-6 * std::max(1.0, expected)) << i;
+      // A sphere of radius r is posable iff every occupied node is farther than r.
+      const double r = uniform(rng, 0.5, 40.0);
+      const Mat3 M = (r * r) * Mat3::Identity();
+      const bool expected_posable = expected > r * (1.0 + 1e-9);
+      if (std::abs(expected - r) < 1e-6 * r) continue;
+      ASSERT_EQ(exact.posable(p, M), expected_posable) << i << " r " << r;
+      ASSERT_EQ(field.posable(p, M), expected_posable) << i << " r " << r;
+      (expected_posable ? posable : blocked) += 1;
+    }
+    EXPECT_GT(posable, 300);
+    EXPECT_GT(blocked, 300);
+  }
+}
+
 TEST(EigenvalueBounds, AreValidAndTight) {
   Rng rng(17);
   for (int n = 0; n < 20000; ++n) {

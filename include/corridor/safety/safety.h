@@ -11,6 +11,7 @@
 // Thread safety: a SafetyTest is immutable after construction; queries may run concurrently.
 #pragma once
 
+#include <bit>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -21,6 +22,10 @@
 #include "corridor/map/lattice.h"
 
 namespace corridor {
+
+namespace safety_internal {
+class OccupiedRows;
+}
 
 // Shape of the augmented ellipsoid for position covariance E_X (3 x 3) and safety shape
 // S = diag(s^2): M = (1 + 1/p) 4 E_X + (1 + p) S, p = sqrt(tr(4 E_X) / tr(S)); M = S at E_X = 0.
@@ -118,12 +123,13 @@ class SafetyTest {
 // nodes farther from the segment than the largest semi-axis bound are skipped without changing
 // the answer. Shapes that are not finite and positive definite are answered "not safe".
 //
-// Construction indexes the map once (O(nodes), 4 bytes a node): for every node, the next
-// occupied node of its x row, so that a scan costs a lookup per row of the box plus the work on
-// the occupied nodes, not a byte test per node. The map must outlive the test and not change.
+// Construction indexes the map once (O(nodes), a bit a node): the occupied nodes of every x row
+// as 64-bit words, so that a scan costs a find-first-set per row of the box plus the work on the
+// occupied nodes, not a byte test per node. The map must outlive the test and not change.
 class ExactSafetyTest final : public SafetyTest {
  public:
   explicit ExactSafetyTest(const OccupancyMap& map, bool widen_for_cells = true);
+  ~ExactSafetyTest() override;
   bool posable(const Vec3& c, const Mat3& M) const override;
   bool traversable(const Vec3& a, const Mat3& M_a, const Vec3& b, const Mat3& M_b) const override;
   bool sweep_clear(const Vec3& a, const Mat3& M_a, const Vec3& b, const Mat3& M_b) const override;
@@ -140,9 +146,8 @@ class ExactSafetyTest final : public SafetyTest {
 
   const OccupancyMap& map_;
   Vec3 cell_half_extent_ = Vec3::Zero();  // zero: occupied nodes are points
-  // next_occupied_[id]: x index of the first occupied node at or after node id in its x row;
-  // size.i when there is none.
-  std::vector<std::uint32_t> next_occupied_;
+  // The occupied nodes as bits per x row (safety_internal::OccupiedRows: 1/8 byte a node).
+  std::unique_ptr<const safety_internal::OccupiedRows> occupied_rows_;
 };
 
 // First asks a Euclidean distance field of the occupied nodes whether the set is certainly clear
@@ -164,7 +169,7 @@ class DistanceFieldSafetyTest final : public SafetyTest {
   bool traversable(const Vec3& a, const Mat3& M_a, const Vec3& b, const Mat3& M_b) const override;
   bool sweep_clear(const Vec3& a, const Mat3& M_a, const Vec3& b, const Mat3& M_b) const override;
   // Distance (m) from node position to the nearest occupied node; +infinity when none.
-  double clearance(NodeId node) const { return clearance_[node]; }
+  double clearance(NodeId node) const { return std::bit_cast<float>(clearance_bits_[node]); }
   // Lower bound of the clearance at any point p: the clearance of the nearest node (clamped into
   // the lattice) minus the distance from p to it (triangle inequality). -infinity for a
   // non-finite p.
@@ -196,7 +201,8 @@ class DistanceFieldSafetyTest final : public SafetyTest {
   const OccupancyMap& map_;
   Vec3 cell_half_extent_ = Vec3::Zero();
   ExactSafetyTest exact_;
-  std::vector<float> clearance_;
+  // The clearance of every node, float bits (the transform is built in place in this table).
+  std::vector<std::uint32_t> clearance_bits_;
 };
 
 }  // namespace corridor
