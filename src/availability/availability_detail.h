@@ -3,6 +3,7 @@
 
 #include <array>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "corridor/availability/availability_maps.h"
@@ -35,10 +36,10 @@ double sky_view_from_tangents(const std::array<double, kSectorCount>& tangents);
 class SkyViewField {
  public:
   explicit SkyViewField(const OccupancyMap& map);
-  // Writes the sky view (radians) of every node of the columns (., j) into `sky` (indexed by
-  // NodeId); occupied nodes get 0.
+  // Writes the sky view (radians) of every node (i, j, k) of the columns (., j) into
+  // row[k * size.i + i] (row: size.i * size.k values); occupied nodes get 0.
   // Ends early (the row's later nodes left as they were) when `stop` says so; polled per column.
-  void compute_row(int j, std::vector<double>& sky, const StopCondition* stop = nullptr) const;
+  void compute_row(int j, std::span<double> row, const StopCondition* stop = nullptr) const;
 
  private:
   // Narrows the layers [k_lo, k_hi) of node column (i, j) to those at which some column of tile
@@ -113,6 +114,17 @@ class WallFaceLayer {
   std::array<std::vector<std::uint8_t>, 4> face_;     // [row][col]
   std::array<std::vector<std::uint32_t>, 4> prefix_;  // [row][col + 1], cumulative along col
 };
+
+// The face owned by `building`, `a` rows behind the node against the normal (a >= 1) and `m`
+// columns aside along the wall: d = (a - 1/2) res_n, range^2 = d^2 + (m res_t)^2. The face search
+// and the maps' look-up both build faces here, so a face read back has the search's bits.
+inline WallFace wall_face(int a, int m, double res_n, double res_t, NodeId building) {
+  const double d = (a - 0.5) * res_n;
+  const double lateral = m * res_t;
+  return WallFace{d, d * d + lateral * lateral, building};
+}
+// The face of normal q (0..3: +x, -x, +y, -y) owned by node `building` of n's layer, as n sees it.
+WallFace wall_face_seen_from(const LatticeGeometry& g, const NodeIndex& n, int q, NodeId building);
 
 // Whether `a` is preferred to `b` (smaller range, then smaller d), with a tolerance for rounding.
 bool face_preferred(const WallFace& a, const WallFace& b);

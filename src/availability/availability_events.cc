@@ -15,21 +15,28 @@ void AvailabilityMaps::remove_navigation(NodeId node, NavigationMode mode) {
 void AvailabilityMaps::remove_landmark(std::uint32_t landmark) {
   std::vector<std::uint32_t> kept;
   kept.reserve(landmark_indices_.size());
-  std::uint32_t begin = 0;
-  for (std::size_t node = 0; node + 1 < landmark_offsets_.size(); ++node) {
-    const std::uint32_t end = landmark_offsets_[node + 1];
+  // The members of landmark_nodes_ in node order: the r-th owns offsets [r, r + 1).
+  std::size_t r = 0;
+  const std::size_t count = geometry_.node_count();
+  for (std::size_t node = 0; node < count && r + 1 < landmark_offsets_.size(); ++node) {
+    if (!landmark_nodes_.contains(NodeId(node))) continue;
+    const std::uint32_t begin = landmark_offsets_[r];
+    const std::uint32_t end = landmark_offsets_[r + 1];
+    landmark_offsets_[r] = std::uint32_t(kept.size());
     const std::size_t before = kept.size();
     for (std::uint32_t i = begin; i < end; ++i) {
       if (landmark_indices_[i] != landmark) kept.push_back(landmark_indices_[i]);
     }
     if (kept.size() == before && end > begin)
       remove_navigation(NodeId(node), NavigationMode::kLandmark);
-    begin = end;
-    landmark_offsets_[node + 1] = std::uint32_t(kept.size());
+    ++r;
   }
+  landmark_offsets_.back() = std::uint32_t(kept.size());
   landmark_indices_ = std::move(kept);
 }
 
-void AvailabilityMaps::remove_walls(NodeId node) { face_slot_[node] = kNoFaces; }
+void AvailabilityMaps::remove_walls(NodeId node) {
+  if (face_nodes_.contains(node)) face_buildings_[face_nodes_.rank(node)].fill(kNoFace);
+}
 
 }  // namespace corridor

@@ -80,6 +80,25 @@ void parallel_for(int tasks, int threads, const std::function<void(int)>& task) 
 
 }  // namespace
 
+namespace {
+
+// What the pass by layers finds in one layer, in node order: the nodes (index within the layer)
+// that see a landmark, with their counts and indices, and those with a wall face in range, with
+// the building node of each normal.
+struct LayerFindings {
+  std::vector<std::uint32_t> landmark_nodes;
+  std::vector<std::uint32_t> landmark_counts;
+  std::vector<std::uint32_t> landmark_indices;
+  std::vector<std::uint32_t> face_nodes;
+  std::vector<std::array<NodeId, 4>> face_buildings;
+};
+
+}  // namespace
+
+// Two passes, so that no per-node table but the results is ever held (issue 16): by layers the
+// wall faces and landmark visibility (each node's own layer, line-of-sight samples), kept
+// sparse; then by rows of columns the sky view (one obstacle walk serves every layer of a column;
+// a row's angles live only while its nodes are decided) and every rule, which writes the mask.
 AvailabilityMaps AvailabilityMaps::compute(const OccupancyMap& map, std::span<const Vec3> landmarks,
                                            const AvailabilityParams& params, int threads,
                                            const StopCondition* stop) {
@@ -90,119 +109,169 @@ AvailabilityMaps AvailabilityMaps::compute(const OccupancyMap& map, std::span<co
   out.geometry_ = g;
   out.wall_sin_max_ = std::sin(params.wall_angle_deg * std::numbers::pi / 180.0);
   out.navigation_mask_.assign(g.node_count(), 0);
-  out.sky_view_.assign(g.node_count(), 0.0);
-  out.face_slot_.assign(g.node_count(), kNoFaces);
+  const std::size_t layer_nodes = g.column_count();
 
-  const SkyViewField sky(map);
-  const OpticalFlowField optical_flow(map, params.camera_fov_deg,
-                                      params.optical_flow_max_elevation_variance);
-  const LandmarkCamera camera(params.camera_fov_deg);
-  const auto rules = make_rules(map, params);
-  const std::size_t layer_nodes = std::size_t(g.size.i) * std::size_t(g.size.j);
-  // Visible landmarks per layer, concatenated in node order afterwards.
-  std::vector<std::vector<std::uint32_t>> layer_counts(std::size_t(g.size.k));
-  std::vector<std::vector<std::uint32_t>> layer_indices(std::size_t(g.size.k));
-  // Face candidates per layer, in node order, concatenated afterwards (face_slot_ holds the
-  // index within the layer until then).
-  std::vector<std::vector<std::array<WallFace, 4>>> layer_faces(std::size_t(g.size.k));
-
-  // The sky view runs by rows of columns (one obstacle look-up then serves every layer of a
-  // column); everything else by layers.
-  // Polled per column (the sky view), per row of nodes and, with landmarks, per node (each tests
-  // every landmark): a stopped computation leaves nodes without any mode.
-  parallel_for(g.size.j, threads, [&](int j) { sky.compute_row(j, out.sky_view_, stop); });
+  // Polled per row of nodes and, with landmarks, per node (each tests every landmark), then per
+  // column (the sky view): a stopped computation leaves nodes without any mode.
+  std::vector<LayerFindings> layers(std::size_t(g.size.k));
   parallel_for(g.size.k, threads, [&](int k) {
     if (stop_requested(stop, "availability maps (wall faces)")) return;
     const WallFaceLayer faces(map, k);
-    std::vector<std::uint32_t>& counts = layer_counts[std::size_t(k)];
-    std::vector<std::uint32_t>& indices = layer_indices[std::size_t(k)];
-    counts.assign(layer_nodes, 0);
+    const LandmarkCamera camera(params.camera_fov_deg);
+    LayerFindings& found = layers[std::size_t(k)];
     for (int j = 0; j < g.size.j; ++j) {
       if (stop_requested(stop, "availability maps (optical flow, landmarks, walls)")) return;
       for (int i = 0; i < g.size.i; ++i) {
         const NodeIndex n{i, j, k};
         const NodeId id = g.id(n);
         if (map.occupied(id)) continue;
-        if (!landmarks.empty() && stop_requested(stop, "availability maps (landmark visibility)"))
-          return;
-        const Vec3 p = g.position(n);
-        std::uint32_t visible = 0;
-        for (std::size_t l = 0; l < landmarks.size(); ++l) {
-          if (camera.in_view(p, landmarks[l]) && line_of_sight(map, p, landmarks[l])) {
-            indices.push_back(std::uint32_t(l));
-            ++visible;
+        const auto in_layer = std::uint32_t(id - layer_nodes * std::size_t(k));
+        if (!landmarks.empty()) {
+          if (stop_requested(stop, "availability maps (landmark visibility)")) return;
+          const Vec3 p = g.position(n);
+          std::uint32_t visible = 0;
+          for (std::size_t l = 0; l < landmarks.size(); ++l) {
+            if (camera.in_view(p, landmarks[l]) && line_of_sight(map, p, landmarks[l])) {
+              found.landmark_indices.push_back(std::uint32_t(l));
+              ++visible;
+            }
+          }
+          if (visible > 0) {
+            found.landmark_nodes.push_back(in_layer);
+            found.landmark_counts.push_back(visible);
           }
         }
-        counts[id - layer_nodes * std::size_t(k)] = visible;
-        const AvailabilityProbe probe{n,      id, p, out.sky_view_[id], optical_flow.available(n),
-                                      visible};
-        std::uint8_t mask = 0;
-        for (std::size_t m = 0; m < rules.size(); ++m) {
-          if (rules[m] && rules[m]->available(probe)) mask |= bit(NavigationMode(m));
+        if (faces.empty()) continue;
+        const std::array<WallFace, 4> candidates = faces.nearest(n, params.wall_range);
+        std::array<NodeId, 4> buildings;
+        bool any = false;
+        for (std::size_t q = 0; q < 4; ++q) {
+          buildings[q] = candidates[q].distance >= 0.0 ? candidates[q].building : kNoFace;
+          any = any || candidates[q].distance >= 0.0;
         }
-        out.navigation_mask_[id] = mask;
-        if (!faces.empty()) {
-          const std::array<WallFace, 4> candidates = faces.nearest(n, params.wall_range);
-          bool any = false;
-          for (std::size_t q = 0; q < 4; ++q) {
-            any = any || candidates[q].distance >= 0.0;
-          }
-          if (any) {
-            out.face_slot_[id] = std::uint32_t(layer_faces[std::size_t(k)].size());
-            layer_faces[std::size_t(k)].push_back(candidates);
-          }
+        if (any) {
+          found.face_nodes.push_back(in_layer);
+          found.face_buildings.push_back(buildings);
         }
       }
     }
   });
 
-  out.landmark_offsets_.assign(g.node_count() + 1, 0);
-  if (stop != nullptr && stop->stopped()) {
-    // Consistent if incomplete: no landmark and no wall anywhere, modes only where computed.
-    out.face_slot_.assign(g.node_count(), kNoFaces);
-    return out;
+  // Concatenated in node order, each layer freed once copied.
+  const bool stopped = stop != nullptr && stop->stopped();
+  out.landmark_nodes_ = NodeSubset(g.node_count());
+  out.face_nodes_ = NodeSubset(g.node_count());
+  std::size_t landmark_count = 0, index_count = 0, face_count = 0;
+  for (const LayerFindings& found : layers) {
+    landmark_count += found.landmark_nodes.size();
+    index_count += found.landmark_indices.size();
+    face_count += found.face_nodes.size();
   }
-  std::uint32_t total = 0;
-  for (int k = 0; k < g.size.k; ++k) {
-    const std::vector<std::uint32_t>& counts = layer_counts[std::size_t(k)];
-    for (std::size_t c = 0; c < layer_nodes; ++c) {
-      out.landmark_offsets_[layer_nodes * std::size_t(k) + c] = total;
-      total += counts[c];
+  if (!stopped) {
+    out.landmark_offsets_.reserve(landmark_count + 1);
+    out.landmark_indices_.reserve(index_count);
+    out.face_buildings_.reserve(face_count);
+    std::uint32_t total = 0;
+    for (std::size_t k = 0; k < layers.size(); ++k) {
+      LayerFindings& found = layers[k];
+      const std::size_t first = layer_nodes * k;
+      for (std::size_t r = 0; r < found.landmark_nodes.size(); ++r) {
+        out.landmark_nodes_.insert(NodeId(first + found.landmark_nodes[r]));
+        out.landmark_offsets_.push_back(total);
+        total += found.landmark_counts[r];
+      }
+      out.landmark_indices_.insert(out.landmark_indices_.end(), found.landmark_indices.begin(),
+                                   found.landmark_indices.end());
+      for (const std::uint32_t c : found.face_nodes) out.face_nodes_.insert(NodeId(first + c));
+      out.face_buildings_.insert(out.face_buildings_.end(), found.face_buildings.begin(),
+                                 found.face_buildings.end());
+      found = {};
     }
-    const std::vector<std::uint32_t>& indices = layer_indices[std::size_t(k)];
-    out.landmark_indices_.insert(out.landmark_indices_.end(), indices.begin(), indices.end());
+    out.landmark_offsets_.push_back(total);
+  } else {
+    out.landmark_offsets_.assign(1, 0);
   }
-  out.landmark_offsets_[g.node_count()] = total;
-  for (int k = 0; k < g.size.k; ++k) {
-    const std::uint32_t first = std::uint32_t(out.faces_.size());
-    for (std::size_t c = 0; c < layer_nodes; ++c) {
-      std::uint32_t& slot = out.face_slot_[layer_nodes * std::size_t(k) + c];
-      if (slot != kNoFaces) slot += first;
+  layers = {};
+  out.landmark_nodes_.finish();
+  out.face_nodes_.finish();
+  // Consistent if incomplete: no landmark and no wall anywhere, modes only where computed.
+  if (stopped) return out;
+
+  const SkyViewField sky(map);
+  const OpticalFlowField optical_flow(map, params.camera_fov_deg,
+                                      params.optical_flow_max_elevation_variance);
+  const auto rules = make_rules(map, params);
+  const std::size_t row_nodes = std::size_t(g.size.i) * std::size_t(g.size.k);
+  parallel_for(g.size.j, threads, [&](int j) {
+    std::vector<double> row_sky(row_nodes);
+    sky.compute_row(j, row_sky, stop);
+    if (stop != nullptr && stop->stopped()) return;
+    for (int k = 0; k < g.size.k; ++k) {
+      for (int i = 0; i < g.size.i; ++i) {
+        const NodeIndex n{i, j, k};
+        const NodeId id = g.id(n);
+        if (map.occupied(id)) continue;
+        const AvailabilityProbe probe{
+            n,
+            id,
+            g.position(n),
+            row_sky[std::size_t(k) * std::size_t(g.size.i) + std::size_t(i)],
+            optical_flow.available(n),
+            std::uint32_t(out.visible_landmarks(id).size())};
+        std::uint8_t mask = 0;
+        for (std::size_t m = 0; m < rules.size(); ++m) {
+          if (rules[m] && rules[m]->available(probe)) mask |= bit(NavigationMode(m));
+        }
+        out.navigation_mask_[id] = mask;
+      }
     }
-    std::vector<std::array<WallFace, 4>>& faces = layer_faces[std::size_t(k)];
-    out.faces_.insert(out.faces_.end(), faces.begin(), faces.end());
-    faces = {};
-  }
+  });
   return out;
 }
 
+std::vector<double> sky_view_angles(const OccupancyMap& map, int threads) {
+  const LatticeGeometry& g = map.geometry();
+  const availability_detail::SkyViewField sky(map);
+  std::vector<double> angles(g.node_count(), 0.0);
+  const std::size_t row_nodes = std::size_t(g.size.i) * std::size_t(g.size.k);
+  parallel_for(g.size.j, threads, [&](int j) {
+    std::vector<double> row(row_nodes);
+    sky.compute_row(j, row);
+    for (int k = 0; k < g.size.k; ++k) {
+      for (int i = 0; i < g.size.i; ++i) {
+        angles[g.id({i, j, k})] = row[std::size_t(k) * std::size_t(g.size.i) + std::size_t(i)];
+      }
+    }
+  });
+  return angles;
+}
+
 std::span<const std::uint32_t> AvailabilityMaps::visible_landmarks(NodeId node) const {
-  const std::uint32_t begin = landmark_offsets_[node];
-  const std::uint32_t end = landmark_offsets_[node + 1];
+  if (!landmark_nodes_.contains(node)) return {};
+  const std::uint32_t r = landmark_nodes_.rank(node);
+  const std::uint32_t begin = landmark_offsets_[r];
+  const std::uint32_t end = landmark_offsets_[r + 1];
   return std::span<const std::uint32_t>(landmark_indices_).subspan(begin, end - begin);
+}
+
+WallFace AvailabilityMaps::face_seen_from(NodeId node, int q, NodeId building) const {
+  return availability_detail::wall_face_seen_from(geometry_, geometry_.index(node), q, building);
 }
 
 std::optional<Wall> AvailabilityMaps::wall_for_edge(NodeId node, const Vec3& u) const {
   const std::array<Vec3, 4>& normals = availability_detail::wall_normals();
   const double sin_max = wall_sin_max_ * (1.0 + 1e-12);  // inclusive despite rounding of sin
-  const std::uint32_t slot = face_slot_[node];
-  if (slot == kNoFaces) return std::nullopt;
+  if (!face_nodes_.contains(node)) return std::nullopt;
+  const std::array<NodeId, 4>& buildings = face_buildings_[face_nodes_.rank(node)];
   int best = -1;
   WallFace best_face;
   // Normals in the tie-break order +x, -x, +y, -y: a later one must be strictly better.
   for (int q = 0; q < 4; ++q) {
-    const WallFace& face = faces_[slot][std::size_t(q)];
-    if (face.distance < 0.0 || std::abs(u.dot(normals[std::size_t(q)])) > sin_max) continue;
+    if (buildings[std::size_t(q)] == kNoFace ||
+        std::abs(u.dot(normals[std::size_t(q)])) > sin_max) {
+      continue;
+    }
+    const WallFace face = face_seen_from(node, q, buildings[std::size_t(q)]);
     if (best < 0 || availability_detail::face_preferred(face, best_face)) {
       best = q;
       best_face = face;
@@ -216,10 +285,15 @@ std::optional<Wall> AvailabilityMaps::wall_for_edge(NodeId node, const Vec3& u) 
 }
 
 bool AvailabilityMaps::wall_in_range(NodeId node) const {
-  if (face_slot_[node] == kNoFaces) return false;
-  const std::array<WallFace, 4>& faces = faces_[face_slot_[node]];
-  return std::any_of(faces.begin(), faces.end(),
-                     [](const WallFace& f) { return f.distance >= 0.0; });
+  if (!face_nodes_.contains(node)) return false;
+  const std::array<NodeId, 4>& buildings = face_buildings_[face_nodes_.rank(node)];
+  return std::any_of(buildings.begin(), buildings.end(), [](NodeId b) { return b != kNoFace; });
+}
+
+std::size_t AvailabilityMaps::bytes() const {
+  return navigation_mask_.capacity() + landmark_nodes_.bytes() +
+         (landmark_offsets_.capacity() + landmark_indices_.capacity()) * sizeof(std::uint32_t) +
+         face_nodes_.bytes() + face_buildings_.capacity() * sizeof(std::array<NodeId, 4>);
 }
 
 namespace {

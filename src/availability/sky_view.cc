@@ -162,7 +162,7 @@ bool SkyViewField::narrow_to_raisable_layers(int level, int ti, int tj, int i, i
   return k_lo < k_hi;
 }
 
-void SkyViewField::compute_row(int j, std::vector<double>& sky, const StopCondition* stop) const {
+void SkyViewField::compute_row(int j, std::span<double> row, const StopCondition* stop) const {
   const LatticeGeometry& g = map_.geometry();
   const int nk = g.size.k;
   const double dz = g.resolution.z();
@@ -182,14 +182,13 @@ void SkyViewField::compute_row(int j, std::vector<double>& sky, const StopCondit
   for (int i = 0; i < g.size.i; ++i) {
     // One column costs a walk of the pyramid of column tops.
     if (stop_requested(stop, "availability maps (GPS sky view)")) return;
-    // One column costs a pass over every obstacle column of the map.
-    if (stop_requested(stop, "availability maps (GPS sky view)")) return;
     // An obstacle straight overhead (horizontal distance 0) is at 90 deg in every bearing: no sky
     // at all. One below in the own column is below the horizon and does not count.
     const int own_top = top_non_ground_[g.column(i, j)];
     const int first_open = std::max(own_top + 1, 0);
     if (first_open >= nk) {
-      for (int k = 0; k < nk; ++k) sky[g.id({i, j, k})] = 0.0;
+      for (int k = 0; k < nk; ++k)
+        row[std::size_t(k) * std::size_t(g.size.i) + std::size_t(i)] = 0.0;
       continue;
     }
     std::fill(tangents.begin(), tangents.end(), 0.0);
@@ -246,14 +245,15 @@ void SkyViewField::compute_row(int j, std::vector<double>& sky, const StopCondit
     }
     for (int k = 0; k < nk; ++k) {
       const NodeId id = g.id({i, j, k});
+      double& sky = row[std::size_t(k) * std::size_t(g.size.i) + std::size_t(i)];
       if (k < first_open || map_.occupied(id)) {
-        sky[id] = 0.0;
+        sky = 0.0;
         continue;
       }
       for (int s = 0; s < kSectorCount; ++s) {
         node_tangents[std::size_t(s)] = tangents[std::size_t(s) * std::size_t(nk) + std::size_t(k)];
       }
-      sky[id] = sky_view_from_tangents(node_tangents);
+      sky = sky_view_from_tangents(node_tangents);
     }
   }
 }

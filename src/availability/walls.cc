@@ -100,14 +100,21 @@ std::array<WallFace, 4> WallFaceLayer::nearest(const NodeIndex& n, double wall_r
           col = here_col + m;
           if (m == 0 || col > col_hi || !has_face(q, row, col)) continue;
         }
-        const double lateral = m * res_t;
-        const WallFace candidate{d, d * d + lateral * lateral, g.id(node_of(q, row, col, k_))};
+        const WallFace candidate = wall_face(a, m, res_n, res_t, g.id(node_of(q, row, col, k_)));
         if (face_preferred(candidate, choice)) choice = candidate;
         break;
       }
     }
   }
   return best;
+}
+
+WallFace wall_face_seen_from(const LatticeGeometry& g, const NodeIndex& n, int q, NodeId building) {
+  const NodeIndex b = g.index(building);
+  const int a = normal_sign(q) * (along_x(q) ? n.i - b.i : n.j - b.j);
+  const int m = std::abs(along_x(q) ? n.j - b.j : n.i - b.i);
+  return wall_face(a, m, along_x(q) ? g.resolution.x() : g.resolution.y(),
+                   along_x(q) ? g.resolution.y() : g.resolution.x(), building);
 }
 
 }  // namespace corridor::availability_detail

@@ -30,7 +30,8 @@ void set(OccupancyMap& map, int i, int j, int k, Label label) {
 
 // --- Independent references ------------------------------------------------------------------
 
-// Sky view straight from docs/model.md: every occupied non-ground node, elevation and bearing by atan2.
+// Sky view straight from docs/model.md: every occupied non-ground node, elevation and bearing by
+// atan2.
 double brute_force_sky_view(const OccupancyMap& map, const Vec3& p) {
   const LatticeGeometry& g = map.geometry();
   std::array<double, 72> theta{};
@@ -179,19 +180,19 @@ TEST(SkyView, CanyonMatchesTwoAtanWOverTwoH) {
       set(map, 16, j, k, Label::kBuilding);
     }
   }
-  const AvailabilityMaps maps = AvailabilityMaps::compute(map, {}, AvailabilityParams{});
+  const std::vector<double> sky = sky_view_angles(map);
   const double w = 24.0;
   for (int k = 0; k <= 5; ++k) {
     const double h = 18.0 - 3.0 * k;
     const NodeId id = g.id({10, 5, k});
-    EXPECT_NEAR(maps.sky_view_angle(id), 2.0 * std::atan(w / (2.0 * h)), 1e-12) << "k=" << k;
+    EXPECT_NEAR(sky[id], 2.0 * std::atan(w / (2.0 * h)), 1e-12) << "k=" << k;
     EXPECT_NEAR(sky_view_angle(map, g.position(id)), 2.0 * std::atan(w / (2.0 * h)), 1e-12);
   }
-  EXPECT_NEAR(maps.sky_view_angle(g.id({10, 5, 2})), kPi / 2.0, 1e-12);  // W = 2H: 90 deg
+  EXPECT_NEAR(sky[g.id({10, 5, 2})], kPi / 2.0, 1e-12);  // W = 2H: 90 deg
   // Level with the wall tops and above: nothing above the horizon.
-  EXPECT_DOUBLE_EQ(maps.sky_view_angle(g.id({10, 5, 6})), kPi);
-  EXPECT_DOUBLE_EQ(maps.sky_view_angle(g.id({10, 5, 7})), kPi);
-  EXPECT_EQ(maps.sky_view_angle(g.id({4, 5, 3})), 0.0);  // occupied
+  EXPECT_DOUBLE_EQ(sky[g.id({10, 5, 6})], kPi);
+  EXPECT_DOUBLE_EQ(sky[g.id({10, 5, 7})], kPi);
+  EXPECT_EQ(sky[g.id({4, 5, 3})], 0.0);  // occupied
 }
 
 TEST(SkyView, GpsSwitchesStrictlyAtTheThreshold) {
@@ -225,16 +226,17 @@ TEST(SkyView, OpenFieldIs180AndGroundNeverCounts) {
   for (int k = 0; k < 6; ++k) set(map, 7, 5, k, Label::kGround);
   set(map, 2, 2, 5, Label::kGround);
   const AvailabilityMaps maps = AvailabilityMaps::compute(map, {}, AvailabilityParams{});
+  const std::vector<double> sky = sky_view_angles(map);
   for (NodeId id = 0; id < g.node_count(); ++id) {
     if (map.occupied(id)) continue;
-    EXPECT_DOUBLE_EQ(maps.sky_view_angle(id), kPi);
+    EXPECT_DOUBLE_EQ(sky[id], kPi);
     EXPECT_TRUE(maps.available(id, NavigationMode::kGps));
   }
   // The same column as `other` does hide sky.
   for (int k = 1; k < 6; ++k) set(map, 7, 5, k, Label::kOther);
-  const AvailabilityMaps hidden = AvailabilityMaps::compute(map, {}, AvailabilityParams{});
+  const std::vector<double> hidden = sky_view_angles(map);
   // From (5, 5, 1): the column is 4 m away and rises 12 m above: theta = atan(3) in sector 0.
-  EXPECT_NEAR(hidden.sky_view_angle(g.id({5, 5, 1})), kPi - std::atan(3.0), 1e-12);
+  EXPECT_NEAR(hidden[g.id({5, 5, 1})], kPi - std::atan(3.0), 1e-12);
 }
 
 TEST(SkyView, ObstacleOverheadLeavesNoSky) {
@@ -242,23 +244,23 @@ TEST(SkyView, ObstacleOverheadLeavesNoSky) {
   OccupancyMap map(g);
   apply_flat_terrain(map, 0.0);
   set(map, 2, 2, 3, Label::kOther);  // a canopy over the node column (2, 2)
-  const AvailabilityMaps maps = AvailabilityMaps::compute(map, {}, AvailabilityParams{});
-  EXPECT_EQ(maps.sky_view_angle(g.id({2, 2, 1})), 0.0);
-  EXPECT_EQ(maps.sky_view_angle(g.id({2, 2, 2})), 0.0);
+  const std::vector<double> sky = sky_view_angles(map);
+  EXPECT_EQ(sky[g.id({2, 2, 1})], 0.0);
+  EXPECT_EQ(sky[g.id({2, 2, 2})], 0.0);
   // Above it, the own-column obstacle is below the horizon and does not count.
-  EXPECT_DOUBLE_EQ(maps.sky_view_angle(g.id({2, 2, 4})), kPi);
+  EXPECT_DOUBLE_EQ(sky[g.id({2, 2, 4})], kPi);
 }
 
 TEST(SkyView, FastEqualsBruteForceOnRandomMaps) {
   for (std::uint32_t seed : {1u, 2u, 3u}) {
     const LatticeGeometry g = make_geometry(Vec3(-5, 3, 1), Vec3(2, 3, 2.5), {17, 13, 6});
     const OccupancyMap map = random_city(seed, g);
-    const AvailabilityMaps maps = AvailabilityMaps::compute(map, {}, AvailabilityParams{});
+    const std::vector<double> sky = sky_view_angles(map);
     int checked = 0, partial = 0;
     for (NodeId id = 0; id < g.node_count(); ++id) {
       if (map.occupied(id)) continue;
       const double expected = brute_force_sky_view(map, g.position(id));
-      ASSERT_NEAR(maps.sky_view_angle(id), expected, 1e-12) << "seed " << seed << " node " << id;
+      ASSERT_NEAR(sky[id], expected, 1e-12) << "seed " << seed << " node " << id;
       ASSERT_NEAR(sky_view_angle(map, g.position(id)), expected, 1e-12);
       ++checked;
       if (expected > 0.0 && expected < kPi) ++partial;
@@ -288,12 +290,12 @@ TEST(SkyView, PrunedFieldEqualsBruteForceOnLargeSparseMaps) {
         for (int k = 1; k <= std::min(top, g.size.k - 1); ++k) set(map, i, j, k, Label::kBuilding);
       }
     }
-    const AvailabilityMaps maps = AvailabilityMaps::compute(map, {}, AvailabilityParams{});
+    const std::vector<double> sky = sky_view_angles(map, 2);
     int partial = 0;
     for (NodeId id = 0; id < g.node_count(); id += 3) {
       if (map.occupied(id)) continue;
       const double expected = brute_force_sky_view(map, g.position(id));
-      ASSERT_NEAR(maps.sky_view_angle(id), expected, 1e-12) << "seed " << seed << " node " << id;
+      ASSERT_NEAR(sky[id], expected, 1e-12) << "seed " << seed << " node " << id;
       if (expected > 0.0 && expected < kPi) ++partial;
     }
     EXPECT_GT(partial, 1000);
@@ -673,7 +675,6 @@ void expect_identical(const AvailabilityMaps& a, const AvailabilityMaps& b,
                                         Vec3(0.6, 0.8, 0.0)};
   for (NodeId id = 0; id < g.node_count(); ++id) {
     ASSERT_EQ(a.navigation_mask(id), b.navigation_mask(id)) << id;
-    ASSERT_EQ(a.sky_view_angle(id), b.sky_view_angle(id)) << id;
     const auto la = a.visible_landmarks(id);
     const auto lb = b.visible_landmarks(id);
     ASSERT_TRUE(std::equal(la.begin(), la.end(), lb.begin(), lb.end())) << id;
@@ -695,9 +696,34 @@ TEST(AvailabilityMaps, ResultDoesNotDependOnTheThreadCount) {
   const std::vector<Vec3> landmarks = {Vec3(5, 15, 0), Vec3(20, 30, 3), Vec3(0, 20, 0)};
   const AvailabilityParams params;
   const AvailabilityMaps one = AvailabilityMaps::compute(map, landmarks, params, 1);
+  const std::vector<double> sky = sky_view_angles(map, 1);
   for (int threads : {2, 3, 5, 64}) {
     expect_identical(one, AvailabilityMaps::compute(map, landmarks, params, threads), map);
+    ASSERT_EQ(sky, sky_view_angles(map, threads));
   }
+}
+
+// The maps do not hold the sky view (issue 16): the GPS rule reads each row's angles while
+// compute() has them. Its mask must be the field sky_view_angles() gives, above the threshold,
+// at every free node, for any thread count.
+TEST(AvailabilityMaps, GpsMaskIsTheSkyViewFieldAboveTheThreshold) {
+  const LatticeGeometry g = make_geometry(Vec3(-5, 3, 0), Vec3(2, 2, 3), {23, 19, 9});
+  const OccupancyMap map = random_city(12, g);
+  AvailabilityParams params;
+  params.gps_sky_view_deg = 70.0;
+  const std::vector<double> sky = sky_view_angles(map);
+  int gps = 0, denied = 0;
+  for (int threads : {1, 3}) {
+    const AvailabilityMaps maps = AvailabilityMaps::compute(map, {}, params, threads);
+    for (NodeId id = 0; id < g.node_count(); ++id) {
+      if (map.occupied(id)) continue;
+      const bool expected = sky[id] > 70.0 * kPi / 180.0;
+      ASSERT_EQ(maps.available(id, NavigationMode::kGps), expected) << id;
+      (expected ? gps : denied) += 1;
+    }
+  }
+  EXPECT_GT(gps, 100);
+  EXPECT_GT(denied, 100);
 }
 
 TEST(AvailabilityMaps, MasksAndLayerShares) {
@@ -705,6 +731,7 @@ TEST(AvailabilityMaps, MasksAndLayerShares) {
   OccupancyMap map = flat_ground(g);
   apply_box(map, {Vec3(10, 10, 0), Vec3(14, 14, 9), Label::kBuilding});
   const AvailabilityMaps maps = AvailabilityMaps::compute(map, {}, AvailabilityParams{});
+  const std::vector<double> sky = sky_view_angles(map);
   for (NodeId id = 0; id < g.node_count(); ++id) {
     if (map.occupied(id)) {
       EXPECT_EQ(maps.navigation_mask(id), 0);
@@ -723,7 +750,7 @@ TEST(AvailabilityMaps, MasksAndLayerShares) {
         const NodeId id = g.id({i, j, k});
         if (map.occupied(id)) continue;
         ++free_nodes;
-        gps += maps.sky_view_angle(id) > kPi / 2 ? 1 : 0;
+        gps += sky[id] > kPi / 2 ? 1 : 0;
         // Any face within 15 m of X in its layer: the block's faces for k <= 3.
         const Vec3 p = g.position(id);
         const bool beside = k <= 3 && ((p.x() > 14 && p.x() < 29 && p.y() >= -5 && p.y() <= 29) ||

@@ -43,6 +43,7 @@
 #include "corridor/core/types.h"
 #include "corridor/core/wall.h"
 #include "corridor/map/lattice.h"
+#include "corridor/map/node_subset.h"
 
 namespace corridor {
 
@@ -109,9 +110,6 @@ class AvailabilityMaps {
     return (navigation_mask_[node] & bit(mode)) != 0;
   }
 
-  // Sky-view angle at `node`, radians (0 for occupied nodes).
-  double sky_view_angle(NodeId node) const { return sky_view_[node]; }
-
   // Indices into the scenario's landmark list of the landmarks visible from `node`.
   std::span<const std::uint32_t> visible_landmarks(NodeId node) const;
 
@@ -150,30 +148,44 @@ class AvailabilityMaps {
   double layer_share(int k, NavigationMode mode, const OccupancyMap& map) const;
   double layer_share_wall(int k, const OccupancyMap& map) const;
 
+  // Bytes of the tables held (capacities), for the memory accounting (problem/scenario.h).
+  std::size_t bytes() const;
+
  private:
+  static constexpr NodeId kNoFace = 0xffffffffu;  // no node id: ids are below the node count
+  // The face of normal q (+x, -x, +y, -y) of building node `building` as node `node` sees it.
+  WallFace face_seen_from(NodeId node, int q, NodeId building) const;
+
   AvailabilityParams params_;
   LatticeGeometry geometry_;
   double wall_sin_max_ = 0.5;  // sin(params_.wall_angle_deg)
   std::vector<std::uint8_t> navigation_mask_;
-  std::vector<double> sky_view_;
-  std::vector<std::uint32_t> landmark_offsets_;  // CSR: node -> [offsets[n], offsets[n+1])
+  // The sky view is not held (issue 16: 8 bytes a node): compute() hands each row's angles to
+  // the rules while it has them; sky_view_angles() below recomputes the field when asked.
+  // Landmarks: the nodes that see at least one (in node order), and for each of them its range
+  // [offsets[r], offsets[r + 1]) of indices into the scenario's list.
+  NodeSubset landmark_nodes_;
+  std::vector<std::uint32_t> landmark_offsets_;
   std::vector<std::uint32_t> landmark_indices_;
-  // Sparse (issue 16): most nodes of a city have no face in range, so a node holds only the
-  // index of its four candidates in faces_ (kNoFaces when it has none): 4 bytes a node plus
-  // 96 per node near a wall, instead of 96 a node.
-  static constexpr std::uint32_t kNoFaces = 0xffffffffu;
-  std::vector<std::uint32_t> face_slot_;
-  // Per node and per wall normal (+x, -x, +y, -y): the nearest qualifying face of the node's
-  // layer by the range |X - c| (ties: smaller d, then the smaller coordinate along the wall), if
-  // any. The angle test depends only on the normal, so the best of these four that passes it is
-  // the face docs/model.md section 2 selects.
-  std::vector<std::array<WallFace, 4>> faces_;
+  // Wall faces: the nodes with a face in range (in node order), and for each of them, per normal
+  // (+x, -x, +y, -y), the building node owning the nearest qualifying face of the node's layer by
+  // the range |X - c| (ties: smaller d, then the smaller coordinate along the wall), kNoFace when
+  // none. d and the range follow from the two nodes (face_seen_from, the same arithmetic as the
+  // face search), so 16 bytes per node near a wall hold what 96 did. The angle test depends only
+  // on the normal, so the best of these four that passes it is the face docs/model.md section 2
+  // selects.
+  NodeSubset face_nodes_;
+  std::vector<std::array<NodeId, 4>> face_buildings_;
 };
 
 // Building blocks, public so that tests and reports can use them on their own.
 
 // Sky-view angle (radians) at a free position `p` over `map` (docs/model.md section 2); O(nodes).
 double sky_view_angle(const OccupancyMap& map, const Vec3& p);
+// The sky-view angle of every node (radians, indexed by NodeId, 0 for occupied nodes): the field
+// compute() gives the GPS rule, bit for bit (8 bytes a node: for tests and reports, not held by
+// the maps). `threads` splits it by rows of columns.
+std::vector<double> sky_view_angles(const OccupancyMap& map, int threads = 1);
 // Whether the downward camera at node `n` sees flat ground by the optical-flow rule (a direct sum
 // over the footprint; compute() uses prefix sums). False for occupied or out-of-lattice nodes.
 bool optical_flow_available(const OccupancyMap& map, const NodeIndex& n,
