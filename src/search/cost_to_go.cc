@@ -16,15 +16,20 @@ CostToGo CostToGo::compute(const PlanningContext& context, NodeId goal, const St
   table.cost_.assign(g.node_count(), std::numeric_limits<double>::infinity());
 
   const auto moves = internal::lattice_moves(g, context.cost, S);
-  // 0: not yet asked, 1: S fits, 2: it does not.
-  std::vector<std::uint8_t> fits(g.node_count(), 0);
+  // Whether S fits at a node is asked once, the first time the node could be improved, and kept
+  // in the table itself (issue 16: no byte a node on the side): +infinity not yet asked (a node
+  // that fits gets a finite cost at once), kDoesNotFit when it does not, which no cost improves.
+  constexpr double kDoesNotFit = -1.0;
+  double* cost = table.cost_.data();
   const auto posable = [&](NodeId n) {
-    if (fits[n] == 0) {
-      fits[n] = !context.map.occupied(n) && context.safety.posable(g.position(n), S) ? 1 : 2;
-    }
-    return fits[n] == 1;
+    if (!context.map.occupied(n) && context.safety.posable(g.position(n), S)) return true;
+    cost[n] = kDoesNotFit;
+    return false;
   };
-  if (!posable(goal)) return table;
+  if (!posable(goal)) {
+    table.cost_.assign(g.node_count(), std::numeric_limits<double>::infinity());
+    return table;
+  }
 
   using Item = std::pair<double, NodeId>;
   std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
@@ -35,7 +40,7 @@ CostToGo CostToGo::compute(const PlanningContext& context, NodeId goal, const St
     const double d = open.top().first;  // not a structured binding: the lambda below reads it
     const NodeId n = open.top().second;
     open.pop();
-    if (d > table.cost_[n]) continue;
+    if (d > cost[n]) continue;
     if ((++settled & 4095) == 0 && stop_requested(stop, "cost-to-go table")) {
       table.cost_.assign(g.node_count(), 0.0);
       return table;
@@ -44,10 +49,14 @@ CostToGo CostToGo::compute(const PlanningContext& context, NodeId goal, const St
     internal::for_each_neighbour(g, a, moves, [&](int m, NodeId nb) {
       // Edges are symmetric: the move from nb back to n costs the same.
       const double next = d + moves[std::size_t(m)].min_cost;
-      if (next >= table.cost_[nb] || !posable(nb)) return;
-      table.cost_[nb] = next;
+      if (next >= cost[nb] || (cost[nb] == std::numeric_limits<double>::infinity() && !posable(nb)))
+        return;
+      cost[nb] = next;
       open.push({next, nb});
     });
+  }
+  for (double& c : table.cost_) {
+    if (c == kDoesNotFit) c = std::numeric_limits<double>::infinity();
   }
   return table;
 }
