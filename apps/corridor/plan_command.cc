@@ -262,9 +262,10 @@ void add_plan_command(CLI::App& app) {
       ->check(number_in(0.0, kMaxSeconds))
       ->capture_default_str();
   cmd->add_option("--memory-limit", flags->memory_limit_mib,
-                  "Stop when the maps (estimated at ~126 bytes per node; during the set-up: the "
-                  "resident memory) and the search hold more than this many MiB, with "
-                  "budget_exceeded (0: no limit)")
+                  "Stop when the maps (estimated at ~" +
+                      std::to_string(kApproxSessionBytesPerNode) +
+                      " bytes per node; during the set-up: the resident memory) and the search "
+                      "hold more than this many MiB, with budget_exceeded (0: no limit)")
       ->check(integer_in(0, kMaxMemoryMib))
       ->capture_default_str();
   add_search_flags(*cmd, flags->search);

@@ -94,13 +94,13 @@ CliIo.MaxNodesRefusalSaysNodesLimitAndMemory() {
   for command in check plan; do
     run 1 "$command" city.yaml --max-nodes 1000
     stderr_is_one_line_with "city.yaml:5:9: key 'map.size'" "160000000 nodes" "limit of 1000" \
-      "24.7 GiB" "--max-nodes"
+      "8.9 GiB" "--max-nodes"
   done
-  # By default the limit is half this machine's memory: the city (24.7 GiB to plan) is refused
-  # on a machine of less than ~50 GB, at once.
+  # By default the limit is half this machine's memory: the city (8.9 GiB to plan at 60 bytes a
+  # node) is refused on a machine of less than ~19 GB, at once.
   local memory_kb
   memory_kb=$(awk '/MemTotal/ {print $2}' /proc/meminfo)
-  if [ "$memory_kb" -lt 50000000 ]; then
+  if [ "$memory_kb" -lt 18750000 ]; then
     run 1 check city.yaml
     stderr_is_one_line_with "city.yaml:5:9:" "160000000 nodes is more than the limit of"
   fi
@@ -187,14 +187,14 @@ CliPlan.LimitsWritePartialPlans() {
   run 3 plan "$gap" --time-limit 0.000001 -o time.json
   stderr_is_one_line_with "time limit of"
   file_has time.json '"status": "budget_exceeded"'
-  # The maps alone (142,814 nodes at ~126 bytes: 17.2 MiB) exceed 10 MiB: refused before the
+  # The maps alone (142,814 nodes at ~20 bytes: 2.7 MiB) exceed 2 MiB: refused before the
   # search.
-  run 3 plan "$gap" --memory-limit 10 -o memory.json
-  stderr_is_one_line_with "memory limit of 10 MiB reached before the search" "142814 nodes"
-  file_has memory.json '"status": "budget_exceeded"' 'memory limit of 10 MiB'
-  # 20 MiB leave ~2.8 MiB for the search, less than its per-node tables (40 bytes a node).
-  run 3 plan "$gap" --memory-limit 20 -o search.json
-  stderr_is_one_line_with "memory limit of 20 MiB reached (~17 MiB of maps, the rest for the"
+  run 3 plan "$gap" --memory-limit 2 -o memory.json
+  stderr_is_one_line_with "memory limit of 2 MiB reached before the search" "142814 nodes"
+  file_has memory.json '"status": "budget_exceeded"' 'memory limit of 2 MiB'
+  # 4 MiB leave ~1.3 MiB for the search, less than it needs (11 MiB at its peak).
+  run 3 plan "$gap" --memory-limit 4 -o search.json
+  stderr_is_one_line_with "memory limit of 4 MiB reached (~2 MiB of maps, the rest for the"
   file_has search.json '"status": "budget_exceeded"'
   # The partial plans read back.
   run 1 simulate expansions.json --scenario "$gap"

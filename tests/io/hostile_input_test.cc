@@ -308,7 +308,7 @@ TEST(HostileIo, ScenarioStartOrGoalInsideAnObstacleIsRefusedNamingKeyAndLabel) {
 
 TEST(HostileIo, ScenarioAboveTheNodeLimitSaysNodesLimitAndMemory) {
   // 2000 x 2000 x 40 = 160 M nodes: the size of a city at 1 m. With a tiny limit it is refused
-  // with the node count, the limit and what planning it would take (166 bytes per node).
+  // with the node count, the limit and what planning it would take (60 bytes per node).
   const std::string city = replaced(kScenario, "size: [10, 10, 10]", "size: [2000, 2000, 40]");
   const std::string path = write_file("city.yaml", city);
   ScenarioLimits limits;
@@ -317,9 +317,9 @@ TEST(HostileIo, ScenarioAboveTheNodeLimitSaysNodesLimitAndMemory) {
   ASSERT_FALSE(refused.ok());
   expect_message(refused.error().message, path, 5,
                  {"key 'map.size'", "2000 x 2000 x 40 = 160000000 nodes", "limit of 1000",
-                  "24.7 GiB", "166 bytes per node", "--max-nodes"},
+                  "8.9 GiB", "60 bytes per node", "--max-nodes"},
                  "node limit");
-  // 160e6 * 166 bytes = 2.656e10 bytes = 24.7 GiB.
+  // 160e6 * 60 bytes = 9.6e9 bytes = 8.9 GiB.
   EXPECT_EQ(kApproxBytesPerNode, kApproxSessionBytesPerNode + kApproxSearchBytesPerNode);
 
   // The default limit is sized to this machine: the city is refused with that message when it
@@ -336,7 +336,7 @@ TEST(HostileIo, ScenarioAboveTheNodeLimitSaysNodesLimitAndMemory) {
   if (default_limit < 160'000'000) {
     ASSERT_FALSE(by_default.ok());
     expect_message(by_default.error().message, path, 5,
-                   {"160000000 nodes", "limit of " + std::to_string(default_limit), "24.7 GiB"},
+                   {"160000000 nodes", "limit of " + std::to_string(default_limit), "8.9 GiB"},
                    "default node limit");
   } else {
     ASSERT_TRUE(by_default.ok()) << by_default.error().message;

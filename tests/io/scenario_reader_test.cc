@@ -460,9 +460,9 @@ TEST(ScenarioReader, RefusesEndpointsOutsideTheMap) {
 TEST(ScenarioReader, RefusesTooManyNodesWithTheirMemory) {
   expect_refused(replace_line(kMinimal, 5, "  size: [1000, 1000, 1000]"),
                  {":5:9:", "key 'map.size'", "1000 x 1000 x 1000 = 1000000000 nodes",
-                  "limit of 200000000", "154.6 GiB", "--max-nodes"});
-  // 1000 * 1000 * 1000 * 166 bytes (kApproxBytesPerNode) = 1.66e11 bytes = 154.6 GiB.
-  static_assert(kApproxBytesPerNode == 166);
+                  "limit of 200000000", "55.9 GiB", "--max-nodes"});
+  // 1000 * 1000 * 1000 * 60 bytes (kApproxBytesPerNode) = 6e10 bytes = 55.9 GiB.
+  static_assert(kApproxBytesPerNode == 60);
   ScenarioLimits limits;
   limits.max_nodes = 999;
   expect_refused(kMinimal, {"1000 nodes", "limit of 999"}, limits);

@@ -11,3 +11,8 @@ corridor_add_test(pipeline_drift_bound_test
   SOURCES drift_bound_test.cc
   DEPENDS corridor::pipeline corridor::io)
 target_include_directories(pipeline_drift_bound_test PRIVATE ${PROJECT_SOURCE_DIR}/src)
+# The set-up's memory per node against kApproxSessionBytesPerNode (issue 16): its own binary, so
+# that its counting operator new sees every allocation and no other test's.
+corridor_add_test(pipeline_memory_per_node_test
+  SOURCES memory_per_node_test.cc
+  DEPENDS corridor::pipeline corridor::io)

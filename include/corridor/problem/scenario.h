@@ -91,25 +91,29 @@ struct Scenario {
   GuidanceParams guidance;
 };
 
-// Approximate memory per lattice node of `corridor plan`, read from what is allocated per node
-// (measured: 124 bytes per node for `corridor check` and 162 for `corridor plan` on a
-// 300 x 300 x 40 lattice, RSS less the program's 8 MB):
-//  - before the search (PlanningSession): the map's label (1 byte); the availability maps'
-//    navigation mask (1), sky-view angle (8, a double), landmark offset (4) and four wall-face
-//    candidates (4 x 24); the distance field (4, a float) and the exact safety test's
-//    next-occupied index (4); the cost-to-go table (8, a double). 1 + 109 + 8 + 8 = 126.
-//    Transients while they are built (the distance transform's 8-byte squared distances, the
-//    cost-to-go's 1-byte cache) are freed before the search's tables exist.
+// Approximate memory per lattice node of `corridor plan` (issue 16, measured; docs/performance.md
+// "Memory"):
+//  - the set-up (PlanningSession), at its peak: the map's label (1 byte); the availability maps'
+//    navigation mask (1), the sparse landmark lists and wall faces (a bit a node for each
+//    subset, then 4 + 4 per visible landmark, 16 per node with a face in range: most nodes of a
+//    street); the distance field (4, built in place) and the exact safety test's occupancy bits
+//    (1/8); the cost-to-go table (8, its fit test kept in it), plus the Dijkstra's queue and the
+//    per-column tables (sky-view pyramid and offsets, optical-flow sums). The sky view is not
+//    held. Measured: 16.9 bytes a node at the set-up's peak on a block city like
+//    scripts/synthetic_city.py's at 40 layers (tests/pipeline/memory_per_node_test.cc checks this
+//    constant against it), 20.4 at 20 layers (the per-column tables weigh twice as much); a map
+//    whose every free node is near a wall would take up to about 28.
 //  - the search's per-node tables: static clearance bits (8, a uint64) and the state table
-//    (4 navigation x 2 guidance modes x 4 bytes = 32; a hash map of the reached states instead
-//    above 2^27 states). 40.
+//    (4 navigation x 2 guidance modes x 4 bytes = 32). Both are pages allocated where the search
+//    reaches, so 40 is the bound for a search that reaches every node; the search measures what
+//    it actually holds (stats.peak_bytes, bounded by --memory-limit).
 // The search's labels and open list (per state reached, bounded by --memory-limit) come on top.
 // Used to say what a refused map would have cost, for the default of --max-nodes and to charge
 // the maps to a command's memory budget.
-inline constexpr std::size_t kApproxSessionBytesPerNode = 126;
+inline constexpr std::size_t kApproxSessionBytesPerNode = 20;
 inline constexpr std::size_t kApproxSearchBytesPerNode = 40;
 inline constexpr std::size_t kApproxBytesPerNode =
-    kApproxSessionBytesPerNode + kApproxSearchBytesPerNode;  // 166
+    kApproxSessionBytesPerNode + kApproxSearchBytesPerNode;  // 60
 
 // Physical memory of this machine in bytes (0 when unknown).
 std::size_t physical_memory_bytes();
