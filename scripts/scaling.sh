@@ -4,7 +4,10 @@
 # after the other on one thread, timed with /usr/bin/time (wall clock, maximum RSS) and the
 # plan's own search time (--record-time); then bench/scaling_figure draws scaling.png.
 #
-# usage: scripts/scaling.sh [-b BUILD_DIR] [-o OUT_DIR] [-t SEARCH_TIME_LIMIT_S] [-r] [SIZE ...]
+# usage: scripts/scaling.sh [-b BUILD_DIR] [-o OUT_DIR] [-t TIME_LIMIT_S] [-w W] [-r] [SIZE ...]
+#   -t: the plan's --time-limit (set-up and search; 0: none)
+#   -w: the plan's --suboptimality (weighted A*, the plan's cost within W of the optimum; 1: the
+#       exact search), so that the crossings of the large lattices can finish
 #   -r: do not plan again the sizes OUT_DIR already holds a run of (plan and timing files);
 #       tabulate them and draw the figure
 #   SIZE is NIxNJxNK (default: 101x101x14 221x221x17 500x500x20 1000x1000x30 2000x2000x40)
@@ -17,14 +20,16 @@ set -euo pipefail
 build=build
 out=scaling
 time_limit=0
+weight=1
 reuse=0
-while getopts "b:o:t:r" opt; do
+while getopts "b:o:t:w:r" opt; do
   case "$opt" in
     b) build=$OPTARG ;;
     o) out=$OPTARG ;;
     t) time_limit=$OPTARG ;;
+    w) weight=$OPTARG ;;
     r) reuse=1 ;;
-    *) echo "usage: $0 [-b BUILD_DIR] [-o OUT_DIR] [-t SEARCH_TIME_LIMIT_S] [-r] [SIZE ...]" >&2; exit 1 ;;
+    *) echo "usage: $0 [-b BUILD_DIR] [-o OUT_DIR] [-t TIME_LIMIT_S] [-w W] [-r] [SIZE ...]" >&2; exit 1 ;;
   esac
 done
 shift $((OPTIND - 1))
@@ -53,7 +58,7 @@ for size in "${sizes[@]}"; do
     set +e
     /usr/bin/time -f '%e %M' -o "$out/time-$size.txt" "$corridor" plan "$scenario" --modes TEST4 \
       --execution-model joint --threads 1 --record-time --time-limit "$time_limit" \
-      --max-nodes $((nodes + 1)) -q -o "$out/plan-$size.json" >"$out/stdout-$size.txt" 2>"$out/stderr-$size.txt"
+      --suboptimality "$weight" --max-nodes $((nodes + 1)) -q -o "$out/plan-$size.json" >"$out/stdout-$size.txt" 2>"$out/stderr-$size.txt"
     code=$?
     set -e
   fi
