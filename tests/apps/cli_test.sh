@@ -192,9 +192,10 @@ CliPlan.LimitsWritePartialPlans() {
   run 3 plan "$gap" --memory-limit 2 -o memory.json
   stderr_is_one_line_with "memory limit of 2 MiB reached before the search" "142814 nodes"
   file_has memory.json '"status": "budget_exceeded"' 'memory limit of 2 MiB'
-  # 4 MiB leave ~1.3 MiB for the search, less than it needs (11 MiB at its peak).
-  run 3 plan "$gap" --memory-limit 4 -o search.json
-  stderr_is_one_line_with "memory limit of 4 MiB reached (~2 MiB of maps, the rest for the"
+  # 8 MiB leave ~5.3 MiB for the search, less than it needs (11 MiB at its peak); the set-up's
+  # own growth (about 4 MiB resident) stays below the limit.
+  run 3 plan "$gap" --memory-limit 8 -o search.json
+  stderr_is_one_line_with "memory limit of 8 MiB reached (~2 MiB of maps, the rest for the"
   file_has search.json '"status": "budget_exceeded"'
   # The partial plans read back.
   run 1 simulate expansions.json --scenario "$gap"
