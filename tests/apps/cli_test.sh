@@ -245,12 +245,13 @@ CliSimulate.LimitsWritePartialReports() {
   stderr_is_one_line_with "time limit of 0.300 s reached after" "of 20000 runs"
   file_has time.json '"requested_runs": 20000' '"stopped": "time limit of 0.300 s reached'
   file_has time.md "**Partial result**"
-  run 3 simulate gap.json --scenario "$gap" --runs 5000 --memory-limit 20 -o memory
-  stderr_is_one_line_with "memory limit of" "of 5000 runs" "--memory-limit 20 MiB"
+  # (6 MiB: 2.7 MiB of maps at 20 bytes a node, the rest for the run records.)
+  run 3 simulate gap.json --scenario "$gap" --runs 5000 --memory-limit 6 -o memory
+  stderr_is_one_line_with "memory limit of" "of 5000 runs" "--memory-limit 6 MiB"
   file_has memory.json '"requested_runs": 5000' '"stopped": "memory limit of'
   # The maps alone do not fit.
-  run 3 simulate gap.json --scenario "$gap" --runs 10 --memory-limit 5
-  stderr_is_one_line_with "memory limit of 5 MiB reached before the first run"
+  run 3 simulate gap.json --scenario "$gap" --runs 10 --memory-limit 2
+  stderr_is_one_line_with "memory limit of 2 MiB reached before the first run"
 }
 
 CliSimulate.CtrlCStopsCleanlyWithAPartialReport() {
@@ -287,7 +288,7 @@ CliSimulate.SameBytesForAnyThreadCount() {
   # A memory-capped simulation is the same prefix of runs for any thread count.
   for threads in 1 3; do
     run 3 simulate gap.json --scenario "$gap" --runs 2000 --seed 7 --threads "$threads" \
-      --memory-limit 20 -o "cut-$threads"
+      --memory-limit 6 -o "cut-$threads"
   done
   cmp cut-1.json cut-3.json || fail "capped reports differ between --threads 1 and 3"
 }
