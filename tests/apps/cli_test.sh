@@ -94,13 +94,13 @@ CliIo.MaxNodesRefusalSaysNodesLimitAndMemory() {
   for command in check plan; do
     run 1 "$command" city.yaml --max-nodes 1000
     stderr_is_one_line_with "city.yaml:5:9: key 'map.size'" "160000000 nodes" "limit of 1000" \
-      "24.7 GiB" "--max-nodes"
+      "8.9 GiB" "--max-nodes"
   done
-  # By default the limit is half this machine's memory: the city (24.7 GiB to plan) is refused
-  # on a machine of less than ~50 GB, at once.
+  # By default the limit is half this machine's memory: the city (8.9 GiB to plan at 60 bytes a
+  # node) is refused on a machine of less than ~19 GB, at once.
   local memory_kb
   memory_kb=$(awk '/MemTotal/ {print $2}' /proc/meminfo)
-  if [ "$memory_kb" -lt 50000000 ]; then
+  if [ "$memory_kb" -lt 18750000 ]; then
     run 1 check city.yaml
     stderr_is_one_line_with "city.yaml:5:9:" "160000000 nodes is more than the limit of"
   fi
@@ -187,14 +187,15 @@ CliPlan.LimitsWritePartialPlans() {
   run 3 plan "$gap" --time-limit 0.000001 -o time.json
   stderr_is_one_line_with "time limit of"
   file_has time.json '"status": "budget_exceeded"'
-  # The maps alone (142,814 nodes at ~126 bytes: 17.2 MiB) exceed 10 MiB: refused before the
+  # The maps alone (142,814 nodes at ~20 bytes: 2.7 MiB) exceed 2 MiB: refused before the
   # search.
-  run 3 plan "$gap" --memory-limit 10 -o memory.json
-  stderr_is_one_line_with "memory limit of 10 MiB reached before the search" "142814 nodes"
-  file_has memory.json '"status": "budget_exceeded"' 'memory limit of 10 MiB'
-  # 20 MiB leave ~2.8 MiB for the search, less than its per-node tables (40 bytes a node).
-  run 3 plan "$gap" --memory-limit 20 -o search.json
-  stderr_is_one_line_with "memory limit of 20 MiB reached (~17 MiB of maps, the rest for the"
+  run 3 plan "$gap" --memory-limit 2 -o memory.json
+  stderr_is_one_line_with "memory limit of 2 MiB reached before the search" "142814 nodes"
+  file_has memory.json '"status": "budget_exceeded"' 'memory limit of 2 MiB'
+  # 8 MiB leave ~5.3 MiB for the search, less than it needs (11 MiB at its peak); the set-up's
+  # own growth (about 4 MiB resident) stays below the limit.
+  run 3 plan "$gap" --memory-limit 8 -o search.json
+  stderr_is_one_line_with "memory limit of 8 MiB reached (~2 MiB of maps, the rest for the"
   file_has search.json '"status": "budget_exceeded"'
   # The partial plans read back.
   run 1 simulate expansions.json --scenario "$gap"
@@ -244,12 +245,13 @@ CliSimulate.LimitsWritePartialReports() {
   stderr_is_one_line_with "time limit of 0.300 s reached after" "of 20000 runs"
   file_has time.json '"requested_runs": 20000' '"stopped": "time limit of 0.300 s reached'
   file_has time.md "**Partial result**"
-  run 3 simulate gap.json --scenario "$gap" --runs 5000 --memory-limit 20 -o memory
-  stderr_is_one_line_with "memory limit of" "of 5000 runs" "--memory-limit 20 MiB"
+  # (6 MiB: 2.7 MiB of maps at 20 bytes a node, the rest for the run records.)
+  run 3 simulate gap.json --scenario "$gap" --runs 5000 --memory-limit 6 -o memory
+  stderr_is_one_line_with "memory limit of" "of 5000 runs" "--memory-limit 6 MiB"
   file_has memory.json '"requested_runs": 5000' '"stopped": "memory limit of'
   # The maps alone do not fit.
-  run 3 simulate gap.json --scenario "$gap" --runs 10 --memory-limit 5
-  stderr_is_one_line_with "memory limit of 5 MiB reached before the first run"
+  run 3 simulate gap.json --scenario "$gap" --runs 10 --memory-limit 2
+  stderr_is_one_line_with "memory limit of 2 MiB reached before the first run"
 }
 
 CliSimulate.CtrlCStopsCleanlyWithAPartialReport() {
@@ -286,7 +288,7 @@ CliSimulate.SameBytesForAnyThreadCount() {
   # A memory-capped simulation is the same prefix of runs for any thread count.
   for threads in 1 3; do
     run 3 simulate gap.json --scenario "$gap" --runs 2000 --seed 7 --threads "$threads" \
-      --memory-limit 20 -o "cut-$threads"
+      --memory-limit 6 -o "cut-$threads"
   done
   cmp cut-1.json cut-3.json || fail "capped reports differ between --threads 1 and 3"
 }

@@ -15,3 +15,8 @@ target_include_directories(pipeline_drift_bound_test PRIVATE ${PROJECT_SOURCE_DI
 corridor_add_test(pipeline_replan_deadline_test
   SOURCES replan_deadline_test.cc
   DEPENDS corridor::pipeline corridor::io)
+# The set-up's memory per node against kApproxSessionBytesPerNode (issue 16): its own binary, so
+# that its counting operator new sees every allocation and no other test's.
+corridor_add_test(pipeline_memory_per_node_test
+  SOURCES memory_per_node_test.cc
+  DEPENDS corridor::pipeline corridor::io)
