@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "paged_storage.h"
@@ -74,14 +75,25 @@ class LabelSetStore {
     return x.closed || x.dead;
   }
 
-  // With several labels per state a cost alone cannot rule a state out (a costlier label may
-  // have the smaller covariance); with one, the state's label must be open and costlier.
+  // With one label per state, the state's label must be open and costlier. With a set, a cost
+  // alone rules a state out only when it is full: a label of cost >= g enters a full state only
+  // by evicting a costlier one (a costlier label may have the smaller covariance, and one that
+  // dominates a label costs no more than it, so no more than the costliest).
   bool may_take(StateId state, double g) const {
-    if (pareto_) return true;
-    const std::int32_t x = heads_.get(state);
-    if (x == kNoLabel) return true;
-    const MultiLabel& old = label(x);
-    return !old.closed && old.g > g;
+    if (!pareto_) {
+      const std::int32_t x = heads_.get(state);
+      if (x == kNoLabel) return true;
+      const MultiLabel& old = label(x);
+      return !old.closed && old.g > g;
+    }
+    if (cap_ == 0) return true;
+    std::uint64_t live = 0;
+    double costliest = -std::numeric_limits<double>::infinity();
+    for (std::int32_t x = heads_.get(state); x != kNoLabel; x = label(x).next) {
+      ++live;
+      costliest = std::max(costliest, label(x).g);
+    }
+    return live < cap_ || costliest > g;
   }
 
   bool dominated(StateId state, const Candidate<N>& candidate) const {
@@ -106,9 +118,20 @@ class LabelSetStore {
         link = &old.next;
       }
     }
-    if (pareto_ && cap_ > 0 && removed == 0 && kept >= cap_) {
+    if (pareto_ && cap_ > 0 && kept >= cap_) {
+      // Full: the costliest label leaves for a cheaper one, so a state always holds the K
+      // cheapest labels it was offered that no other dominates. A closed label is never the
+      // costliest (A* offers a state no label cheaper than one it has expanded).
+      std::int32_t* victim = nullptr;
+      for (std::int32_t* at = &heads_.at(state); *at != kNoLabel; at = &label(*at).next) {
+        if (victim == nullptr || label(*at).g >= label(*victim).g) victim = at;
+      }
+      MultiLabel& evicted = label(*victim);
       ++capped_;
-      return kNoLabel;
+      if (!(evicted.g > candidate.g)) return kNoLabel;
+      evicted.dead = !evicted.closed;
+      *victim = evicted.next;
+      --kept;
     }
     const auto index = std::int32_t(labels_.size());
     MultiLabel& x = labels_.emplace_back();
@@ -149,7 +172,7 @@ class LabelSetStore {
   bool pareto_;
   double epsilon_;
   std::uint64_t cap_;
-  std::uint64_t capped_ = 0;            // non-dominated labels refused by the cap
+  std::uint64_t capped_ = 0;            // non-dominated labels refused or evicted by the cap
   PagedTable<std::int32_t, 15> heads_;  // state -> its newest live label
   PagedVector<MultiLabel, 14> labels_;
   PagedVector<StoredBelief<N>, 10> beliefs_;
