@@ -79,7 +79,7 @@ class LabelSetStore {
   // alone rules a state out only when it is full: a label of cost >= g enters a full state only
   // by evicting a costlier one (a costlier label may have the smaller covariance, and one that
   // dominates a label costs no more than it, so no more than the costliest).
-  bool may_take(StateId state, double g) const {
+  bool may_take(StateId state, double g, std::int32_t /*parent*/) const {
     if (!pareto_) {
       const std::int32_t x = heads_.get(state);
       if (x == kNoLabel) return true;

@@ -90,7 +90,9 @@ class SingleLabelStore {
     return x.closed || x.g != top.g;
   }
 
-  bool may_take(StateId state, double g) const { return !cannot_improve(state, g); }
+  bool may_take(StateId state, double g, std::int32_t /*parent*/) const {
+    return !cannot_improve(state, g);
+  }
   bool dominated(StateId state, const Candidate<N>& candidate) const {
     return cannot_improve(state, candidate.g);
   }

@@ -14,7 +14,8 @@
 //   Label& label(std::int32_t) (and const);
 //   const StoredBelief<N>& belief(std::int32_t label) const;  // held while the label is needed
 //   bool stale(const OpenEntry&) const;          // a popped label entry to skip
-//   bool may_take(StateId, double g) const;      // could a label of cost >= g still enter?
+//   bool may_take(StateId, double g, std::int32_t parent) const;  // could a label of cost >= g
+//                                                // from the label `parent` still enter?
 //   bool dominated(StateId, const Candidate<N>&) const;  // an existing label makes it unneeded
 //   std::int32_t insert(StateId, const Candidate<N>&);   // its index (the root's: 0), or
 //                                                        // kNoLabel if refused
@@ -286,9 +287,10 @@ class SearchDriver {
     }
   }
 
-  // The states of `node` that the store would still let a label of cost g enter, at most
-  // `limit` of them (1 asks whether there is any); returns how many were written to `out`.
-  int open_states(NodeId node, double g, StateList& out,
+  // The states of `node` that the store would still let a label of cost g from the label
+  // `parent` enter, at most `limit` of them (1 asks whether there is any); returns how many were
+  // written to `out`.
+  int open_states(NodeId node, double g, std::int32_t parent, StateList& out,
                   int limit = int(std::tuple_size_v<StateList>)) const {
     const std::uint8_t navigation = context_.availability.navigation_mask(node) & modes_.navigation;
     int count = 0;
@@ -297,7 +299,7 @@ class SearchDriver {
       for (int guid = 0; guid < kGuidanceModeCount; ++guid) {
         if (!modes_.has(GuidanceMode(guid))) continue;
         const StateId state = state_id(node, NavigationMode(nav), GuidanceMode(guid));
-        if (!store_.may_take(state, g)) continue;
+        if (!store_.may_take(state, g, parent)) continue;
         out[std::size_t(count++)] = state;
         if (count == limit) return count;
       }
@@ -327,7 +329,7 @@ class SearchDriver {
       // both shapes and every augmented ellipsoid contains S).
       const double g_floor = from_g + context_.cost.edge_cost(pa, from_shape, pb, S_);
       StateList first;
-      if (open_states(nb, g_floor, first, 1) == 0) return;
+      if (open_states(nb, g_floor, from_label, first, 1) == 0) return;
       store_.queued_move(from_label);
       open_.push({key(g_floor, h), h, g_floor, state_id(nb, NavigationMode(0), GuidanceMode(0)),
                   from_label, std::int8_t(m)});
@@ -345,7 +347,7 @@ class SearchDriver {
   void relax_states(const OpenEntry& entry) {
     const NodeId nb = node_of(entry.state);
     StateList states;
-    const int count = open_states(nb, entry.g, states);
+    const int count = open_states(nb, entry.g, entry.label, states);
     if (count == 0) return;
     const auto& parent = store_.label(entry.label);
     const double from_g = parent.g;
