@@ -22,6 +22,10 @@ corridor_add_benchmark(replan_benchmark SOURCES replan_benchmark.cc
   DEPENDS corridor::pipeline corridor::io)
 target_compile_definitions(replan_benchmark PRIVATE
   CORRIDOR_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+corridor_add_benchmark(label_search_benchmark SOURCES label_search_benchmark.cc
+  DEPENDS corridor::pipeline corridor::io)
+target_compile_definitions(label_search_benchmark PRIVATE
+  CORRIDOR_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 # The scaling figure of docs/performance.md (not a benchmark: draws what scripts/scaling.sh measured).
 if(CORRIDOR_BUILD_FIGURES)
   add_executable(scaling_figure scaling_figure.cc)

@@ -26,6 +26,10 @@ struct MultiLabel {
   GuidanceMode guidance = GuidanceMode::kWaypoint;
   bool closed = false;
   bool dead = false;  // dominated before it was expanded: its open entry is skipped
+  // Pareto search: the label the single-label search has at this state (from such a label, the
+  // cheapest offered while the state's was open; the root is one). Never refused, dominated
+  // away or evicted, so the single-label search runs inside the Pareto search.
+  bool single = false;
 };
 
 // Whether B - A is positive semidefinite within kDominanceTolerance of the larger entry, for the
@@ -75,28 +79,30 @@ class LabelSetStore {
     return x.closed || x.dead;
   }
 
-  // With one label per state, the state's label must be open and costlier. With a set, a cost
-  // alone rules a state out only when it is full: a label of cost >= g enters a full state only
-  // by evicting a costlier one (a costlier label may have the smaller covariance, and one that
-  // dominates a label costs no more than it, so no more than the costliest).
-  bool may_take(StateId state, double g, std::int32_t /*parent*/) const {
+  // With one label per state, the state's label must be open and costlier. With a set, a label
+  // from a single-search label may still become the state's single-search label (the same
+  // rule); otherwise a cost alone rules a state out only when it is full: a label of cost >= g
+  // enters a full state only by evicting a costlier one (a costlier label may have the smaller
+  // covariance, and one that dominates a label costs no more than it).
+  bool may_take(StateId state, double g, std::int32_t parent) const {
     if (!pareto_) {
       const std::int32_t x = heads_.get(state);
       if (x == kNoLabel) return true;
       const MultiLabel& old = label(x);
       return !old.closed && old.g > g;
     }
-    if (cap_ == 0) return true;
+    if (cap_ == 0 || becomes_single(state, g, parent)) return true;
     std::uint64_t live = 0;
     double costliest = -std::numeric_limits<double>::infinity();
     for (std::int32_t x = heads_.get(state); x != kNoLabel; x = label(x).next) {
       ++live;
-      costliest = std::max(costliest, label(x).g);
+      if (!label(x).single) costliest = std::max(costliest, label(x).g);
     }
     return live < cap_ || costliest > g;
   }
 
   bool dominated(StateId state, const Candidate<N>& candidate) const {
+    if (pareto_ && becomes_single(state, candidate.g, candidate.parent)) return false;
     for (std::int32_t x = heads_.get(state); x != kNoLabel; x = label(x).next) {
       if (covers(x, candidate)) return true;
     }
@@ -105,30 +111,39 @@ class LabelSetStore {
 
   // Stores the candidate as a label of `state`, unlinking the labels it makes unnecessary.
   std::int32_t insert(StateId state, const Candidate<N>& candidate) {
+    const bool single = pareto_ && becomes_single(state, candidate.g, candidate.parent);
+    if (single) {
+      // The state's former single-search label stays as an ordinary one (the single-label
+      // search overwrites it).
+      for (std::int32_t x = heads_.get(state); x != kNoLabel; x = label(x).next) {
+        label(x).single = false;
+      }
+    }
     std::int32_t* link = &heads_.at(state);
-    std::uint64_t kept = 0, removed = 0;
+    std::uint64_t kept = 0;
     while (*link != kNoLabel) {
       MultiLabel& old = label(*link);
-      if (covered_by(*link, candidate)) {
+      if (!old.single && covered_by(*link, candidate)) {
         old.dead = !old.closed;
         *link = old.next;
-        ++removed;
       } else {
         ++kept;
         link = &old.next;
       }
     }
     if (pareto_ && cap_ > 0 && kept >= cap_) {
-      // Full: the costliest label leaves for a cheaper one, so a state always holds the K
-      // cheapest labels it was offered that no other dominates. A closed label is never the
-      // costliest (A* offers a state no label cheaper than one it has expanded).
+      // Full: the costliest ordinary label leaves for a cheaper one, so a state holds the
+      // cheapest labels it was offered that no other dominates; the single-search label enters
+      // whatever it costs. An ordinary closed label leaves only for the single-search one (A*
+      // offers a state no label cheaper than one it has expanded).
       std::int32_t* victim = nullptr;
       for (std::int32_t* at = &heads_.at(state); *at != kNoLabel; at = &label(*at).next) {
+        if (label(*at).single) continue;
         if (victim == nullptr || label(*at).g >= label(*victim).g) victim = at;
       }
-      MultiLabel& evicted = label(*victim);
       ++capped_;
-      if (!(evicted.g > candidate.g)) return kNoLabel;
+      if (victim == nullptr || !(single || label(*victim).g > candidate.g)) return kNoLabel;
+      MultiLabel& evicted = label(*victim);
       evicted.dead = !evicted.closed;
       *victim = evicted.next;
       --kept;
@@ -137,6 +152,7 @@ class LabelSetStore {
     MultiLabel& x = labels_.emplace_back();
     write_label(candidate, x, beliefs_.emplace_back());
     x.risk = candidate.risk;
+    x.single = single;
     x.next = heads_.get(state);
     heads_.set(state, index);
     max_per_state_ = std::max(max_per_state_, kept + 1);
@@ -154,6 +170,16 @@ class LabelSetStore {
   }
 
  private:
+  // Whether a label of cost g from `parent` would be the single-label search's label of the
+  // state: its parent is one (or it is the root) and the state's is open and costlier, or none.
+  bool becomes_single(StateId state, double g, std::int32_t parent) const {
+    if (parent != kNoLabel && !label(parent).single) return false;
+    for (std::int32_t x = heads_.get(state); x != kNoLabel; x = label(x).next) {
+      if (label(x).single) return !label(x).closed && label(x).g > g;
+    }
+    return true;
+  }
+
   // Whether the existing label x makes the candidate unnecessary.
   bool covers(std::int32_t x, const Candidate<N>& c) const {
     const MultiLabel& old = label(x);

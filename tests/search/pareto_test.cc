@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <limits>
+#include <random>
 #include <string>
 
 #include "../support/scenarios.h"
@@ -36,24 +37,34 @@ struct Costs {
   double test[5] = {0, 0, 0, 0, 0};  // raw cost per mode set, index 1..4
 };
 
-void expect_nesting(const PlanningSession& session, const std::string& where) {
+// The Pareto costs of the four mode sets nest; the Pareto search is not above the single-label
+// search for the largest and the smallest set.
+void expect_nesting(const PlanningSession& session, const std::string& where,
+                    std::uint32_t cap = PlannerOptions{}.pareto_max_labels) {
   Costs pareto;
   for (int t = 1; t <= 4; ++t) {
     const std::string modes = "TEST" + std::to_string(t);
-    const Plan p = session.plan(options_for(modes.c_str(), SearchKind::kPareto));
-    const Plan s = session.plan(options_for(modes.c_str(), SearchKind::kSingle));
-    ASSERT_EQ(p.status, s.status) << where << " " << modes << ": " << p.message;
+    PlannerOptions options = options_for(modes.c_str(), SearchKind::kPareto);
+    options.pareto_max_labels = cap;
+    const Plan p = session.plan(options);
     // Every mode set has a path on these maps (TEST1 included): the nesting is not vacuous.
-    ASSERT_EQ(s.status, PlanStatus::kFound) << where << " " << modes << ": " << s.message;
+    ASSERT_EQ(p.status, PlanStatus::kFound) << where << " " << modes << ": " << p.message;
     pareto.test[t] = p.raw.cost_m3;
     EXPECT_EQ(p.stats.search, "pareto");
     EXPECT_GE(p.stats.max_labels_per_state, 1u);
-    // Exact search: never above the paper's single label (whose path is feasible here).
-    EXPECT_LE(p.raw.cost_m3, s.raw.cost_m3 * (1 + kRounding)) << where << " " << modes;
-    ::testing::Test::RecordProperty(
-        where + "_" + modes,
-        std::to_string(s.raw.cost_m3) + " single, " + std::to_string(p.raw.cost_m3) + " pareto, " +
-            std::to_string(p.stats.max_labels_per_state) + " labels per state at most");
+    if (cap > 0) {
+      EXPECT_LE(p.stats.max_labels_per_state, cap);
+    }
+    if (t == 1 || t == 4) {
+      const Plan s = session.plan(options_for(modes.c_str(), SearchKind::kSingle));
+      ASSERT_EQ(s.status, PlanStatus::kFound) << where << " " << modes << ": " << s.message;
+      EXPECT_LE(p.raw.cost_m3, s.raw.cost_m3 * (1 + kRounding)) << where << " " << modes;
+      ::testing::Test::RecordProperty(where + "_" + modes,
+                                      std::to_string(s.raw.cost_m3) + " single, " +
+                                          std::to_string(p.raw.cost_m3) + " pareto, " +
+                                          std::to_string(p.stats.max_labels_per_state) +
+                                          " labels per state at most");
+    }
   }
   EXPECT_LE(pareto.test[2], pareto.test[1] * (1 + kRounding)) << where;
   EXPECT_LE(pareto.test[3], pareto.test[1] * (1 + kRounding)) << where;
@@ -63,10 +74,9 @@ void expect_nesting(const PlanningSession& session, const std::string& where) {
 
 class ParetoSuite : public ::testing::TestWithParam<std::string> {};
 
-// All disabled: with lazy evaluation and the 8-label cap the Pareto search takes 61.6 s for the
-// six random maps (with the single-label runs) and more than 100 s on one suite map, and the cap
-// breaks exactness (random-5: pareto above single, TEST4 above TEST2; docs/risk.md). Run with
-// --gtest_also_run_disabled_tests.
+// Disabled: four Pareto and two single-label plans per scenario take 3.5 to 8 s each in Release
+// (more than a ctest case may), and on canyon a cap K = 2 does not keep the nesting (K = 3 does):
+// TEST2 costs 29 337 m^3 against TEST1's 29 151 (docs/risk.md). The random maps below run.
 TEST_P(ParetoSuite, DISABLED_ModeSetsNest) {
   auto scenario = load_scenario(scenario_file(GetParam()));
   ASSERT_TRUE(scenario.ok()) << scenario.error().message;
@@ -92,17 +102,44 @@ Scenario random_blocks(unsigned seed) {
   return s;
 }
 
-TEST(ParetoRandom, DISABLED_ModeSetsNestOnSeededRandomMaps) {
-  for (unsigned seed = 1; seed <= 6; ++seed) {
-    const PlanningSession session(random_blocks(seed));
-    expect_nesting(session, "random-" + std::to_string(seed));
-  }
+class ParetoRandom : public ::testing::TestWithParam<unsigned> {};
+
+TEST_P(ParetoRandom, ModeSetsNestOnSeededRandomMaps) {
+  const PlanningSession session(random_blocks(GetParam()));
+  expect_nesting(session, "random-" + std::to_string(GetParam()));
 }
 
-TEST(Pareto, DISABLED_SmoothingNeverRaisesTheCostAndTheFileStatesTheSearch) {
-  auto scenario = load_scenario(scenario_file("wall"));
-  ASSERT_TRUE(scenario.ok()) << scenario.error().message;
-  const PlanningSession session(std::move(*scenario));
+INSTANTIATE_TEST_SUITE_P(Seeds, ParetoRandom, ::testing::Range(1u, 7u));
+
+// The cap K = 1 is the single-label search: the same path, expansions and propagations. With the
+// default cap the single-label search runs inside the Pareto search (its labels are never
+// refused), so the Pareto plan never costs more, and here it costs less.
+TEST(Pareto, CapOneIsTheSingleLabelSearchAndTheDefaultNeverCostsMore) {
+  const PlanningSession session(random_blocks(3));
+  const Plan single = session.plan(options_for("TEST4", SearchKind::kSingle));
+  PlannerOptions one = options_for("TEST4", SearchKind::kPareto);
+  one.pareto_max_labels = 1;
+  const Plan capped = session.plan(one);
+  ASSERT_EQ(single.status, PlanStatus::kFound) << single.message;
+  ASSERT_EQ(capped.status, PlanStatus::kFound) << capped.message;
+  ASSERT_EQ(capped.raw.nodes.size(), single.raw.nodes.size());
+  for (std::size_t i = 0; i < single.raw.nodes.size(); ++i) {
+    EXPECT_TRUE(capped.raw.nodes[i].position == single.raw.nodes[i].position) << i;
+    EXPECT_EQ(capped.raw.nodes[i].navigation, single.raw.nodes[i].navigation) << i;
+    EXPECT_EQ(capped.raw.nodes[i].guidance, single.raw.nodes[i].guidance) << i;
+  }
+  EXPECT_EQ(capped.raw.cost_m3, single.raw.cost_m3);
+  EXPECT_EQ(capped.stats.expanded, single.stats.expanded);
+  EXPECT_EQ(capped.stats.edges_evaluated, single.stats.edges_evaluated);
+  EXPECT_EQ(capped.stats.max_labels_per_state, 1u);
+  const Plan pareto = session.plan(options_for("TEST4", SearchKind::kPareto));
+  ASSERT_EQ(pareto.status, PlanStatus::kFound) << pareto.message;
+  EXPECT_LT(pareto.raw.cost_m3, single.raw.cost_m3);
+  EXPECT_GT(pareto.stats.expanded, single.stats.expanded);
+}
+
+TEST(Pareto, SmoothingNeverRaisesTheCostAndTheFileStatesTheSearch) {
+  const PlanningSession session(random_blocks(2));
   const Plan p = session.plan(options_for("TEST4", SearchKind::kPareto, /*smooth=*/true));
   ASSERT_EQ(p.status, PlanStatus::kFound) << p.message;
   EXPECT_LE(p.smoothed.cost_m3, p.raw.cost_m3);
@@ -117,10 +154,8 @@ TEST(Pareto, DISABLED_SmoothingNeverRaisesTheCostAndTheFileStatesTheSearch) {
 }
 
 // Epsilon-dominance keeps no more labels than the exact search and stays within its bound.
-TEST(Pareto, DISABLED_EpsilonDominanceBoundsTheLabels) {
-  auto scenario = load_scenario(scenario_file("gap"));
-  ASSERT_TRUE(scenario.ok()) << scenario.error().message;
-  const PlanningSession session(std::move(*scenario));
+TEST(Pareto, EpsilonDominanceBoundsTheLabels) {
+  const PlanningSession session(random_blocks(5));
   const Plan exact = session.plan(options_for("TEST4", SearchKind::kPareto));
   PlannerOptions loose = options_for("TEST4", SearchKind::kPareto);
   loose.pareto_epsilon = 0.01;
