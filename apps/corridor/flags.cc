@@ -84,8 +84,8 @@ void add_search_flags(CLI::App& command, SearchFlags& flags) {
       ->capture_default_str();
   command
       .add_option("--pareto-max-labels", flags.pareto_max_labels,
-                  "Pareto search: at most this many live labels per state (0: no cap; exact only "
-                  "while no state reaches it, docs/model.md)")
+                  "Pareto search: at most this many labels per state, the cheapest kept (0: no cap; "
+                  "exact only while no state reaches it, docs/model.md)")
       ->capture_default_str();
   command
       .add_option("--risk", flags.risk,

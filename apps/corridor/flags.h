@@ -30,7 +30,7 @@ inline constexpr std::uint64_t kMaxRuns = 10'000'000;
 struct SearchFlags {
   std::string search = "single";
   double pareto_epsilon = 0.0;
-  std::uint32_t pareto_max_labels = 8;
+  std::uint32_t pareto_max_labels = PlannerOptions{}.pareto_max_labels;
   double risk = 0.0;  // 0: not given (the paper's 2-sigma test alone)
 };
 void add_search_flags(CLI::App& command, SearchFlags& flags);

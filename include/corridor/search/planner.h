@@ -61,11 +61,13 @@ struct PlannerOptions {
   // plan then costs at most (1 + epsilon)^k times the exact optimum, k the edges of the optimal
   // path (docs/model.md); it bounds the labels per state on large maps.
   double pareto_epsilon = 0.0;
-  // Pareto search only: at most this many live labels per state (0: no cap). A state that holds
-  // this many refuses further non-dominated labels (A* offers them roughly cheapest first, so it
-  // keeps about the cheapest); the search is exact only when no state reached the cap
-  // (PlanStats::max_labels_per_state below it; docs/model.md section 8a).
-  std::uint32_t pareto_max_labels = 8;
+  // Pareto search only: at most this many labels per state (0: no cap). A full state keeps its
+  // K cheapest non-dominated labels: a cheaper newcomer evicts the costliest open one, and a
+  // move whose cost floor is above a full state's costliest label is not propagated there. K = 1
+  // is the single-label search; the search is exact (under docs/model.md section 8a's
+  // hypothesis) only when no state reached the cap (PlanStats::max_labels_per_state below it).
+  // The default 3 keeps the search within about 3 x the single-label search's time (docs/risk.md).
+  std::uint32_t pareto_max_labels = 3;
   // Chance constraint (docs/risk.md): when set (0 < R < 1), a label is kept only while the
   // bound of docs/model.md on the probability that the flight so far touches an obstacle is at
   // most R. The paper's 2-sigma traversability test still applies. nullopt: the paper's test only.
