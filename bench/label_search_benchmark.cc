@@ -10,7 +10,7 @@
 // - Search/<scenario>/risk: the single-label search with the chance constraint `--risk 1e-2`.
 //
 // The session (map, availability maps, distance field, cost-to-go) is built once per scenario
-// outside the timed loop. Counters: cost_m3 (the raw path's volume), labels (stored),
+// outside the timed loop. Counters (of the last iteration): labels (stored),
 // labels_per_state (the most one state held), expanded, edges (propagations). Run with
 // --benchmark_repetitions=5 --benchmark_report_aggregates_only=true for medians; all cases of
 // one scenario in one run, so that their ratios see the same machine load.
@@ -87,7 +87,6 @@ void BM_Search(benchmark::State& state, const std::string& scenario, Variant var
     state.SkipWithError(("no plan: " + plan.message).c_str());
     return;
   }
-  state.counters["cost_m3"] = plan.raw.cost_m3;
   state.counters["labels"] = double(plan.stats.labels);
   state.counters["labels_per_state"] = double(plan.stats.max_labels_per_state);
   state.counters["expanded"] = double(plan.stats.expanded);
