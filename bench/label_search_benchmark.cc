@@ -24,18 +24,12 @@
 
 #include "corridor/io/scenario.h"
 #include "corridor/pipeline/planning_session.h"
+#include "scenario_dir.h"
 
 namespace corridor {
 namespace {
 
-std::filesystem::path scenario_dir() {
-  if (const char* dir = std::getenv("CORRIDOR_SCENARIO_DIR")) return dir;
-#ifdef CORRIDOR_SCENARIO_DIR
-  return CORRIDOR_SCENARIO_DIR;
-#else
-  return "scenarios";
-#endif
-}
+using bench::scenario_dir;
 
 // One session per scenario for the whole binary, built on first use outside every timed loop;
 // null (with the reason in `error`) when the file does not load.

@@ -33,18 +33,12 @@
 #include "corridor/baseline/voxel_grid.h"
 #include "corridor/io/scenario.h"
 #include "corridor/pipeline/planning_session.h"
+#include "scenario_dir.h"
 
 namespace corridor {
 namespace {
 
-std::filesystem::path scenario_dir() {
-  if (const char* dir = std::getenv("CORRIDOR_SCENARIO_DIR")) return dir;
-#ifdef CORRIDOR_SCENARIO_DIR
-  return CORRIDOR_SCENARIO_DIR;
-#else
-  return "scenarios";
-#endif
-}
+using bench::scenario_dir;
 
 struct LoadedSession {
   std::string error;  // empty when loaded
