@@ -74,9 +74,10 @@ void expect_nesting(const PlanningSession& session, const std::string& where,
 
 class ParetoSuite : public ::testing::TestWithParam<std::string> {};
 
-// Disabled: four Pareto and two single-label plans per scenario take 3.5 to 8 s each in Release
-// (more than a ctest case may), and on canyon a cap K = 2 does not keep the nesting (K = 3 does):
-// TEST2 costs 29 337 m^3 against TEST1's 29 151 (docs/risk.md). The random maps below run.
+// Disabled in ctest only for time: four Pareto and two single-label plans per scenario take 3.5
+// to 8 s in Release (more than a ctest case may). It passes with the default cap K = 3 (K = 2
+// fails on canyon: TEST2 29 337 m^3 above TEST1's 29 151, docs/risk.md); run it with
+// --gtest_also_run_disabled_tests. The random maps below run in ctest.
 TEST_P(ParetoSuite, DISABLED_ModeSetsNest) {
   auto scenario = load_scenario(scenario_file(GetParam()));
   ASSERT_TRUE(scenario.ok()) << scenario.error().message;
