@@ -74,11 +74,10 @@ void expect_nesting(const PlanningSession& session, const std::string& where,
 
 class ParetoSuite : public ::testing::TestWithParam<std::string> {};
 
-// Disabled in ctest only for time: four Pareto and two single-label plans per scenario took 7
-// to 16 s at K = 2 and 18 to 51 s at K = 3 in Release here (load about 10). It passes at
-// K = 3 (K = 2 fails on canyon: TEST2 29 337 m^3 above TEST1's 29 151, docs/risk.md); run with
-// --gtest_also_run_disabled_tests. The random maps below run in ctest.
-TEST_P(ParetoSuite, DISABLED_ModeSetsNest) {
+// Four Pareto and two single-label plans per scenario: 18 to 51 s at K = 3 in Release at a load
+// of about 10 (K = 2 fails on canyon: TEST2 29 337 m^3 above TEST1's 29 151, docs/risk.md). In
+// the Release run only (tests/sanitize-exclude.txt); the random maps below run sanitized.
+TEST_P(ParetoSuite, ModeSetsNest) {
   auto scenario = load_scenario(scenario_file(GetParam()));
   ASSERT_TRUE(scenario.ok()) << scenario.error().message;
   const PlanningSession session(std::move(*scenario));
