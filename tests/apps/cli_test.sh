@@ -609,8 +609,9 @@ CliIssue12.SetUpStopsAtTheTimeLimitAndCtrlC() {
 CliIssue12.OutOfMemoryWritesTheStatus() {
   # AddressSanitizer reserves terabytes of address space: no address-space cap under it.
   [ -n "${ASAN_OPTIONS:-}" ] && return 0
-  # An open 500 x 500 x 100 map: 25,000,000 nodes, ~3 GB of maps, in 600 MB of address space.
-  minimal_scenario | sed 's/size: \[10, 10, 10\]/size: [500, 500, 100]/' >wide.yaml
+  # An open 500 x 500 x 200 map: 50,000,000 nodes, about 1 GB of set-up tables at the measured
+  # 20 bytes a node (kApproxSessionBytesPerNode), in 600 MB of address space.
+  minimal_scenario | sed 's/size: \[10, 10, 10\]/size: [500, 500, 200]/' >wide.yaml
   local threads code
   for threads in 1 2; do
     (ulimit -v 600000; "$corridor" plan wide.yaml --threads $threads -o oom$threads.json \
