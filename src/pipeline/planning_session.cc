@@ -26,18 +26,6 @@ AvailabilityMaps compute_availability(const Scenario& s, const OccupancyMap& map
   return AvailabilityMaps::compute(physical, s.landmarks, params, options.threads, options.stop);
 }
 
-void georeference_plan_nodes(const Scenario& s, Plan& plan) {
-  if (!s.georeference) return;
-  plan.georeference = s.georeference;
-  if (!s.city || !s.city->frame) return;
-  for (PlanPath* path : {&plan.raw, &plan.smoothed}) {
-    for (PlanNode& node : path->nodes) {
-      if (const Result<Vec2> ll = s.city->frame->local_to_lat_lon(node.position))
-        node.lat_lon = *ll;
-    }
-  }
-}
-
 // The multi-label and risk-bounded searches promise what their raw path achieves (docs/model.md
 // section 8a): the smoothed path replaces it only when it costs no more and, under a risk limit,
 // its own collision bound stays within the limit. The single-label search keeps the smoother's
@@ -177,13 +165,21 @@ Plan plan_from_search(const PlanningContext& context, const PlannerOptions& opti
       plan.stats.risk_bound = flown.ok() ? flown.bound : 1.0;
     }
   }
-  georeference_plan_nodes(scenario, plan);
+  georeference_plan(scenario, plan);
   plan.stats.time_ms += now_ms() - t0;
   return plan;
 }
 
-void georeference_plan(const Scenario& scenario, Plan& plan) {
-  georeference_plan_nodes(scenario, plan);
+void georeference_plan(const Scenario& s, Plan& plan) {
+  if (!s.georeference) return;
+  plan.georeference = s.georeference;
+  if (!s.city || !s.city->frame) return;
+  for (PlanPath* path : {&plan.raw, &plan.smoothed}) {
+    for (PlanNode& node : path->nodes) {
+      if (const Result<Vec2> ll = s.city->frame->local_to_lat_lon(node.position))
+        node.lat_lon = *ll;
+    }
+  }
 }
 
 }  // namespace corridor
