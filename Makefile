@@ -29,7 +29,7 @@ demo: build
 	@mkdir -p results
 	$(CORRIDOR) check scenarios/delfshaven.yaml --figure results/delfshaven_check.png
 	$(CORRIDOR) bench $(SUITE) $(CITIES) --modes TEST1,TEST2,TEST3,TEST4 --execution-model paper,joint \
-	  --jobs $(JOBS) --simulate 500 --report -o results
+	  --jobs $(JOBS) --simulate 500 --compare-pareto all --report -o results
 	@$(MAKE) --no-print-directory demo-viewer
 	@echo "report: results/report.md"
 

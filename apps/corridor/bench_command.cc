@@ -37,6 +37,7 @@ struct BenchFlags {
   int repeat = 5;
   std::size_t max_nodes = default_max_nodes();
   SearchFlags search;
+  std::vector<std::string> compare_pareto;  // scenario files, or "all"
 };
 
 Status write_text(const std::filesystem::path& path, const std::string& text) {
@@ -143,6 +144,11 @@ int run_bench(const BenchFlags& flags) {
   options.record_time = flags.record_time;
   options.simulate_runs = flags.simulate_runs;
   options.max_nodes = flags.max_nodes;
+  options.compare_pareto = flags.compare_pareto;
+  if (std::find(flags.compare_pareto.begin(), flags.compare_pareto.end(), "all") !=
+      flags.compare_pareto.end()) {
+    options.compare_pareto = flags.scenarios;
+  }
   set_budgets(flags, options.planner);
   // Runs done, expansions and time left on a terminal; the per-run lines print around it.
   TerminalProgress display("corridor bench", flags.quiet);
@@ -181,7 +187,8 @@ int run_bench(const BenchFlags& flags) {
   // A run that hit --time-limit, --max-expansions or --memory-limit: its plan file says so, and
   // so does the exit code.
   const bool budget = std::any_of(result->rows.begin(), result->rows.end(), [](const auto& row) {
-    return row.plan.status == PlanStatus::kBudgetExceeded;
+    return row.plan.status == PlanStatus::kBudgetExceeded ||
+           (row.pareto && row.pareto->status == PlanStatus::kBudgetExceeded);
   });
   if (budget) {
     std::fprintf(stderr,
@@ -237,6 +244,10 @@ void add_bench_command(CLI::App& app) {
       ->check(integer_in(0, std::numeric_limits<std::uint64_t>::max()))
       ->capture_default_str();
   add_search_flags(*cmd, flags->search);
+  auto* compare = cmd->add_option("--compare-pareto", flags->compare_pareto,
+                  "Also plan these scenarios' runs (files as given, comma-separated, or 'all') "
+                  "with the Pareto search; the report puts both searches side by side")
+      ->delimiter(',');
   cmd->add_option("--suboptimality", flags->suboptimality,
                   "Weighted A*: the plan costs at most this factor times the exact search's "
                   "(1: exact)")
@@ -256,7 +267,7 @@ void add_bench_command(CLI::App& app) {
       "--timing", flags->timing,
       "Instead of the plans: time every run --repeat times, one at a time on one thread, with "
       "the plain A* on the same lattice; write timing.json (corridor-timing/1) and timing.md");
-  timing->excludes(report)->excludes(simulate);
+  timing->excludes(report)->excludes(simulate)->excludes(compare);
   cmd->add_option("--repeat", flags->repeat, "With --timing: plans per run (medians and minima)")
       ->check(integer_in(1, 1000))
       ->needs(timing)

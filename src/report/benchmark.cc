@@ -61,20 +61,30 @@ namespace {
 
 // The scenario's name and the mode set come from files and flags: made safe as one path
 // component, so that `name: ../../x` cannot write outside plans/ (issue 12).
-std::string plan_file_name(const BenchmarkRow& row) {
+std::string plan_file_name(const BenchmarkRow& row, std::string_view suffix = "") {
   return safe_file_name(row.scenario + "-" + row.modes + "-" +
-                        std::string(to_string(row.execution_model))) +
+                        std::string(to_string(row.execution_model)) + std::string(suffix)) +
          ".json";
+}
+
+bool same_file_name(const std::string& a, const std::string& b) {
+  return std::filesystem::path(a).lexically_normal() == std::filesystem::path(b).lexically_normal();
+}
+
+bool compared_with_pareto(const BenchmarkOptions& options, const std::string& file) {
+  return std::any_of(options.compare_pareto.begin(), options.compare_pareto.end(),
+                     [&](const std::string& c) { return same_file_name(c, file); });
 }
 
 std::string fixed(double value, int decimals) { return fixed_decimals(value, decimals); }
 
-std::string progress_line(std::size_t done, std::size_t total, const BenchmarkRow& row) {
+std::string progress_line(std::size_t done, std::size_t total, const BenchmarkRow& row,
+                          const Plan& plan) {
   return "[" + std::to_string(done) + "/" + std::to_string(total) + "] " + row.scenario + " " +
-         row.modes + " " + std::string(to_string(row.execution_model)) + ": " +
-         std::string(to_string(row.plan.status)) + ", " + fixed(row.plan.smoothed.cost_m3, 0) +
-         " m^3, " + fixed(row.plan.smoothed.length_m, 1) + " m, " +
-         fixed(row.plan.stats.time_ms, 0) + " ms";
+         row.modes + " " + std::string(to_string(row.execution_model)) +
+         (plan.stats.search == "pareto" ? " pareto" : "") + ": " +
+         std::string(to_string(plan.status)) + ", " + fixed(plan.smoothed.cost_m3, 0) + " m^3, " +
+         fixed(plan.smoothed.length_m, 1) + " m, " + fixed(plan.stats.time_ms, 0) + " ms";
 }
 
 }  // namespace
@@ -82,6 +92,20 @@ std::string progress_line(std::size_t done, std::size_t total, const BenchmarkRo
 Result<BenchmarkResult> run_benchmark(const BenchmarkOptions& options,
                                       const ScenarioDone& on_scenario) {
   BenchmarkResult result;
+  // Refused before anything is written.
+  for (const std::string& file : options.compare_pareto) {
+    if (std::none_of(options.scenarios.begin(), options.scenarios.end(),
+                     [&](const std::string& s) { return same_file_name(s, file); })) {
+      return make_error(ErrorCode::kInvalidInput,
+                        "--compare-pareto: '" + file +
+                            "' is not one of the scenarios benchmarked (give the same file)");
+    }
+  }
+  if (!options.compare_pareto.empty() && options.planner.search != SearchKind::kSingle) {
+    return make_error(ErrorCode::kInvalidInput,
+                      "--compare-pareto: the runs themselves must use the single-label search "
+                      "(drop --search pareto)");
+  }
   const std::filesystem::path plans_dir = std::filesystem::path(options.output_dir) / "plans";
   if (!options.output_dir.empty()) {
     std::error_code ec;
@@ -89,8 +113,12 @@ Result<BenchmarkResult> run_benchmark(const BenchmarkOptions& options,
     if (ec)
       return make_error(ErrorCode::kIo, plans_dir.string() + ": cannot create: " + ec.message());
   }
-  const std::size_t total =
-      options.mode_sets.size() * options.execution_models.size() * options.scenarios.size();
+  const std::size_t runs_per_scenario =
+      options.mode_sets.size() * options.execution_models.size();
+  std::size_t total = runs_per_scenario * options.scenarios.size();
+  for (const std::string& file : options.scenarios) {
+    if (compared_with_pareto(options, file)) total += runs_per_scenario;
+  }
   std::size_t done = 0;
   std::mutex progress_mutex;
   ProgressReporter reporter(options.on_progress);
@@ -157,11 +185,16 @@ Result<BenchmarkResult> run_benchmark(const BenchmarkOptions& options,
             reporter.report({"bench", runs_done.load(), total, expansions.load()});
           };
         }
-        row.plan = session.plan(run);
-        if (reporter.active()) {
-          expansions += row.plan.stats.expanded - std::min(counted, row.plan.stats.expanded);
-          reporter.report({"bench", ++runs_done, total, expansions.load()});
-        }
+        const auto plan_counted = [&](const PlannerOptions& options_of_run) {
+          counted = 0;
+          Plan plan = session.plan(options_of_run);
+          if (reporter.active()) {
+            expansions += plan.stats.expanded - std::min(counted, plan.stats.expanded);
+            reporter.report({"bench", ++runs_done, total, expansions.load()});
+          }
+          return plan;
+        };
+        row.plan = plan_counted(run);
         row.shares = mode_shares(row.plan.smoothed);
         row.exposure = path_exposure(session, row.plan.smoothed);
         if (options.simulate_runs > 0 && row.plan.status == PlanStatus::kFound) {
@@ -176,17 +209,27 @@ Result<BenchmarkResult> run_benchmark(const BenchmarkOptions& options,
           auto flown = simulate_plan(session, row.plan, simulate);
           if (flown) row.simulation = std::move(*flown);
         }
-        if (!options.output_dir.empty()) {
-          row.plan_file = (plans_dir / plan_file_name(row)).string();
-          if (Status written =
-                  write_plan(row.plan, row.plan_file, {.record_time = options.record_time});
-              !written) {
-            errors[r] = written.error();
+        const auto write_and_tell = [&](const Plan& plan, std::string_view suffix,
+                                        std::string& written_to) {
+          if (!options.output_dir.empty() && !errors[r]) {
+            written_to = (plans_dir / plan_file_name(row, suffix)).string();
+            if (Status written =
+                    write_plan(plan, written_to, {.record_time = options.record_time});
+                !written) {
+              errors[r] = written.error();
+            }
           }
-        }
-        if (options.progress) {
-          const std::lock_guard lock(progress_mutex);
-          options.progress(progress_line(++done, total, row));
+          if (options.progress) {
+            const std::lock_guard lock(progress_mutex);
+            options.progress(progress_line(++done, total, row, plan));
+          }
+        };
+        write_and_tell(row.plan, "", row.plan_file);
+        if (compared_with_pareto(options, file)) {
+          PlannerOptions pareto = run;
+          pareto.search = SearchKind::kPareto;
+          row.pareto = plan_counted(pareto);
+          write_and_tell(*row.pareto, "-pareto", row.pareto_plan_file);
         }
       }
     };

@@ -1,5 +1,6 @@
 #include "corridor/report/benchmark_report.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -149,6 +150,127 @@ void field_findings(const BenchmarkResult& result, std::vector<Finding>& out) {
   }
 }
 
+bool pareto_found(const BenchmarkRow* row) {
+  return row && row->pareto && row->pareto->status == PlanStatus::kFound;
+}
+
+// The Pareto search's claims (docs/model.md 8a): the nesting of its raw costs over the mode sets,
+// and that it never costs more than the single-label search with the same modes.
+void pareto_findings(const BenchmarkResult& result, std::vector<Finding>& out) {
+  constexpr double kTolerance = 1e-9;
+  for (const std::string& scenario : scenarios_in_order(result)) {
+    for (ExecutionModelKind model : models_in(result)) {
+      std::map<std::string, const BenchmarkRow*> rows;
+      for (const char* modes : {"TEST1", "TEST2", "TEST3", "TEST4"}) {
+        const BenchmarkRow* row = find_row(result, scenario, modes, model);
+        if (row && row->pareto) rows[modes] = row;
+      }
+      if (rows.empty()) continue;
+      // Every pair of nested mode sets present: (larger, smaller).
+      const std::pair<const char*, const char*> nested[] = {
+          {"TEST2", "TEST1"}, {"TEST3", "TEST1"}, {"TEST4", "TEST2"}, {"TEST4", "TEST3"},
+          {"TEST4", "TEST1"}};
+      std::string evidence;
+      bool holds = true, any = false;
+      for (const auto& [larger, smaller] : nested) {
+        const auto a = rows.find(larger), b = rows.find(smaller);
+        if (a == rows.end() || b == rows.end() || !pareto_found(b->second)) continue;
+        any = true;
+        const std::string pair = std::string(larger) + " <= " + smaller;
+        if (!pareto_found(a->second)) {
+          holds = false;
+          evidence += (evidence.empty() ? "" : "; ") + pair + ": " + larger + " " +
+                      std::string(to_string(a->second->pareto->status));
+          continue;
+        }
+        const double ca = a->second->pareto->raw.cost_m3, cb = b->second->pareto->raw.cost_m3;
+        const bool ok = ca <= cb * (1.0 + kTolerance);
+        holds = holds && ok;
+        evidence += (evidence.empty() ? "" : "; ") + pair + ": " + fixed(ca, 0) + " vs " +
+                    fixed(cb, 0) + (ok ? "" : " (**broken**)");
+      }
+      if (any) {
+        Finding f = claim(ClaimKind::kParetoNested, scenario,
+                          "Pareto search (raw path): the mode sets nest, TEST4 <= TEST2, TEST3 <= "
+                          "TEST1 (" + model_name(model) + ")");
+        f.holds = holds;
+        f.evidence = evidence + " m^3";
+        out.push_back(std::move(f));
+      }
+      Finding f = claim(ClaimKind::kParetoNoCostlier, scenario,
+                        "Pareto search (raw path) costs no more than the single-label search "
+                        "with the same modes (" + model_name(model) + ")");
+      f.holds = true;
+      double worst = -1e300;
+      std::string worst_modes;
+      for (const auto& [modes, row] : rows) {
+        if (row->plan.status != PlanStatus::kFound) continue;
+        if (!pareto_found(row)) {
+          f.holds = false;
+          f.evidence = modes + ": single-label found a path, Pareto " +
+                       std::string(to_string(row->pareto->status));
+          break;
+        }
+        const double change = row->pareto->raw.cost_m3 / row->plan.raw.cost_m3 - 1.0;
+        f.holds = f.holds && change <= kTolerance;
+        if (change > worst) {
+          worst = change;
+          worst_modes = modes;
+        }
+      }
+      if (f.evidence.empty()) {
+        f.evidence = worst_modes.empty() ? std::string("no single-label path found")
+                                         : "largest change " + fixed(100.0 * worst, 2) +
+                                               " % (" + worst_modes + ")";
+      }
+      out.push_back(std::move(f));
+    }
+  }
+}
+
+// The two searches side by side, every run planned with both (issue 17).
+std::string pareto_section(const BenchmarkResult& result) {
+  std::string table;
+  for (const BenchmarkRow& row : result.rows) {
+    if (!row.pareto) continue;
+    const Plan& s = row.plan;
+    const Plan& p = *row.pareto;
+    const bool both = s.status == PlanStatus::kFound && p.status == PlanStatus::kFound;
+    const auto cost = [](const Plan& plan, const PlanPath& path) {
+      return plan.status == PlanStatus::kFound ? fixed(path.cost_m3, 0)
+                                               : std::string(to_string(plan.status));
+    };
+    const auto change = [&](double a, double b) {
+      return both ? fixed(100.0 * (b / a - 1.0), 2) + " %" : std::string("-");
+    };
+    table += "| " + row.scenario + " | " + row.modes + " | " + model_name(row.execution_model) +
+             " | " + cost(s, s.raw) + " | " + cost(p, p.raw) + " | " +
+             change(s.raw.cost_m3, p.raw.cost_m3) + " | " + cost(s, s.smoothed) + " | " +
+             cost(p, p.smoothed) + " | " + change(s.smoothed.cost_m3, p.smoothed.cost_m3) + " | " +
+             std::to_string(s.stats.expanded) + " / " + std::to_string(p.stats.expanded) + " | " +
+             fixed(s.stats.time_ms, 0) + " / " + fixed(p.stats.time_ms, 0) + " | " +
+             (s.stats.time_ms > 0.0 ? fixed(p.stats.time_ms / s.stats.time_ms, 1) + " x"
+                                    : std::string("-")) +
+             " | " + std::to_string(p.stats.labels) + " | " +
+             std::to_string(p.stats.max_labels_per_state) + " |\n";
+  }
+  if (table.empty()) return {};
+  return "## Single-label against Pareto search\n\n"
+         "Every run above planned a second time with the multi-label search (`--search pareto`, "
+         "docs/model.md 8a: per state every label (cost, risk, joint covariance) no other "
+         "dominates, at most `--pareto-max-labels` of them, the single-label search's label "
+         "always kept). The single-label search is the paper's and the plans above; the Pareto "
+         "plans are in `plans/*-pareto.json`. Costs in m^3; the change is Pareto over single; "
+         "planning time is the search, re-evaluation and smoothing of one run (runs share the "
+         "cores with `--jobs`); labels are those the Pareto search stored and the most one state "
+         "held.\n\n"
+         "| scenario | modes | model | single raw | Pareto raw | raw change | single smoothed | "
+         "Pareto smoothed | smoothed change | expanded single / Pareto | planning ms single / "
+         "Pareto | time ratio | labels | most per state |\n"
+         "|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n" +
+         table + "\n";
+}
+
 // Where a real city's plans are on the Earth (docs/formats.md "City maps and georeferenced
 // scenarios"): the plan files carry the same object, and every node its lat_lon.
 std::string georeference_line(const Georeference& g) {
@@ -172,6 +294,7 @@ std::vector<Finding> check_findings(const BenchmarkResult& result) {
   nested_cost_findings(result, findings);
   canyon_findings(result, findings);
   field_findings(result, findings);
+  pareto_findings(result, findings);
   return findings;
 }
 
@@ -350,6 +473,14 @@ std::string benchmark_report(const BenchmarkResult& result) {
         "optimality argument does not hold here; a search keeping every non-dominated label per "
         "state (docs/model.md section 8, the improvement beyond the paper) would never return a "
         "costlier TEST4 path.\n";
+    const bool compared = std::any_of(result.rows.begin(), result.rows.end(),
+                                      [](const BenchmarkRow& row) { return bool(row.pareto); });
+    if (compared) {
+      md +=
+          "That search is corridor's `--search pareto`; its plans for the same runs, and whether "
+          "they nest, are in \"Single-label against Pareto search\" below and in the Pareto rows "
+          "of the table above.\n";
+    }
   }
   if (smoothed_broken) {
     md +=
@@ -364,6 +495,7 @@ std::string benchmark_report(const BenchmarkResult& result) {
       "Columns: cost of the smoothed plan (m^3), its length and flight time, the share of its "
       "length flown in each navigation and guidance mode, states expanded by A*, and planning "
       "time (search, re-evaluation and smoothing; one thread).\n\n";
+  md += pareto_section(result);
 
   for (const std::string& scenario : scenarios_in_order(result)) {
     const BenchmarkRow* first = nullptr;

@@ -13,6 +13,7 @@ set(CLI_CASES
   CliMovingAi.Limits
   CliPlan.LimitsWritePartialPlans
   CliBench.BudgetExitsThree
+  CliBench.CompareParetoRefusesWhatItCannotCompare
   CliPlan.CtrlCStopsCleanlyWithAPartialPlan
   CliPlan.SameBytesForAnyThreadCount
   CliSimulate.LimitsWritePartialReports

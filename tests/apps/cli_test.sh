@@ -211,6 +211,16 @@ CliBench.BudgetExitsThree() {
   file_has timing/timing.json '"status": "budget_exceeded"'
 }
 
+CliBench.CompareParetoRefusesWhatItCannotCompare() {
+  run 1 bench "$gap" --modes TEST1 --compare-pareto other.yaml -o out
+  stderr_has "--compare-pareto: 'other.yaml' is not one of the scenarios benchmarked"
+  run 1 bench "$gap" --modes TEST1 --compare-pareto all --search pareto -o out
+  stderr_has "--compare-pareto: the runs themselves must use the single-label search"
+  run 1 bench "$gap" --modes TEST1 --compare-pareto all --timing -o out
+  stderr_has "--compare-pareto"
+  [ ! -e out/plans ] || fail "a refused bench wrote plans"
+}
+
 # Runs "$corridor" with the arguments after `--` in the background and sends it Ctrl-C after
 # the first of the waits (seconds) before `--`; when that Ctrl-C still met the set-up (a loaded
 # machine, the sanitizers: the set-up has its own test, CliIssue12.SetUpStopsAtTheTimeLimitAndCtrlC),

@@ -1,6 +1,6 @@
 corridor_add_test(report_test
-  SOURCES figures_test.cc
-  DEPENDS corridor::report)
+  SOURCES figures_test.cc benchmark_test.cc
+  DEPENDS corridor::report corridor::pipeline corridor::io)
 
 corridor_add_test(experiment_test
   SOURCES experiment_test.cc

@@ -35,6 +35,11 @@ struct BenchmarkOptions {
   std::size_t simulate_runs = 0;
   std::uint64_t simulate_seed = 1;
   std::size_t max_nodes = 200'000'000;
+  // Scenario files (each one of `scenarios`) whose runs are planned a second time with the
+  // Pareto search (`SearchKind::kPareto`, the planner's cap and epsilon), for the report's side
+  // by side of the two searches (issue 17). The single-label run is the row's plan; `planner`
+  // must then ask for the single-label search.
+  std::vector<std::string> compare_pareto;
   std::function<void(const std::string&)> progress;  // one line per finished run
   // Runs done of all runs and the expansions of every search so far (stage "bench"), at most
   // every 0.1 s and at the last run (core/progress.h); changes nothing.
@@ -74,6 +79,10 @@ struct BenchmarkRow {
   std::string plan_file;       // where it was written, if it was
   std::optional<SimulationReport> simulation;  // with BenchmarkOptions::simulate_runs
   double setup_ms = 0.0;       // map and availability of the scenario
+  // The same run with the Pareto search (BenchmarkOptions::compare_pareto) and its plan file
+  // (<name>-pareto.json next to the row's own).
+  std::optional<Plan> pareto;
+  std::string pareto_plan_file;
 };
 
 struct BenchmarkResult {

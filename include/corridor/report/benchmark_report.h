@@ -19,6 +19,8 @@ enum class ClaimKind {
   kCanyonNoGpsDenied,    // canyon: TEST1, TEST2 do not fly the GPS-denied stretch
   kCanyonWallFollowing,  // canyon: TEST3, TEST4 fly it with wall following, shorter
   kFieldLandmark,        // field: TEST4 uses landmark navigation
+  kParetoNested,         // the Pareto search's raw paths: TEST4 <= TEST2, TEST3 <= TEST1
+  kParetoNoCostlier,     // the Pareto search's raw path never costs more than the single-label's
 };
 
 struct Finding {
@@ -33,7 +35,10 @@ struct Finding {
 //  - on every scenario and execution model, TEST4's cost is at most TEST1's (nested mode sets);
 //  - on `canyon`, TEST1 and TEST2 fly no GPS-denied stretch at the flight level, TEST3 and TEST4
 //    fly one with wall following, on a shorter path;
-//  - on `field`, TEST4 uses landmark navigation somewhere.
+//  - on `field`, TEST4 uses landmark navigation somewhere;
+//  - where the runs were also planned with the Pareto search (BenchmarkOptions::compare_pareto):
+//    its raw costs nest (TEST4 <= TEST2, TEST3 <= TEST1) and none is above the single-label
+//    search's with the same modes (docs/model.md 8a).
 std::vector<Finding> check_findings(const BenchmarkResult& result);
 
 // Writes the figures of one scenario into `figures_dir`: one plan figure per execution model
