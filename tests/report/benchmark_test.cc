@@ -174,7 +174,8 @@ TEST_F(ParetoComparison, ABrokenNestingIsReportedAsBroken) {
   EXPECT_TRUE(no_costlier->holds) << no_costlier->evidence;
 
   result.rows[1].pareto->raw.cost_m3 = 96.0;  // now costlier than its own single-label plan
-  const Finding* worse = find(check_findings(result), ClaimKind::kParetoNoCostlier);
+  const std::vector<Finding> again = check_findings(result);
+  const Finding* worse = find(again, ClaimKind::kParetoNoCostlier);
   ASSERT_TRUE(worse);
   EXPECT_FALSE(worse->holds);
 }
