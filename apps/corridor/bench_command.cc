@@ -244,10 +244,11 @@ void add_bench_command(CLI::App& app) {
       ->check(integer_in(0, std::numeric_limits<std::uint64_t>::max()))
       ->capture_default_str();
   add_search_flags(*cmd, flags->search);
-  auto* compare = cmd->add_option("--compare-pareto", flags->compare_pareto,
-                  "Also plan these scenarios' runs (files as given, comma-separated, or 'all') "
-                  "with the Pareto search; the report puts both searches side by side")
-      ->delimiter(',');
+  auto* compare =
+      cmd->add_option("--compare-pareto", flags->compare_pareto,
+                      "Also plan these scenarios' runs (files as given, comma-separated, or 'all') "
+                      "with the Pareto search; the report puts both searches side by side")
+          ->delimiter(',');
   cmd->add_option("--suboptimality", flags->suboptimality,
                   "Weighted A*: the plan costs at most this factor times the exact search's "
                   "(1: exact)")

@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "clock.h"
+#include "corridor/map/lattice_moves.h"
 #include "corridor/search/edge_evaluator.h"
 
 namespace corridor::internal {
@@ -23,30 +24,20 @@ struct Move {
   int duration_class = -1;  // -1: the lattice is too thin for this move: never flown
 };
 
-std::array<Move, 26> lattice_moves(const LatticeGeometry& g) {
-  std::array<Move, 26> moves{};
-  std::size_t m = 0;
-  for (int dk = -1; dk <= 1; ++dk) {
-    for (int dj = -1; dj <= 1; ++dj) {
-      for (int di = -1; di <= 1; ++di) {
-        if (di == 0 && dj == 0 && dk == 0) continue;
-        moves[m].delta = {di, dj, dk};
-        moves[m].delta_m =
-            Vec3(di * g.resolution.x(), dj * g.resolution.y(), dk * g.resolution.z());
-        ++m;
-      }
-    }
+std::array<Move, kLatticeMoveCount> lattice_moves(const LatticeGeometry& g) {
+  std::array<Move, kLatticeMoveCount> moves{};
+  for (std::size_t m = 0; m < kLatticeMoveCount; ++m) {
+    moves[m].delta = kLatticeMoveOffsets[m];
+    moves[m].delta_m = move_displacement_m(g, kLatticeMoveOffsets[m]);
   }
   return moves;
 }
-
-NodeIndex plus(const NodeIndex& a, const NodeIndex& d) { return {a.i + d.i, a.j + d.j, a.k + d.k}; }
 
 // A pair of nodes joined by `move`, or nullopt when the lattice has no such edge.
 std::optional<std::pair<NodeId, NodeId>> sample_edge(const LatticeGeometry& g, const Move& move) {
   const NodeIndex a{move.delta.i < 0 ? g.size.i - 1 : 0, move.delta.j < 0 ? g.size.j - 1 : 0,
                     move.delta.k < 0 ? g.size.k - 1 : 0};
-  const NodeIndex b = plus(a, move.delta);
+  const NodeIndex b = moved(a, move.delta);
   if (!g.contains(a) || !g.contains(b)) return std::nullopt;
   return std::pair{g.id(a), g.id(b)};
 }
@@ -89,7 +80,7 @@ double smallest_eigenvalue(const auto& m) {
 // shortest move's and mu the most negative eigenvalue of X_c - X_s over the classes, lies below
 // every X_c (longer moves add more noise, but not in every direction of J by a hair).
 std::vector<double> drift_floors(const PlanningContext& context, ExecutionModelKind model,
-                                 std::array<Move, 26>& moves, int depth) {
+                                 std::array<Move, kLatticeMoveCount>& moves, int depth) {
   const LatticeGeometry& g = context.geometry();
   EdgeEvaluator<6> evaluator(context, model);
   const double speed = context.scenario.vehicle.speed;
@@ -175,7 +166,7 @@ std::optional<DriftBound> drift_bound(const PlanningContext& context, const Mode
   }
   const LatticeGeometry& g = context.geometry();
   if (!g.contains(context.start->node)) return std::nullopt;
-  std::array<Move, 26> moves = lattice_moves(g);
+  std::array<Move, kLatticeMoveCount> moves = lattice_moves(g);
   for (Move& move : moves) {
     if (sample_edge(g, move)) move.duration_class = 0;  // set properly by drift_floors
   }
@@ -206,7 +197,7 @@ std::optional<DriftBound> drift_bound(const PlanningContext& context, const Mode
     const NodeIndex a = g.index(n);
     for (const Move& move : moves) {
       if (move.duration_class < 0) continue;
-      const NodeIndex b = plus(a, move.delta);
+      const NodeIndex b = moved(a, move.delta);
       if (g.contains(b)) visit(g.id(b));
     }
   };

@@ -113,8 +113,7 @@ Result<BenchmarkResult> run_benchmark(const BenchmarkOptions& options,
     if (ec)
       return make_error(ErrorCode::kIo, plans_dir.string() + ": cannot create: " + ec.message());
   }
-  const std::size_t runs_per_scenario =
-      options.mode_sets.size() * options.execution_models.size();
+  const std::size_t runs_per_scenario = options.mode_sets.size() * options.execution_models.size();
   std::size_t total = runs_per_scenario * options.scenarios.size();
   for (const std::string& file : options.scenarios) {
     if (compared_with_pareto(options, file)) total += runs_per_scenario;
@@ -213,8 +212,7 @@ Result<BenchmarkResult> run_benchmark(const BenchmarkOptions& options,
                                         std::string& written_to) {
           if (!options.output_dir.empty() && !errors[r]) {
             written_to = (plans_dir / plan_file_name(row, suffix)).string();
-            if (Status written =
-                    write_plan(plan, written_to, {.record_time = options.record_time});
+            if (Status written = write_plan(plan, written_to, {.record_time = options.record_time});
                 !written) {
               errors[r] = written.error();
             }

@@ -167,9 +167,11 @@ void pareto_findings(const BenchmarkResult& result, std::vector<Finding>& out) {
       }
       if (rows.empty()) continue;
       // Every pair of nested mode sets present: (larger, smaller).
-      const std::pair<const char*, const char*> nested[] = {
-          {"TEST2", "TEST1"}, {"TEST3", "TEST1"}, {"TEST4", "TEST2"}, {"TEST4", "TEST3"},
-          {"TEST4", "TEST1"}};
+      const std::pair<const char*, const char*> nested[] = {{"TEST2", "TEST1"},
+                                                            {"TEST3", "TEST1"},
+                                                            {"TEST4", "TEST2"},
+                                                            {"TEST4", "TEST3"},
+                                                            {"TEST4", "TEST1"}};
       std::string evidence;
       bool holds = true, any = false;
       for (const auto& [larger, smaller] : nested) {
@@ -192,14 +194,16 @@ void pareto_findings(const BenchmarkResult& result, std::vector<Finding>& out) {
       if (any) {
         Finding f = claim(ClaimKind::kParetoNested, scenario,
                           "Pareto search (raw path): the mode sets nest, TEST4 <= TEST2, TEST3 <= "
-                          "TEST1 (" + model_name(model) + ")");
+                          "TEST1 (" +
+                              model_name(model) + ")");
         f.holds = holds;
         f.evidence = evidence + " m^3";
         out.push_back(std::move(f));
       }
       Finding f = claim(ClaimKind::kParetoNoCostlier, scenario,
                         "Pareto search (raw path) costs no more than the single-label search "
-                        "with the same modes (" + model_name(model) + ")");
+                        "with the same modes (" +
+                            model_name(model) + ")");
       f.holds = true;
       double worst = -1e300;
       std::string worst_modes;
@@ -219,9 +223,9 @@ void pareto_findings(const BenchmarkResult& result, std::vector<Finding>& out) {
         }
       }
       if (f.evidence.empty()) {
-        f.evidence = worst_modes.empty() ? std::string("no single-label path found")
-                                         : "largest change " + fixed(100.0 * worst, 2) +
-                                               " % (" + worst_modes + ")";
+        f.evidence = worst_modes.empty()
+                         ? std::string("no single-label path found")
+                         : "largest change " + fixed(100.0 * worst, 2) + " % (" + worst_modes + ")";
       }
       out.push_back(std::move(f));
     }

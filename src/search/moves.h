@@ -1,6 +1,6 @@
-// Private to the search: the 26 moves of the lattice (paper section V.A), each with its offset,
-// its displacement in metres and its cost with the safety ellipsoid S alone, the floor of its
-// cost under any belief (every augmented ellipsoid contains S).
+// Private to the search: the 26 moves of the lattice (paper section V.A, map/lattice_moves.h),
+// each with its offset, its displacement in metres and its cost with the safety ellipsoid S
+// alone, the floor of its cost under any belief (every augmented ellipsoid contains S).
 #pragma once
 
 #include <array>
@@ -10,6 +10,7 @@
 #include "corridor/core/guidance_reference.h"
 #include "corridor/core/modes.h"
 #include "corridor/map/lattice.h"
+#include "corridor/map/lattice_moves.h"
 #include "corridor/safety/cost.h"
 
 namespace corridor::internal {
@@ -21,19 +22,14 @@ struct LatticeMove {
   double min_cost;
 };
 
-inline std::array<LatticeMove, 26> lattice_moves(const LatticeGeometry& g,
-                                                 const CostObjective& cost, const Mat3& S) {
-  std::array<LatticeMove, 26> moves{};
-  int m = 0;
-  for (int dk = -1; dk <= 1; ++dk) {
-    for (int dj = -1; dj <= 1; ++dj) {
-      for (int di = -1; di <= 1; ++di) {
-        if (di == 0 && dj == 0 && dk == 0) continue;
-        const Vec3 delta(di * g.resolution.x(), dj * g.resolution.y(), dk * g.resolution.z());
-        moves[std::size_t(m++)] = {di, dj, dk, delta, delta.norm(),
-                                   cost.edge_cost(Vec3::Zero(), S, delta, S)};
-      }
-    }
+inline std::array<LatticeMove, kLatticeMoveCount> lattice_moves(const LatticeGeometry& g,
+                                                                const CostObjective& cost,
+                                                                const Mat3& S) {
+  std::array<LatticeMove, kLatticeMoveCount> moves{};
+  for (std::size_t m = 0; m < kLatticeMoveCount; ++m) {
+    const NodeIndex& d = kLatticeMoveOffsets[m];
+    const Vec3 delta = move_displacement_m(g, d);
+    moves[m] = {d.i, d.j, d.k, delta, delta.norm(), cost.edge_cost(Vec3::Zero(), S, delta, S)};
   }
   return moves;
 }
@@ -41,7 +37,7 @@ inline std::array<LatticeMove, 26> lattice_moves(const LatticeGeometry& g,
 // The node a move leads to, or nullopt outside the lattice.
 inline std::optional<NodeId> neighbour(const LatticeGeometry& g, const NodeIndex& a,
                                        const LatticeMove& move) {
-  const NodeIndex b{a.i + move.di, a.j + move.dj, a.k + move.dk};
+  const NodeIndex b = moved(a, {move.di, move.dj, move.dk});
   if (!g.contains(b)) return std::nullopt;
   return g.id(b);
 }
@@ -51,8 +47,9 @@ inline std::optional<NodeId> neighbour(const LatticeGeometry& g, const NodeIndex
 // cost-to-go table.
 template <class Visit>
 inline void for_each_neighbour(const LatticeGeometry& g, const NodeIndex& a,
-                               const std::array<LatticeMove, 26>& moves, Visit&& visit) {
-  for (int m = 0; m < 26; ++m) {
+                               const std::array<LatticeMove, kLatticeMoveCount>& moves,
+                               Visit&& visit) {
+  for (int m = 0; m < int(kLatticeMoveCount); ++m) {
     if (const std::optional<NodeId> nb = neighbour(g, a, moves[std::size_t(m)])) visit(m, *nb);
   }
 }

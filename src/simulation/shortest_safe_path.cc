@@ -6,6 +6,7 @@
 #include <queue>
 #include <tuple>
 
+#include "corridor/map/lattice_moves.h"
 #include "corridor/safety/safety.h"
 
 namespace corridor {
@@ -63,24 +64,19 @@ Result<ShortestPath> shortest_safe_path(const PlanningContext& context) {
     if (id == goal_id) break;
     const NodeIndex n = g.index(id);
     const Vec3 p = g.position(id);
-    for (int dk = -1; dk <= 1; ++dk) {
-      for (int dj = -1; dj <= 1; ++dj) {
-        for (int di = -1; di <= 1; ++di) {
-          if (di == 0 && dj == 0 && dk == 0) continue;
-          const NodeIndex m{n.i + di, n.j + dj, n.k + dk};
-          if (!g.contains(m)) continue;
-          const NodeId mid = g.id(m);
-          if (closed[mid] || !is_posable(mid)) continue;
-          const Vec3 q = g.position(mid);
-          const double next = cost[id] + (q - p).norm();
-          if (!(next < cost[mid])) continue;
-          // Both ends are posable, so the swept part decides traversability.
-          if (!context.safety.sweep_clear(p, S, q, S)) continue;
-          cost[mid] = next;
-          parent[mid] = id;
-          open.emplace(next + (q - goal_position).norm(), mid);
-        }
-      }
+    for (const NodeIndex& offset : kLatticeMoveOffsets) {
+      const NodeIndex m = moved(n, offset);
+      if (!g.contains(m)) continue;
+      const NodeId mid = g.id(m);
+      if (closed[mid] || !is_posable(mid)) continue;
+      const Vec3 q = g.position(mid);
+      const double next = cost[id] + (q - p).norm();
+      if (!(next < cost[mid])) continue;
+      // Both ends are posable, so the swept part decides traversability.
+      if (!context.safety.sweep_clear(p, S, q, S)) continue;
+      cost[mid] = next;
+      parent[mid] = id;
+      open.emplace(next + (q - goal_position).norm(), mid);
     }
   }
   if (!closed[goal_id]) {

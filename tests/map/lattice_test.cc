@@ -2,6 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+#include <set>
+#include <tuple>
+
+#include "corridor/map/lattice_moves.h"
+
 namespace corridor {
 namespace {
 
@@ -63,6 +69,35 @@ TEST(OccupancyMap, OutsideTheLatticeIsFree) {
   EXPECT_FALSE(map.occupied(NodeIndex{-1, 0, 0}));
   EXPECT_FALSE(map.occupied(NodeIndex{0, 0, -1}));
   EXPECT_FALSE(map.occupied(NodeIndex{101, 0, 0}));
+}
+
+}  // namespace
+}  // namespace corridor
+
+namespace corridor {
+namespace {
+
+// The one table of the 26 moves: every neighbour once, none twice, the node itself never, in
+// the order the planner's ties depend on (k slowest, then j, then i).
+TEST(LatticeMoves, EveryNeighbourOnceInTheFixedOrder) {
+  std::set<std::tuple<int, int, int>> seen;
+  for (const NodeIndex& d : kLatticeMoveOffsets) {
+    EXPECT_TRUE(std::abs(d.i) <= 1 && std::abs(d.j) <= 1 && std::abs(d.k) <= 1);
+    EXPECT_FALSE(d.i == 0 && d.j == 0 && d.k == 0);
+    seen.insert({d.i, d.j, d.k});
+  }
+  EXPECT_EQ(seen.size(), kLatticeMoveCount);
+  EXPECT_EQ(kLatticeMoveOffsets.front(), (NodeIndex{-1, -1, -1}));
+  EXPECT_EQ(kLatticeMoveOffsets[1], (NodeIndex{0, -1, -1}));
+  EXPECT_EQ(kLatticeMoveOffsets[3], (NodeIndex{-1, 0, -1}));
+  EXPECT_EQ(kLatticeMoveOffsets[12], (NodeIndex{-1, 0, 0}));
+  EXPECT_EQ(kLatticeMoveOffsets[13], (NodeIndex{1, 0, 0}));
+  EXPECT_EQ(kLatticeMoveOffsets.back(), (NodeIndex{1, 1, 1}));
+
+  LatticeGeometry g;
+  g.resolution = Vec3(2.0, 3.0, 5.0);
+  EXPECT_EQ(move_displacement_m(g, {-1, 1, 1}), Vec3(-2.0, 3.0, 5.0));
+  EXPECT_EQ(moved({4, 5, 6}, {-1, 0, 1}), (NodeIndex{3, 5, 7}));
 }
 
 }  // namespace

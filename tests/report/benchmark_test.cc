@@ -44,8 +44,8 @@ goal: [0, 30, 12]
 class ParetoComparison : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("corridor-bench-" + std::to_string(::getpid()));
+    dir_ =
+        std::filesystem::temp_directory_path() / ("corridor-bench-" + std::to_string(::getpid()));
     std::filesystem::create_directories(dir_);
     file_ = (dir_ / "slot.yaml").string();
     std::ofstream(file_) << kSlotScenario;

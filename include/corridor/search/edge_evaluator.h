@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "corridor/guidance/execution_model.h"
+#include "corridor/map/lattice_moves.h"
 #include "corridor/safety/safety.h"
 #include "corridor/search/path_evaluation.h"
 #include "corridor/search/planning_context.h"
@@ -65,16 +66,10 @@ class EdgeEvaluator {
         propagator_(context.scenario.navigation, context.scenario.guidance, kind),
         safety_shape_(safety_shape(context.scenario.vehicle.safety_distance)) {
     // The durations of the lattice's 26 moves: the edges the planner flies millions of times.
-    const Vec3& r = context.geometry().resolution;
     std::vector<double> durations;
-    for (int dk = -1; dk <= 1; ++dk) {
-      for (int dj = -1; dj <= 1; ++dj) {
-        for (int di = -1; di <= 1; ++di) {
-          if (di == 0 && dj == 0 && dk == 0) continue;
-          const double length = Vec3(di * r.x(), dj * r.y(), dk * r.z()).norm();
-          durations.push_back(length / context.scenario.vehicle.speed);
-        }
-      }
+    for (const NodeIndex& offset : kLatticeMoveOffsets) {
+      const double length = move_displacement_m(context.geometry(), offset).norm();
+      durations.push_back(length / context.scenario.vehicle.speed);
     }
     propagator_.precompute_runs(durations);
     for (int m = 0; m < kNavigationModeCount; ++m) {
