@@ -91,57 +91,65 @@ class LabelSetStore {
       const MultiLabel& old = label(x);
       return !old.closed && old.g > g;
     }
-    if (cap_ == 0 || becomes_single(state, g, parent)) return true;
-    std::uint64_t live = 0;
-    double costliest = -std::numeric_limits<double>::infinity();
-    for (std::int32_t x = heads_.get(state); x != kNoLabel; x = label(x).next) {
-      ++live;
-      if (!label(x).single) costliest = std::max(costliest, label(x).g);
-    }
-    return live < cap_ || costliest > g;
+    if (cap_ == 0) return true;
+    const StateSummary here = summarize(state);
+    return becomes_single(here, g, parent) || here.live < cap_ || here.costliest > g;
   }
 
-  bool dominated(StateId state, const Candidate<N>& candidate) const {
-    if (pareto_ && becomes_single(state, candidate.g, candidate.parent)) return false;
+  // Whether the store turns the candidate away for any risk at least candidate.risk: a label of
+  // the state makes it unnecessary, or the state is full and every ordinary label there is
+  // cheaper (then insert() would refuse it). The driver asks before the safety tests and the
+  // risk bound with its parent's risk in candidate.risk (an edge's bound is never negative), and
+  // again once the risk is known.
+  bool refuses(StateId state, const Candidate<N>& candidate) const {
+    if (pareto_) {
+      const StateSummary here = summarize(state);
+      if (becomes_single(here, candidate.g, candidate.parent)) return false;
+      // insert() would keep every ordinary label, each costing less than g / (1 + epsilon) (so
+      // the candidate covers none), and refuse the candidate for the costliest of them.
+      if (cap_ > 0 && here.live >= cap_ && candidate.g > here.costliest * (1.0 + epsilon_)) {
+        return true;
+      }
+    }
     for (std::int32_t x = heads_.get(state); x != kNoLabel; x = label(x).next) {
       if (covers(x, candidate)) return true;
     }
     return false;
   }
 
-  // Stores the candidate as a label of `state`, unlinking the labels it makes unnecessary.
+  // Stores the candidate as a label of `state`, unlinking the labels it makes unnecessary, in
+  // one walk over the state's labels; kNoLabel when the cap refuses it.
   std::int32_t insert(StateId state, const Candidate<N>& candidate) {
-    const bool single = pareto_ && becomes_single(state, candidate.g, candidate.parent);
-    if (single) {
-      // The state's former single-search label stays as an ordinary one (the single-label
-      // search overwrites it).
-      for (std::int32_t x = heads_.get(state); x != kNoLabel; x = label(x).next) {
-        label(x).single = false;
-      }
-    }
+    // Whether the candidate becomes the state's single-search label is settled at the state's
+    // flagged label (or at the end, if there is none): its parent is one and the flagged label
+    // is open and costlier. The former flagged label then stays as an ordinary one (the
+    // single-label search overwrites it) and may be unlinked like any other.
+    const bool from_single = candidate.parent == kNoLabel || label(candidate.parent).single;
+    bool single = pareto_ && from_single;
     std::int32_t* link = &heads_.at(state);
+    // The costliest ordinary label kept (the last of equal ones), the cap's victim.
+    std::int32_t* victim = nullptr;
     std::uint64_t kept = 0;
     while (*link != kNoLabel) {
       MultiLabel& old = label(*link);
+      if (old.single && pareto_) {
+        single = from_single && !old.closed && old.g > candidate.g;
+        old.single = !single;
+      }
       if (!old.single && covered_by(*link, candidate)) {
         old.dead = !old.closed;
         *link = old.next;
-      } else {
-        ++kept;
-        link = &old.next;
+        continue;
       }
+      ++kept;
+      if (!old.single && (victim == nullptr || old.g >= label(*victim).g)) victim = link;
+      link = &old.next;
     }
     if (pareto_ && cap_ > 0 && kept >= cap_) {
       // Full: the costliest ordinary label leaves for a cheaper one, so a state holds the
       // cheapest labels it was offered that no other dominates; the single-search label enters
       // whatever it costs. An ordinary closed label leaves only for the single-search one (A*
       // offers a state no label cheaper than one it has expanded).
-      std::int32_t* victim = nullptr;
-      for (std::int32_t* at = &heads_.at(state); *at != kNoLabel; at = &label(*at).next) {
-        if (label(*at).single) continue;
-        if (victim == nullptr || label(*at).g >= label(*victim).g) victim = at;
-      }
-      ++capped_;
       if (victim == nullptr || !(single || label(*victim).g > candidate.g)) return kNoLabel;
       MultiLabel& evicted = label(*victim);
       evicted.dead = !evicted.closed;
@@ -170,14 +178,33 @@ class LabelSetStore {
   }
 
  private:
+  // One walk over a state's labels: how many, the costliest ordinary (unflagged) one, and the
+  // flagged one (at most one per state).
+  struct StateSummary {
+    std::uint64_t live = 0;
+    double costliest = -std::numeric_limits<double>::infinity();
+    std::int32_t single = kNoLabel;
+  };
+  StateSummary summarize(StateId state) const {
+    StateSummary here;
+    for (std::int32_t x = heads_.get(state); x != kNoLabel; x = label(x).next) {
+      ++here.live;
+      if (label(x).single) {
+        here.single = x;
+      } else {
+        here.costliest = std::max(here.costliest, label(x).g);
+      }
+    }
+    return here;
+  }
+
   // Whether a label of cost g from `parent` would be the single-label search's label of the
   // state: its parent is one (or it is the root) and the state's is open and costlier, or none.
-  bool becomes_single(StateId state, double g, std::int32_t parent) const {
+  bool becomes_single(const StateSummary& here, double g, std::int32_t parent) const {
     if (parent != kNoLabel && !label(parent).single) return false;
-    for (std::int32_t x = heads_.get(state); x != kNoLabel; x = label(x).next) {
-      if (label(x).single) return !label(x).closed && label(x).g > g;
-    }
-    return true;
+    if (here.single == kNoLabel) return true;
+    const MultiLabel& x = label(here.single);
+    return !x.closed && x.g > g;
   }
 
   // Whether the existing label x makes the candidate unnecessary.
@@ -198,7 +225,6 @@ class LabelSetStore {
   bool pareto_;
   double epsilon_;
   std::uint64_t cap_;
-  std::uint64_t capped_ = 0;            // non-dominated labels refused or evicted by the cap
   PagedTable<std::int32_t, 15> heads_;  // state -> its newest live label
   PagedVector<MultiLabel, 14> labels_;
   PagedVector<StoredBelief<N>, 10> beliefs_;

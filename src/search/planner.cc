@@ -93,7 +93,7 @@ class SingleLabelStore {
   bool may_take(StateId state, double g, std::int32_t /*parent*/) const {
     return !cannot_improve(state, g);
   }
-  bool dominated(StateId state, const Candidate<N>& candidate) const {
+  bool refuses(StateId state, const Candidate<N>& candidate) const {
     return cannot_improve(state, candidate.g);
   }
 

@@ -58,7 +58,9 @@ double upcrossing_rate(double level, double level_rate, double var_z, double var
   double positive_part = std::max(mean, 0.0);
   if (var > 0.0) {
     const double s = std::sqrt(var);
-    positive_part = mean * normal_tail(-mean / s) + s * normal_density(mean / s);
+    // E[(z' - c')^+] is never negative; the two terms nearly cancel far in the lower tail,
+    // where rounding must not make the edge's bound (and so a label's risk) decrease.
+    positive_part = std::max(0.0, mean * normal_tail(-mean / s) + s * normal_density(mean / s));
   }
   return density * positive_part;
 }

@@ -16,7 +16,9 @@
 //   bool stale(const OpenEntry&) const;          // a popped label entry to skip
 //   bool may_take(StateId, double g, std::int32_t parent) const;  // could a label of cost >= g
 //                                                // from the label `parent` still enter?
-//   bool dominated(StateId, const Candidate<N>&) const;  // an existing label makes it unneeded
+//   bool refuses(StateId, const Candidate<N>&) const;  // would not take it for any risk at
+//                                  // least candidate.risk (an existing label makes it unneeded,
+//                                  // or a full state turns it away)
 //   std::int32_t insert(StateId, const Candidate<N>&);   // its index (the root's: 0), or
 //                                                        // kNoLabel if refused
 //   void queued_move(std::int32_t), expanded(std::int32_t), relaxed_move(std::int32_t);
@@ -386,9 +388,11 @@ class SearchDriver {
       if (!std::isfinite(g) || !finite_belief(belief)) continue;
       if (g + entry.h >= options_.cost_bound) continue;
       Candidate<N> candidate{entry.label, nb, nav, guid, g, entry.h, 0.0, belief, shape};
-      // Without a risk limit every candidate's risk is 0: dominance is settled before the safety
-      // tests, which cost more.
-      if (!bounds_risk() && store_.dominated(state, candidate)) continue;
+      // Whether the store takes it is settled before the safety tests and the risk bound, which
+      // cost more, for the least risk the candidate can have: its parent's (an edge's bound is
+      // never negative), 0 without a risk limit.
+      if constexpr (Store::kLabelSets) candidate.risk = parent.risk;
+      if (store_.refuses(state, candidate)) continue;
       if (!context_.safety.posable(pb, shape)) continue;
       if (!context_.safety.sweep_clear(pa, from.shape, pb, shape)) continue;
       if constexpr (Store::kLabelSets) {
@@ -400,7 +404,7 @@ class SearchDriver {
           candidate.risk = parent.risk + edge_risk(from, from_node, nb, nav, guid, reference, pa,
                                                    pb, previous ? &*previous : nullptr);
           if (!(candidate.risk <= *options_.risk)) continue;
-          if (store_.dominated(state, candidate)) continue;
+          if (store_.refuses(state, candidate)) continue;  // now with its own risk
         }
       }
       const std::int32_t index = store_.insert(state, candidate);
