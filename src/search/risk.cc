@@ -39,9 +39,9 @@ double tail_at(double level, double var) {
   return normal_tail(level / std::sqrt(var));
 }
 
-// P(z > level) - tail: P(level - delta <= z < level), delta >= 0.
-double band(double level, double delta, double var) {
-  return std::max(0.0, tail_at(level - delta, var) - tail_at(level, var));
+// P(level - delta <= z < level), delta >= 0, given tail = tail_at(level, var).
+double band(double level, double tail, double delta, double var) {
+  return std::max(0.0, tail_at(level - delta, var) - tail);
 }
 
 }  // namespace
@@ -148,16 +148,16 @@ EdgePlanes CollisionRiskBound::planes(const Vec3& a, const Vec3& b) const {
 
 double CollisionRiskBound::edge(const Vec3& a, const Vec3& b, double duration_s,
                                 std::span<const Mat6> E, const EdgePlanes* previous,
-                                EdgePlanes* out) const {
+                                EdgePlanes* out, const EdgePlanes* faces) const {
   // A lattice move is one track. A longer edge (a smoothed shortcut) is charged as consecutive
   // pieces no longer than a move, each with the faces near it: one plane read off the edge's
   // closest point would stand for every obstacle along a long edge (a wall's plane carried back
   // to the start, where E is widest; a second building not covered at all).
   const std::size_t n = E.size() >= 2 ? E.size() - 1 : 0;
   const auto pieces = std::size_t(std::ceil((b - a).norm() / max_piece_m_));
-  if (pieces <= 1 || n < 2) return track(a, b, duration_s, E, previous, out);
+  if (pieces <= 1 || n < 2) return track(a, b, duration_s, E, previous, out, faces);
   const std::size_t count = std::min(pieces, n);
-  std::array<EdgePlanes, 2> faces{};
+  std::array<EdgePlanes, 2> piece_faces{};
   const EdgePlanes* before = previous;
   double total = 0.0;
   std::size_t j0 = 0;
@@ -165,9 +165,9 @@ double CollisionRiskBound::edge(const Vec3& a, const Vec3& b, double duration_s,
     const std::size_t j1 = piece * n / count;  // pieces end on samples
     const Vec3 pa = a + (double(j0) / double(n)) * (b - a);
     const Vec3 pb = a + (double(j1) / double(n)) * (b - a);
-    EdgePlanes& here = faces[piece % 2];
+    EdgePlanes& here = piece_faces[piece % 2];
     total += track(pa, pb, duration_s * double(j1 - j0) / double(n), E.subspan(j0, j1 - j0 + 1),
-                   before, &here);
+                   before, &here, nullptr);
     before = &here;
     j0 = j1;
   }
@@ -177,8 +177,8 @@ double CollisionRiskBound::edge(const Vec3& a, const Vec3& b, double duration_s,
 
 double CollisionRiskBound::track(const Vec3& a, const Vec3& b, double duration_s,
                                  std::span<const Mat6> E, const EdgePlanes* previous,
-                                 EdgePlanes* out) const {
-  const EdgePlanes here = planes(a, b);
+                                 EdgePlanes* out, const EdgePlanes* faces) const {
+  const EdgePlanes here = faces != nullptr ? *faces : planes(a, b);
   if (out != nullptr) *out = here;
   if (E.size() < 2) return 1.0;
   const std::size_t n = E.size() - 1;
@@ -213,20 +213,22 @@ double CollisionRiskBound::track(const Vec3& a, const Vec3& b, double duration_s
     const double c1 = level(0);
     double entry = tail_at(c1, nrm.dot(E0 * nrm));
     if (previous != nullptr) {
-      for (int q = 0; q < previous->count; ++q) {
+      // Every term of the minimum is >= 0, so once it is 0 (the same face goes on) it stays 0.
+      for (int q = 0; q < previous->count && entry != 0.0; ++q) {
         const RiskPlane& from = previous->planes[std::size_t(q)];
         const double c0 = from.offset - from.normal.dot(a) - support(from.normal);
         const double var0 = from.normal.dot(E0 * from.normal);
+        const double tail0 = tail_at(c0, var0);
         const Vec3 w = nrm - from.normal;
         const double var_w = w.dot(E0 * w);
         const double s_w = std::sqrt(std::max(0.0, var_w));
         const auto jump = [&](double delta) {
           const double x = c1 - c0 + delta;  // P(w > x)
           const double crossed = s_w > 0.0 ? normal_tail(x / s_w) : (x < 0.0 ? 1.0 : 0.0);
-          return band(c0, delta, var0) + crossed;
+          return band(c0, tail0, delta, var0) + crossed;
         };
         entry = std::min(entry, jump(0.0));
-        for (int step = 0; step <= 20; ++step) {
+        for (int step = 0; step <= 20 && entry != 0.0; ++step) {
           const double delta = c0 - c1 + 0.5 * double(step) * s_w;
           if (delta >= 0.0) entry = std::min(entry, jump(delta));
         }

@@ -281,7 +281,8 @@ class SearchDriver {
   }
 
   std::uint64_t bytes_in_use() const {
-    return store_.bytes() + open_.bytes() + statics_.bytes() + evaluator_.cache_bytes();
+    return store_.bytes() + open_.bytes() + statics_.bytes() + evaluator_.cache_bytes() +
+           planes_into_.bytes();
   }
 
   bool bounds_risk() const {
@@ -364,10 +365,11 @@ class SearchDriver {
     const Vec3 pb = pa + moves_[std::size_t(static_cast<unsigned char>(entry.move))].delta_m;
     // Once per move and mode, and only when a state of that mode is relaxed.
     MoveReferences references(context_.availability, g_, pa, nb);
-    // The planes of the edge into the parent (the risk bound's entry term): the same for every
-    // state of the move, found at the first edge that needs them.
-    std::optional<EdgePlanes> previous;
-    bool previous_found = false;
+    // The faces of the edge into the parent (the risk bound's entry term) and of this move's
+    // edge: the same for every state of the move (geometry alone), found at the first edge that
+    // needs them.
+    const EdgePlanes* previous = nullptr;
+    std::optional<EdgePlanes> faces;
     // Each state is relaxed once here, so whether it can take a label was settled above.
     for (int k = 0; k < count; ++k) {
       const StateId state = states[std::size_t(k)];
@@ -397,12 +399,12 @@ class SearchDriver {
       if (!context_.safety.sweep_clear(pa, from.shape, pb, shape)) continue;
       if constexpr (Store::kLabelSets) {
         if (risk_) {
-          if (!previous_found) {
+          if (!faces) {
             previous = planes_into(entry.label, pa);
-            previous_found = true;
+            faces = risk_->bound().planes(pa, pb);
           }
           candidate.risk = parent.risk + edge_risk(from, from_node, nb, nav, guid, reference, pa,
-                                                   pb, previous ? &*previous : nullptr);
+                                                   pb, previous, *faces);
           if (!(candidate.risk <= *options_.risk)) continue;
           if (store_.refuses(state, candidate)) continue;  // now with its own risk
         }
@@ -414,26 +416,34 @@ class SearchDriver {
     }
   }
 
-  // The faces of the edge into a label's node, recomputed from its geometry (the entry term of
-  // search/risk.h); none for the root.
-  std::optional<EdgePlanes> planes_into(std::int32_t label, const Vec3& position) const {
+  // The faces of the edge into a label's node (the entry term of search/risk.h), from its
+  // geometry: computed at the label's first relaxed move and kept for its others; none (nullptr)
+  // for the root.
+  const EdgePlanes* planes_into(std::int32_t label, const Vec3& position) {
     const std::int32_t parent = store_.label(label).parent;
-    if (parent == kNoLabel) return std::nullopt;
-    return risk_->bound().planes(g_.position(store_.label(parent).node), position);
+    if (parent == kNoLabel) return nullptr;
+    while (planes_into_.size() <= std::size_t(label)) planes_into_.emplace_back();
+    KnownPlanes& known = planes_into_[std::size_t(label)];
+    if (!known.found) {
+      known.planes = risk_->bound().planes(g_.position(store_.label(parent).node), position);
+      known.found = true;
+    }
+    return &known.planes;
   }
 
   // The edge's collision bound from its traced sub-steps (a traced copy: the label's belief is
   // the untraced one that evaluate_path reproduces bit for bit).
   double edge_risk(const StoredBelief<N>& from, NodeId from_node, NodeId nb, NavigationMode nav,
                    GuidanceMode guid, const std::optional<GuidanceReference>& reference,
-                   const Vec3& pa, const Vec3& pb, const EdgePlanes* previous) {
+                   const Vec3& pa, const Vec3& pb, const EdgePlanes* previous,
+                   const EdgePlanes& faces) {
     return *risk_->edge(
         pa, pb, from.belief,
         [&](Belief<N>& traced, std::vector<Belief<N>>* sub_steps) {
           evaluator_.propagate_along(from_node, nb, nav, guid, reference, traced, sub_steps);
           return true;
         },
-        previous);
+        previous, nullptr, &faces);
   }
 
   std::vector<PathStep> trace(std::int32_t label) const {
@@ -510,6 +520,11 @@ class SearchDriver {
   Store store_;
   OpenList open_;
   std::optional<TracedEdgeRisk<N>> risk_;  // with a risk limit (label sets only)
+  struct KnownPlanes {
+    EdgePlanes planes;
+    bool found = false;
+  };
+  PagedVector<KnownPlanes, 12> planes_into_;  // per label, with a risk limit
   std::uint64_t generated_ = 0;
   std::uint64_t edges_evaluated_ = 0;
   std::uint64_t peak_bytes_ = 0;

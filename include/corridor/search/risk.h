@@ -85,15 +85,17 @@ class CollisionRiskBound {
   // the start is charged in full); the edge's own planes are returned through `out` when given.
   // An edge longer than a lattice move (a smoothed shortcut) is charged as consecutive pieces of
   // at most a move's length, each a track with the faces near it; `out` is then the last
-  // piece's.
+  // piece's. `faces`, when given, must be planes(a, b): the caller's copy (the faces of a lattice
+  // move are the same for every pair of modes flown along it), used for an edge of one piece.
   double edge(const Vec3& a, const Vec3& b, double duration_s, std::span<const Mat6> E,
-              const EdgePlanes* previous, EdgePlanes* out = nullptr) const;
+              const EdgePlanes* previous, EdgePlanes* out = nullptr,
+              const EdgePlanes* faces = nullptr) const;
   double safety_radius_m() const { return s_max_; }
 
  private:
   // One track: the edge's faces (planes(a, b)), charged at its entry and for up-crossings.
   double track(const Vec3& a, const Vec3& b, double duration_s, std::span<const Mat6> E,
-               const EdgePlanes* previous, EdgePlanes* out) const;
+               const EdgePlanes* previous, EdgePlanes* out, const EdgePlanes* faces) const;
   Vec3 gradient(const Vec3& p, int side) const;
   double support(const Vec3& n) const;  // the reach shape's extent along n
 
