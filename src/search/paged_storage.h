@@ -10,7 +10,7 @@
 //    without allocating. Its memory is the pages the search wrote into.
 //  - `PagedVector<T>` is a vector in pages of 2^kPageBits elements: push_back never moves an
 //    element, so references stay valid while it grows, and its memory is at most one page more
-//    than its elements.
+//    than its elements; `SlotPool<T>` is one whose released slots are reused.
 //
 // Both are deterministic (no hashing, no addresses in the order of anything). Not thread-safe.
 #pragma once
@@ -80,6 +80,30 @@ class PagedVector {
  private:
   std::vector<std::unique_ptr<T[]>> pages_;
   std::size_t size_ = 0;
+};
+
+// Values in pages that never move (a PagedVector), with the slots of released ones reused
+// first (last released, first reused: deterministic): the beliefs a search still needs.
+template <class T, int kPageBits>
+class SlotPool {
+ public:
+  std::uint32_t acquire() {
+    if (!free_.empty()) {
+      const std::uint32_t slot = free_.back();
+      free_.pop_back();
+      return slot;
+    }
+    records_.emplace_back();
+    return std::uint32_t(records_.size() - 1);
+  }
+  void release(std::uint32_t slot) { free_.push_back(slot); }
+  T& operator[](std::uint32_t slot) { return records_[slot]; }
+  const T& operator[](std::uint32_t slot) const { return records_[slot]; }
+  std::size_t bytes() const { return records_.bytes() + free_.capacity() * sizeof(std::uint32_t); }
+
+ private:
+  PagedVector<T, kPageBits> records_;
+  std::vector<std::uint32_t> free_;
 };
 
 }  // namespace corridor::internal

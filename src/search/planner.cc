@@ -43,29 +43,8 @@ struct SearchLabel {
   std::uint8_t pending = 0;  // lazy moves queued from this label and not yet relaxed
 };
 
-// Beliefs in pages that never move, with the slots of released ones reused first (last
-// released, first reused: deterministic).
 template <int N>
-class BeliefPool {
- public:
-  std::uint32_t acquire() {
-    if (!free_.empty()) {
-      const std::uint32_t slot = free_.back();
-      free_.pop_back();
-      return slot;
-    }
-    records_.emplace_back();
-    return std::uint32_t(records_.size() - 1);
-  }
-  void release(std::uint32_t slot) { free_.push_back(slot); }
-  StoredBelief<N>& operator[](std::uint32_t slot) { return records_[slot]; }
-  const StoredBelief<N>& operator[](std::uint32_t slot) const { return records_[slot]; }
-  std::size_t bytes() const { return records_.bytes() + free_.capacity() * sizeof(std::uint32_t); }
-
- private:
-  internal::PagedVector<StoredBelief<N>, 10> records_;
-  std::vector<std::uint32_t> free_;
-};
+using BeliefPool = internal::SlotPool<StoredBelief<N>, 10>;
 
 // The paper's label store (section V.E): one label per state, the cheapest, written in place
 // over the state's worse one; a state is closed once expanded. The state table maps a state id
