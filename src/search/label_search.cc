@@ -13,8 +13,10 @@ namespace corridor::internal {
 
 namespace {
 
-// The part of a label every pop and dominance test reads; its belief is at the same index of
-// the belief store (kept for the whole search: a closed label still dominates newcomers).
+// The part of a label every pop and dominance test reads (kept for the whole search: the path
+// is traced through it); its belief is in a pool slot while the label is needed: while it is one
+// of its state's labels (a closed label still dominates newcomers), or until its last lazy move
+// is relaxed.
 struct MultiLabel {
   double g = 0.0;
   double h = 0.0;
@@ -22,6 +24,7 @@ struct MultiLabel {
   std::int32_t parent = kNoLabel;
   std::int32_t next = kNoLabel;  // the next live label of the same state
   NodeId node = 0;
+  std::uint32_t belief = 0;  // slot in the belief pool while it is held
   NavigationMode navigation = NavigationMode::kIns;
   GuidanceMode guidance = GuidanceMode::kWaypoint;
   bool closed = false;
@@ -30,6 +33,8 @@ struct MultiLabel {
   // cheapest offered while the state's was open; the root is one). Never refused, dominated
   // away or evicted, so the single-label search runs inside the Pareto search.
   bool single = false;
+  bool linked = true;        // one of its state's labels
+  std::uint8_t pending = 0;  // lazy moves queued from it and not yet relaxed
 };
 
 // Whether B - A is positive semidefinite within kDominanceTolerance of the larger entry, for the
@@ -72,7 +77,7 @@ class LabelSetStore {
 
   MultiLabel& label(std::int32_t index) { return labels_[std::size_t(index)]; }
   const MultiLabel& label(std::int32_t index) const { return labels_[std::size_t(index)]; }
-  const StoredBelief<N>& belief(std::int32_t index) const { return beliefs_[std::size_t(index)]; }
+  const StoredBelief<N>& belief(std::int32_t index) const { return beliefs_[label(index).belief]; }
 
   bool stale(const OpenEntry& top) const {
     const MultiLabel& x = label(top.label);
@@ -137,8 +142,9 @@ class LabelSetStore {
         old.single = !single;
       }
       if (!old.single && covered_by(*link, candidate)) {
-        old.dead = !old.closed;
+        const std::int32_t covered = *link;
         *link = old.next;
+        unlinked(covered);
         continue;
       }
       ++kept;
@@ -151,14 +157,15 @@ class LabelSetStore {
       // whatever it costs. An ordinary closed label leaves only for the single-search one (A*
       // offers a state no label cheaper than one it has expanded).
       if (victim == nullptr || !(single || label(*victim).g > candidate.g)) return kNoLabel;
-      MultiLabel& evicted = label(*victim);
-      evicted.dead = !evicted.closed;
-      *victim = evicted.next;
+      const std::int32_t evicted = *victim;
+      *victim = label(evicted).next;
+      unlinked(evicted);
       --kept;
     }
     const auto index = std::int32_t(labels_.size());
     MultiLabel& x = labels_.emplace_back();
-    write_label(candidate, x, beliefs_.emplace_back());
+    x.belief = beliefs_.acquire();
+    write_label(candidate, x, beliefs_[x.belief]);
     x.risk = candidate.risk;
     x.single = single;
     x.next = heads_.get(state);
@@ -167,9 +174,12 @@ class LabelSetStore {
     return index;
   }
 
-  void queued_move(std::int32_t /*index*/) {}
-  void expanded(std::int32_t /*index*/) {}
-  void relaxed_move(std::int32_t /*index*/) {}
+  void queued_move(std::int32_t index) { ++label(index).pending; }
+  void expanded(std::int32_t index) { release_if_done(index); }
+  void relaxed_move(std::int32_t index) {
+    --label(index).pending;
+    release_if_done(index);
+  }
 
   std::size_t bytes() const { return labels_.bytes() + beliefs_.bytes() + heads_.bytes(); }
   void fill_stats(PlanStats& stats) const {
@@ -178,6 +188,19 @@ class LabelSetStore {
   }
 
  private:
+  // A label has left its state's list: one never expanded is dead (its open entry is skipped),
+  // and its belief is no longer needed once its lazy moves are relaxed (at once if it has none).
+  void unlinked(std::int32_t index) {
+    MultiLabel& x = label(index);
+    x.linked = false;
+    x.dead = !x.closed;
+    release_if_done(index);
+  }
+  void release_if_done(std::int32_t index) {
+    const MultiLabel& x = label(index);
+    if (!x.linked && x.pending == 0) beliefs_.release(x.belief);
+  }
+
   // One walk over a state's labels: how many, the costliest ordinary (unflagged) one, and the
   // flagged one (at most one per state).
   struct StateSummary {
@@ -212,14 +235,14 @@ class LabelSetStore {
     const MultiLabel& old = label(x);
     if (!pareto_) return old.closed || old.g <= c.g;
     if (old.g > c.g * (1.0 + epsilon_) || old.risk > c.risk) return false;
-    return covariance_no_larger(beliefs_[std::size_t(x)].belief, c.belief, 1.0 + epsilon_);
+    return covariance_no_larger(belief(x).belief, c.belief, 1.0 + epsilon_);
   }
   // Whether the candidate makes the existing label x unnecessary (then x leaves the state).
   bool covered_by(std::int32_t x, const Candidate<N>& c) const {
     const MultiLabel& old = label(x);
     if (!pareto_) return true;  // the candidate passed covers(): it is cheaper and x is open
     if (c.g > old.g * (1.0 + epsilon_) || c.risk > old.risk) return false;
-    return covariance_no_larger(c.belief, beliefs_[std::size_t(x)].belief, 1.0 + epsilon_);
+    return covariance_no_larger(c.belief, belief(x).belief, 1.0 + epsilon_);
   }
 
   bool pareto_;
@@ -227,7 +250,7 @@ class LabelSetStore {
   std::uint64_t cap_;
   PagedTable<std::int32_t, 15> heads_;  // state -> its newest live label
   PagedVector<MultiLabel, 14> labels_;
-  PagedVector<StoredBelief<N>, 10> beliefs_;
+  SlotPool<StoredBelief<N>, 10> beliefs_;
   std::uint64_t max_per_state_ = 1;
 };
 
