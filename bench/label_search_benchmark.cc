@@ -7,7 +7,9 @@
 // - Search/<scenario>/pareto: the multi-label search with the default cap K = 3 (`--search
 // pareto`);
 // - Search/<scenario>/pareto_K<k>: the same with the cap K = k (`--pareto-max-labels k`);
-// - Search/<scenario>/risk: the single-label search with the chance constraint `--risk 1e-2`.
+// - Search/<scenario>/risk: the single-label search with the chance constraint `--risk 1e-2`;
+// - Search/<scenario>/pareto_risk: the Pareto search (K = 3) with it (`--search pareto --risk
+// 1e-2`).
 //
 // The session (map, availability maps, distance field, cost-to-go) is built once per scenario
 // outside the timed loop. Counters (of the last iteration): labels (stored),
@@ -92,7 +94,8 @@ const bool registered = [] {
                               {"pareto", SearchKind::kPareto, 0, false},
                               {"pareto_K1", SearchKind::kPareto, 1, false},
                               {"pareto_K2", SearchKind::kPareto, 2, false},
-                              {"risk", SearchKind::kSingle, 0, true}};
+                              {"risk", SearchKind::kSingle, 0, true},
+                              {"pareto_risk", SearchKind::kPareto, 0, true}};
   for (const char* scenario : {"wall", "gap", "canyon", "field"}) {
     for (const Variant& variant : variants) {
       benchmark::RegisterBenchmark(

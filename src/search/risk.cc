@@ -175,6 +175,55 @@ double CollisionRiskBound::edge(const Vec3& a, const Vec3& b, double duration_s,
   return total;
 }
 
+// Entry into a plane's track at a: beyond it in full, or crossed from a previous plane (z' >= c'
+// and z < c needs z in [c - delta, c) or w = z' - z > c' - c + delta). E0: the flown error's
+// covariance at a.
+double CollisionRiskBound::entry_term(const RiskPlane& plane, double reach, const Vec3& a,
+                                      const Vec3& b, const Mat6& E_at_a,
+                                      const EdgePlanes* previous) const {
+  const Vec3& nrm = plane.normal;
+  const Mat3 E0 = E_at_a.topLeftCorner<3, 3>();
+  // The level at the track's first sample, as track() writes it for sample 0.
+  const double c1 = plane.offset - nrm.dot(a + 0.0 * (b - a)) - reach;
+  double entry = tail_at(c1, nrm.dot(E0 * nrm));
+  if (previous == nullptr) return entry;
+  // Every term of the minimum is >= 0, so once it is 0 (the same face goes on) it stays 0.
+  for (int q = 0; q < previous->count && entry != 0.0; ++q) {
+    const RiskPlane& from = previous->planes[std::size_t(q)];
+    const double c0 = from.offset - from.normal.dot(a) - support(from.normal);
+    const double var0 = from.normal.dot(E0 * from.normal);
+    const double tail0 = tail_at(c0, var0);
+    const Vec3 w = nrm - from.normal;
+    const double var_w = w.dot(E0 * w);
+    const double s_w = std::sqrt(std::max(0.0, var_w));
+    const auto jump = [&](double delta) {
+      const double x = c1 - c0 + delta;  // P(w > x)
+      const double crossed = s_w > 0.0 ? normal_tail(x / s_w) : (x < 0.0 ? 1.0 : 0.0);
+      return band(c0, tail0, delta, var0) + crossed;
+    };
+    entry = std::min(entry, jump(0.0));
+    for (int step = 0; step <= 20 && entry != 0.0; ++step) {
+      const double delta = c0 - c1 + 0.5 * double(step) * s_w;
+      if (delta >= 0.0) entry = std::min(entry, jump(delta));
+    }
+  }
+  return entry;
+}
+
+double CollisionRiskBound::entry_bound(const Vec3& a, const Vec3& b, const Mat6& E_at_a,
+                                       const EdgePlanes* previous, const EdgePlanes& faces) const {
+  // edge() sums, per face, its entry term and then non-negative up-crossing terms; adding
+  // non-negative numbers never lowers a floating-point sum, so the entry terms summed in the same
+  // order are no larger than the edge's bound.
+  if (std::ceil((b - a).norm() / max_piece_m_) > 1.0 || faces.ridge_fallback) return 0.0;
+  double total = 0.0;
+  for (int k = 0; k < faces.count; ++k) {
+    const RiskPlane& plane = faces.planes[std::size_t(k)];
+    total += entry_term(plane, support(plane.normal), a, b, E_at_a, previous);
+  }
+  return total;
+}
+
 double CollisionRiskBound::track(const Vec3& a, const Vec3& b, double duration_s,
                                  std::span<const Mat6> E, const EdgePlanes* previous,
                                  EdgePlanes* out, const EdgePlanes* faces) const {
@@ -207,33 +256,7 @@ double CollisionRiskBound::track(const Vec3& a, const Vec3& b, double duration_s
                              nrm.dot(e.bottomRightCorner<3, 3>() * nrm),
                              nrm.dot(e.topRightCorner<3, 3>() * nrm));
     };
-    // Entry into this plane's track at a: beyond it in full, or crossed from a previous plane
-    // (z' >= c' and z < c needs z in [c - delta, c) or w = z' - z > c' - c + delta).
-    const Mat3 E0 = E[0].topLeftCorner<3, 3>();
-    const double c1 = level(0);
-    double entry = tail_at(c1, nrm.dot(E0 * nrm));
-    if (previous != nullptr) {
-      // Every term of the minimum is >= 0, so once it is 0 (the same face goes on) it stays 0.
-      for (int q = 0; q < previous->count && entry != 0.0; ++q) {
-        const RiskPlane& from = previous->planes[std::size_t(q)];
-        const double c0 = from.offset - from.normal.dot(a) - support(from.normal);
-        const double var0 = from.normal.dot(E0 * from.normal);
-        const double tail0 = tail_at(c0, var0);
-        const Vec3 w = nrm - from.normal;
-        const double var_w = w.dot(E0 * w);
-        const double s_w = std::sqrt(std::max(0.0, var_w));
-        const auto jump = [&](double delta) {
-          const double x = c1 - c0 + delta;  // P(w > x)
-          const double crossed = s_w > 0.0 ? normal_tail(x / s_w) : (x < 0.0 ? 1.0 : 0.0);
-          return band(c0, tail0, delta, var0) + crossed;
-        };
-        entry = std::min(entry, jump(0.0));
-        for (int step = 0; step <= 20 && entry != 0.0; ++step) {
-          const double delta = c0 - c1 + 0.5 * double(step) * s_w;
-          if (delta >= 0.0) entry = std::min(entry, jump(delta));
-        }
-      }
-    }
+    const double entry = entry_term(plane, reach, a, b, E[0], previous);
     total += entry;
     // Up-crossings within the edge: the rate's larger end value over each sub-step.
     double previous_rate = rate(0);

@@ -403,6 +403,11 @@ class SearchDriver {
             previous = planes_into(entry.label, pa);
             faces = risk_->bound().planes(pa, pb);
           }
+          // The entry terms are owed before any sub-step: an edge they already carry past the
+          // limit is not flown (most traced edges end above it).
+          const double least =
+              parent.risk + risk_->bound().entry_bound(pa, pb, from.belief.E, previous, *faces);
+          if (!(least <= *options_.risk)) continue;
           candidate.risk = parent.risk + edge_risk(from, from_node, nb, nav, guid, reference, pa,
                                                    pb, previous, *faces);
           if (!(candidate.risk <= *options_.risk)) continue;

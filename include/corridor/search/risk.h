@@ -90,12 +90,20 @@ class CollisionRiskBound {
   double edge(const Vec3& a, const Vec3& b, double duration_s, std::span<const Mat6> E,
               const EdgePlanes* previous, EdgePlanes* out = nullptr,
               const EdgePlanes* faces = nullptr) const;
+  // A lower bound of edge(a, b, duration_s, E, previous, nullptr, &faces) for every flight whose
+  // first sample is E[0] = E_at_a (and E.size() >= 2): the faces' entry terms, known before the
+  // edge is flown (0 for an edge of several pieces or on the ball bound). faces: planes(a, b).
+  double entry_bound(const Vec3& a, const Vec3& b, const Mat6& E_at_a, const EdgePlanes* previous,
+                     const EdgePlanes& faces) const;
   double safety_radius_m() const { return s_max_; }
 
  private:
   // One track: the edge's faces (planes(a, b)), charged at its entry and for up-crossings.
   double track(const Vec3& a, const Vec3& b, double duration_s, std::span<const Mat6> E,
                const EdgePlanes* previous, EdgePlanes* out, const EdgePlanes* faces) const;
+  // A face's entry term at a (the start of its track from a to b), E_at_a the covariance there.
+  double entry_term(const RiskPlane& plane, double reach, const Vec3& a, const Vec3& b,
+                    const Mat6& E_at_a, const EdgePlanes* previous) const;
   Vec3 gradient(const Vec3& p, int side) const;
   double support(const Vec3& n) const;  // the reach shape's extent along n
 
