@@ -80,6 +80,12 @@ TEST(Risk, UpcrossingRateIsRicesFormula) {
   // Receding faster than z' can follow: almost nothing.
   EXPECT_LT(upcrossing_rate(c, 10.0, sz * sz, sdz * sdz, 0.0), 1e-30);
   EXPECT_NEAR(normal_tail(3.0), 0.0013498980316301, 1e-15);
+  // Far in the lower tail of z' - c' the two terms of E[(z' - c')^+] nearly cancel, down to
+  // subnormal numbers: the rate is never negative (a label's risk never decreases along an edge).
+  for (int k = 0; k <= 1000; ++k) {
+    const double receding = 30.0 + 0.01 * k;
+    EXPECT_GE(upcrossing_rate(0.0, receding, 1.0, 1.0, 0.0), 0.0) << receding;
+  }
 }
 
 // Over flat ground the half-space bound is exact at an instant: the start, 12 m up with a
@@ -181,8 +187,20 @@ TEST(Risk, PathEvaluationCarriesTheBoundOfEveryEdge) {
     ASSERT_GE(E.size(), 2u);
     const Vec3 pa = g.position(a), pb = g.position(b);
     EdgePlanes here;
-    const double expected = bound.edge(pa, pb, (pb - pa).norm() / context.scenario.vehicle.speed, E,
-                                       e == 1 ? nullptr : &previous, &here);
+    const double duration_s = (pb - pa).norm() / context.scenario.vehicle.speed;
+    const EdgePlanes* before = e == 1 ? nullptr : &previous;
+    const double expected = bound.edge(pa, pb, duration_s, E, before, &here);
+    // The risk search's shortcuts: the move's faces handed in change no bit of the bound, and
+    // the entry terms, known from the edge's first sample alone, never exceed it (the start's
+    // term makes the first edge's positive).
+    const EdgePlanes faces = bound.planes(pa, pb);
+    EXPECT_EQ(bound.edge(pa, pb, duration_s, E, before, nullptr, &faces), expected) << e;
+    const double least = bound.entry_bound(pa, pb, E.front(), before, faces);
+    EXPECT_LE(least, expected) << "edge " << e;
+    EXPECT_GE(least, 0.0) << "edge " << e;
+    if (e == 1) {
+      EXPECT_GT(least, 0.0);
+    }
     previous = here;
     EXPECT_EQ(risky.risk_per_edge[e - 1], expected) << "edge " << e;
     sum += expected;
