@@ -73,7 +73,7 @@ class LabelSetStore {
       : pareto_(options.search == SearchKind::kPareto),
         epsilon_(options.pareto_epsilon),
         cap_(options.pareto_max_labels),
-        states_(states, StateLabels{}) {}
+        heads_(states, kNoLabel) {}
 
   MultiLabel& label(std::int32_t index) { return labels_[std::size_t(index)]; }
   const MultiLabel& label(std::int32_t index) const { return labels_[std::size_t(index)]; }
@@ -91,13 +91,13 @@ class LabelSetStore {
   // covariance, and one that dominates a label costs no more than it).
   bool may_take(StateId state, double g, std::int32_t parent) const {
     if (!pareto_) {
-      const std::int32_t x = states_.get(state).head;
+      const std::int32_t x = heads_.get(state);
       if (x == kNoLabel) return true;
       const MultiLabel& old = label(x);
       return !old.closed && old.g > g;
     }
     if (cap_ == 0) return true;
-    const StateLabels here = states_.get(state);
+    const StateSummary here = summarize(state);
     return becomes_single(here, g, parent) || here.live < cap_ || here.costliest > g;
   }
 
@@ -108,7 +108,7 @@ class LabelSetStore {
   // again once the risk is known.
   bool refuses(StateId state, const Candidate<N>& candidate) const {
     if (pareto_) {
-      const StateLabels here = states_.get(state);
+      const StateSummary here = summarize(state);
       if (becomes_single(here, candidate.g, candidate.parent)) return false;
       // insert() would keep every ordinary label, each costing less than g / (1 + epsilon) (so
       // the candidate covers none), and refuse the candidate for the costliest of them.
@@ -116,7 +116,7 @@ class LabelSetStore {
         return true;
       }
     }
-    for (std::int32_t x = states_.get(state).head; x != kNoLabel; x = label(x).next) {
+    for (std::int32_t x = heads_.get(state); x != kNoLabel; x = label(x).next) {
       if (covers(x, candidate)) return true;
     }
     return false;
@@ -131,8 +131,7 @@ class LabelSetStore {
     // single-label search overwrites it) and may be unlinked like any other.
     const bool from_single = candidate.parent == kNoLabel || label(candidate.parent).single;
     bool single = pareto_ && from_single;
-    StateLabels& here = states_.at(state);
-    std::int32_t* link = &here.head;
+    std::int32_t* link = &heads_.at(state);
     // The costliest ordinary label kept (the last of equal ones), the cap's victim.
     std::int32_t* victim = nullptr;
     std::uint64_t kept = 0;
@@ -157,10 +156,7 @@ class LabelSetStore {
       // cheapest labels it was offered that no other dominates; the single-search label enters
       // whatever it costs. An ordinary closed label leaves only for the single-search one (A*
       // offers a state no label cheaper than one it has expanded).
-      if (victim == nullptr || !(single || label(*victim).g > candidate.g)) {
-        summarize(here);  // covered labels may have left
-        return kNoLabel;
-      }
+      if (victim == nullptr || !(single || label(*victim).g > candidate.g)) return kNoLabel;
       const std::int32_t evicted = *victim;
       *victim = label(evicted).next;
       unlinked(evicted);
@@ -172,9 +168,8 @@ class LabelSetStore {
     write_label(candidate, x, beliefs_[x.belief]);
     x.risk = candidate.risk;
     x.single = single;
-    x.next = here.head;
-    here.head = index;
-    summarize(here);
+    x.next = heads_.get(state);
+    heads_.set(state, index);
     max_per_state_ = std::max(max_per_state_, kept + 1);
     return index;
   }
@@ -186,7 +181,7 @@ class LabelSetStore {
     release_if_done(index);
   }
 
-  std::size_t bytes() const { return labels_.bytes() + beliefs_.bytes() + states_.bytes(); }
+  std::size_t bytes() const { return labels_.bytes() + beliefs_.bytes() + heads_.bytes(); }
   void fill_stats(PlanStats& stats) const {
     stats.labels = labels_.size();
     stats.max_labels_per_state = max_per_state_;
@@ -206,20 +201,16 @@ class LabelSetStore {
     if (!x.linked && x.pending == 0) beliefs_.release(x.belief);
   }
 
-  // A state's labels, newest first (the list runs through MultiLabel::next), and what may_take
-  // and refuses read of them without walking it, rewritten by every insert: how many, the
-  // flagged one (at most one per state) and the costliest ordinary (unflagged) one.
-  struct StateLabels {
-    std::int32_t head = kNoLabel;
-    std::int32_t single = kNoLabel;
+  // One walk over a state's labels: how many, the costliest ordinary (unflagged) one, and the
+  // flagged one (at most one per state).
+  struct StateSummary {
     std::uint64_t live = 0;
     double costliest = -std::numeric_limits<double>::infinity();
+    std::int32_t single = kNoLabel;
   };
-  void summarize(StateLabels& here) const {
-    here.live = 0;
-    here.single = kNoLabel;
-    here.costliest = -std::numeric_limits<double>::infinity();
-    for (std::int32_t x = here.head; x != kNoLabel; x = label(x).next) {
+  StateSummary summarize(StateId state) const {
+    StateSummary here;
+    for (std::int32_t x = heads_.get(state); x != kNoLabel; x = label(x).next) {
       ++here.live;
       if (label(x).single) {
         here.single = x;
@@ -227,11 +218,12 @@ class LabelSetStore {
         here.costliest = std::max(here.costliest, label(x).g);
       }
     }
+    return here;
   }
 
   // Whether a label of cost g from `parent` would be the single-label search's label of the
   // state: its parent is one (or it is the root) and the state's is open and costlier, or none.
-  bool becomes_single(const StateLabels& here, double g, std::int32_t parent) const {
+  bool becomes_single(const StateSummary& here, double g, std::int32_t parent) const {
     if (parent != kNoLabel && !label(parent).single) return false;
     if (here.single == kNoLabel) return true;
     const MultiLabel& x = label(here.single);
@@ -256,7 +248,7 @@ class LabelSetStore {
   bool pareto_;
   double epsilon_;
   std::uint64_t cap_;
-  PagedTable<StateLabels, 13> states_;
+  PagedTable<std::int32_t, 15> heads_;  // state -> its newest live label
   PagedVector<MultiLabel, 14> labels_;
   SlotPool<StoredBelief<N>, 10> beliefs_;
   std::uint64_t max_per_state_ = 1;
