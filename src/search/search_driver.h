@@ -16,7 +16,9 @@
 //   bool stale(const OpenEntry&) const;          // a popped label entry to skip
 //   bool may_take(StateId, double g, std::int32_t parent) const;  // could a label of cost >= g
 //                                                // from the label `parent` still enter?
-//   bool dominated(StateId, const Candidate<N>&) const;  // an existing label makes it unneeded
+//   bool refuses(StateId, const Candidate<N>&) const;  // would not take it for any risk at
+//                                  // least candidate.risk (an existing label makes it unneeded,
+//                                  // or a full state turns it away)
 //   std::int32_t insert(StateId, const Candidate<N>&);   // its index (the root's: 0), or
 //                                                        // kNoLabel if refused
 //   void queued_move(std::int32_t), expanded(std::int32_t), relaxed_move(std::int32_t);
@@ -279,7 +281,8 @@ class SearchDriver {
   }
 
   std::uint64_t bytes_in_use() const {
-    return store_.bytes() + open_.bytes() + statics_.bytes() + evaluator_.cache_bytes();
+    return store_.bytes() + open_.bytes() + statics_.bytes() + evaluator_.cache_bytes() +
+           planes_into_.bytes();
   }
 
   bool bounds_risk() const {
@@ -362,10 +365,11 @@ class SearchDriver {
     const Vec3 pb = pa + moves_[std::size_t(static_cast<unsigned char>(entry.move))].delta_m;
     // Once per move and mode, and only when a state of that mode is relaxed.
     MoveReferences references(context_.availability, g_, pa, nb);
-    // The planes of the edge into the parent (the risk bound's entry term): the same for every
-    // state of the move, found at the first edge that needs them.
-    std::optional<EdgePlanes> previous;
-    bool previous_found = false;
+    // The faces of the edge into the parent (the risk bound's entry term) and of this move's
+    // edge: the same for every state of the move (geometry alone), found at the first edge that
+    // needs them.
+    const EdgePlanes* previous = nullptr;
+    std::optional<EdgePlanes> faces;
     // Each state is relaxed once here, so whether it can take a label was settled above.
     for (int k = 0; k < count; ++k) {
       const StateId state = states[std::size_t(k)];
@@ -386,21 +390,28 @@ class SearchDriver {
       if (!std::isfinite(g) || !finite_belief(belief)) continue;
       if (g + entry.h >= options_.cost_bound) continue;
       Candidate<N> candidate{entry.label, nb, nav, guid, g, entry.h, 0.0, belief, shape};
-      // Without a risk limit every candidate's risk is 0: dominance is settled before the safety
-      // tests, which cost more.
-      if (!bounds_risk() && store_.dominated(state, candidate)) continue;
+      // Whether the store takes it is settled before the safety tests and the risk bound, which
+      // cost more, for the least risk the candidate can have: its parent's (an edge's bound is
+      // never negative), 0 without a risk limit.
+      if constexpr (Store::kLabelSets) candidate.risk = parent.risk;
+      if (store_.refuses(state, candidate)) continue;
       if (!context_.safety.posable(pb, shape)) continue;
       if (!context_.safety.sweep_clear(pa, from.shape, pb, shape)) continue;
       if constexpr (Store::kLabelSets) {
         if (risk_) {
-          if (!previous_found) {
+          if (!faces) {
             previous = planes_into(entry.label, pa);
-            previous_found = true;
+            faces = risk_->bound().planes(pa, pb);
           }
+          // The entry terms are owed before any sub-step: an edge they already carry past the
+          // limit is not flown (most traced edges end above it).
+          const double least =
+              parent.risk + risk_->bound().entry_bound(pa, pb, from.belief.E, previous, *faces);
+          if (!(least <= *options_.risk)) continue;
           candidate.risk = parent.risk + edge_risk(from, from_node, nb, nav, guid, reference, pa,
-                                                   pb, previous ? &*previous : nullptr);
+                                                   pb, previous, *faces);
           if (!(candidate.risk <= *options_.risk)) continue;
-          if (store_.dominated(state, candidate)) continue;
+          if (store_.refuses(state, candidate)) continue;  // now with its own risk
         }
       }
       const std::int32_t index = store_.insert(state, candidate);
@@ -410,26 +421,34 @@ class SearchDriver {
     }
   }
 
-  // The faces of the edge into a label's node, recomputed from its geometry (the entry term of
-  // search/risk.h); none for the root.
-  std::optional<EdgePlanes> planes_into(std::int32_t label, const Vec3& position) const {
+  // The faces of the edge into a label's node (the entry term of search/risk.h), from its
+  // geometry: computed at the label's first relaxed move and kept for its others; none (nullptr)
+  // for the root.
+  const EdgePlanes* planes_into(std::int32_t label, const Vec3& position) {
     const std::int32_t parent = store_.label(label).parent;
-    if (parent == kNoLabel) return std::nullopt;
-    return risk_->bound().planes(g_.position(store_.label(parent).node), position);
+    if (parent == kNoLabel) return nullptr;
+    while (planes_into_.size() <= std::size_t(label)) planes_into_.emplace_back();
+    KnownPlanes& known = planes_into_[std::size_t(label)];
+    if (!known.found) {
+      known.planes = risk_->bound().planes(g_.position(store_.label(parent).node), position);
+      known.found = true;
+    }
+    return &known.planes;
   }
 
   // The edge's collision bound from its traced sub-steps (a traced copy: the label's belief is
   // the untraced one that evaluate_path reproduces bit for bit).
   double edge_risk(const StoredBelief<N>& from, NodeId from_node, NodeId nb, NavigationMode nav,
                    GuidanceMode guid, const std::optional<GuidanceReference>& reference,
-                   const Vec3& pa, const Vec3& pb, const EdgePlanes* previous) {
+                   const Vec3& pa, const Vec3& pb, const EdgePlanes* previous,
+                   const EdgePlanes& faces) {
     return *risk_->edge(
         pa, pb, from.belief,
         [&](Belief<N>& traced, std::vector<Belief<N>>* sub_steps) {
           evaluator_.propagate_along(from_node, nb, nav, guid, reference, traced, sub_steps);
           return true;
         },
-        previous);
+        previous, nullptr, &faces);
   }
 
   std::vector<PathStep> trace(std::int32_t label) const {
@@ -506,6 +525,11 @@ class SearchDriver {
   Store store_;
   OpenList open_;
   std::optional<TracedEdgeRisk<N>> risk_;  // with a risk limit (label sets only)
+  struct KnownPlanes {
+    EdgePlanes planes;
+    bool found = false;
+  };
+  PagedVector<KnownPlanes, 12> planes_into_;  // per label, with a risk limit
   std::uint64_t generated_ = 0;
   std::uint64_t edges_evaluated_ = 0;
   std::uint64_t peak_bytes_ = 0;
