@@ -16,5 +16,5 @@ map:
   height: 24
 limits:
   ceiling: {agl: 24}
-start: {lat: 51.904077, lon: 4.449215, agl: 12}   # RD (90450, 435480)
-goal: {x: 91400, y: 436050, agl: 12}
+start: {lat: 51.904077, lon: 4.449215, agl: 15}   # RD (90450, 435480)
+goal: {x: 91400, y: 436050, agl: 15}
