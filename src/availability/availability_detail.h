@@ -40,6 +40,16 @@ class SkyViewField {
   // row[k * size.i + i] (row: size.i * size.k values); occupied nodes get 0.
   // Ends early (the row's later nodes left as they were) when `stop` says so; polled per column.
   void compute_row(int j, std::span<double> row, const StopCondition* stop = nullptr) const;
+  // The GPS decision of every node of the columns (., j), into row[k * size.i + i]: bounds on
+  // the angle compute_row gives, that decide `angle > threshold_rad` the same way (either
+  // lower > threshold_rad or upper <= threshold_rad; lower == upper == that angle, bit for bit,
+  // where the walk had to finish). The walk goes nearest tile first and, at each doubling of
+  // its radius D, bounds what is left: a column at least D away rises at most (top - k) dz / D
+  // in any sector, so a layer is decided as soon as the planes' found tangents leave no sky
+  // above the threshold, or the found tangents raised to that bound still leave sky above it.
+  // Its radius follows the height of the buildings over the node, not the map's extent.
+  void decide_row(int j, double threshold_rad, std::span<SkyViewBounds> row,
+                  const StopCondition* stop = nullptr) const;
 
  private:
   // Narrows the layers [k_lo, k_hi) of node column (i, j) to those at which some column of tile
@@ -55,6 +65,7 @@ class SkyViewField {
   // Per horizontal offset (di, dj), di fastest: bearing sector and 1 / horizontal distance.
   std::vector<std::uint8_t> offset_sector_;
   std::vector<double> offset_inverse_distance_;
+  int highest_top_ = -1;  // the highest top_non_ground_ of the map
 };
 
 // Optical-flow availability with O(1) queries: 2D prefix sums of the top-node layer index k and

@@ -201,23 +201,29 @@ AvailabilityMaps AvailabilityMaps::compute(const OccupancyMap& map, std::span<co
   const OpticalFlowField optical_flow(map, params.camera_fov_deg,
                                       params.optical_flow_max_elevation_variance);
   const auto rules = make_rules(map, params);
+  // The GPS rule's threshold, by the rule's own expression (src/modes/gps/availability.cc).
+  const double gps_threshold_rad = params.gps_sky_view_deg * std::numbers::pi / 180.0;
   const std::size_t row_nodes = std::size_t(g.size.i) * std::size_t(g.size.k);
   parallel_for(g.size.j, threads, [&](int j) {
-    std::vector<double> row_sky(row_nodes);
-    sky.compute_row(j, row_sky, stop);
+    std::vector<SkyViewBounds> row_sky(row_nodes);
+    sky.decide_row(j, gps_threshold_rad, row_sky, stop);
     if (stop != nullptr && stop->stopped()) return;
     for (int k = 0; k < g.size.k; ++k) {
       for (int i = 0; i < g.size.i; ++i) {
         const NodeIndex n{i, j, k};
         const NodeId id = g.id(n);
         if (map.occupied(id)) continue;
+        const SkyViewBounds& bounds =
+            row_sky[std::size_t(k) * std::size_t(g.size.i) + std::size_t(i)];
         const AvailabilityProbe probe{
             n,
             id,
             g.position(n),
-            row_sky[std::size_t(k) * std::size_t(g.size.i) + std::size_t(i)],
+            bounds.lower_rad > gps_threshold_rad ? bounds.lower_rad : bounds.upper_rad,
             optical_flow.available(n),
-            std::uint32_t(out.visible_landmarks(id).size())};
+            std::uint32_t(out.visible_landmarks(id).size()),
+            bounds.lower_rad,
+            bounds.upper_rad};
         std::uint8_t mask = 0;
         for (std::size_t m = 0; m < rules.size(); ++m) {
           if (rules[m] && rules[m]->available(probe)) mask |= bit(NavigationMode(m));
@@ -244,6 +250,24 @@ std::vector<double> sky_view_angles(const OccupancyMap& map, int threads) {
     }
   });
   return angles;
+}
+
+std::vector<SkyViewBounds> sky_view_bounds(const OccupancyMap& map, double threshold_rad,
+                                           int threads) {
+  const LatticeGeometry& g = map.geometry();
+  const availability_detail::SkyViewField sky(map);
+  std::vector<SkyViewBounds> bounds(g.node_count());
+  const std::size_t row_nodes = std::size_t(g.size.i) * std::size_t(g.size.k);
+  parallel_for(g.size.j, threads, [&](int j) {
+    std::vector<SkyViewBounds> row(row_nodes);
+    sky.decide_row(j, threshold_rad, row);
+    for (int k = 0; k < g.size.k; ++k) {
+      for (int i = 0; i < g.size.i; ++i) {
+        bounds[g.id({i, j, k})] = row[std::size_t(k) * std::size_t(g.size.i) + std::size_t(i)];
+      }
+    }
+  });
+  return bounds;
 }
 
 std::span<const std::uint32_t> AvailabilityMaps::visible_landmarks(NodeId node) const {

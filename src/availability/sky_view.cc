@@ -82,6 +82,7 @@ SkyViewField::SkyViewField(const OccupancyMap& map) : map_(map) {
     width = w;
     height = h;
   }
+  highest_top_ = pyramid_.back().front();
   const int wi = 2 * g.size.i - 1;
   const int wj = 2 * g.size.j - 1;
   offset_sector_.assign(std::size_t(wi) * std::size_t(wj), 0);
@@ -254,6 +255,136 @@ void SkyViewField::compute_row(int j, std::span<double> row, const StopCondition
         node_tangents[std::size_t(s)] = tangents[std::size_t(s) * std::size_t(nk) + std::size_t(k)];
       }
       sky = sky_view_from_tangents(node_tangents);
+    }
+  }
+}
+
+void SkyViewField::decide_row(int j, double threshold_rad, std::span<SkyViewBounds> row,
+                              const StopCondition* stop) const {
+  const LatticeGeometry& g = map_.geometry();
+  const int nk = g.size.k;
+  const double dz = g.resolution.z();
+  const int wi = 2 * g.size.i - 1;
+  const int top_level = int(pyramid_.size()) - 1;
+  // The roundings of an angle from tangents (a few ulps of pi) are far below this margin, so a
+  // bound past the threshold by more than it puts the field's double on the same side.
+  constexpr double kMargin = 1e-9;
+  const double first_check = 2.0 * std::min(g.resolution.x(), g.resolution.y());
+  std::vector<double> tangents(std::size_t(kSectorCount) * std::size_t(nk));
+  // Per layer of the column: 0 still open, 1 decided (bounds written), 2 nothing to decide.
+  std::vector<std::uint8_t> state(static_cast<std::size_t>(nk));
+  std::array<double, kSectorCount> found;
+  std::array<double, kSectorCount> raised;
+  struct Tile {
+    double distance_sq;  // m^2, from the node column to the tile's nearest column
+    int level, ti, tj, k_lo, k_hi;
+  };
+  const auto farther = [](const Tile& a, const Tile& b) { return a.distance_sq > b.distance_sq; };
+  std::vector<Tile> heap;
+  const auto at = [&](int i, int k) -> SkyViewBounds& {
+    return row[std::size_t(k) * std::size_t(g.size.i) + std::size_t(i)];
+  };
+  for (int i = 0; i < g.size.i; ++i) {
+    if (stop_requested(stop, "availability maps (GPS sky view)")) return;
+    const int own_top = top_non_ground_[g.column(i, j)];
+    const int first_open = std::max(own_top + 1, 0);
+    // Layers under the own column's top, and occupied ones, have no sky; layers at or above the
+    // highest top of the map see no column above the horizon: both are known without a walk.
+    int lo = nk, hi = first_open;
+    for (int k = 0; k < nk; ++k) {
+      if (k < first_open || map_.occupied(g.id({i, j, k}))) {
+        at(i, k) = SkyViewBounds{0.0, 0.0};
+        state[std::size_t(k)] = 2;
+      } else if (k >= highest_top_) {
+        state[std::size_t(k)] = 2;  // exact: pi, written below from the zero tangents
+      } else {
+        state[std::size_t(k)] = 0;
+        lo = std::min(lo, k);
+        hi = k + 1;
+      }
+    }
+    std::fill(tangents.begin(), tangents.end(), 0.0);
+    heap.clear();
+    if (lo < hi) heap.push_back(Tile{0.0, top_level, 0, 0, lo, hi});
+    double next_check = first_check;
+    while (!heap.empty() && lo < hi) {
+      std::pop_heap(heap.begin(), heap.end(), farther);
+      const Tile tile = heap.back();
+      heap.pop_back();
+      if (tile.distance_sq >= next_check * next_check) {
+        // Every column not visited yet is at least `reach` away: at layer k it rises at most
+        // (highest_top_ - k) dz / reach over the horizon, in any sector (the roundings of the
+        // tangents are covered as in narrow_to_raisable_layers).
+        const double reach = std::sqrt(tile.distance_sq);
+        for (int k = lo; k < hi; ++k) {
+          if (state[std::size_t(k)] != 0) continue;
+          const double bound = double(highest_top_ - k) * dz / reach * (1.0 + 1e-12);
+          for (int s = 0; s < kSectorCount; ++s) {
+            found[std::size_t(s)] = tangents[std::size_t(s) * std::size_t(nk) + std::size_t(k)];
+            raised[std::size_t(s)] = std::max(found[std::size_t(s)], bound);
+          }
+          // The angle only falls as tangents grow: the found tangents give an upper bound, the
+          // raised ones a lower bound.
+          const double upper = sky_view_from_tangents(found);
+          if (upper > threshold_rad - kMargin) {
+            const double lower = sky_view_from_tangents(raised);
+            if (lower <= threshold_rad + kMargin) continue;  // not decided yet
+            at(i, k) = SkyViewBounds{lower - kMargin, std::min(upper + kMargin, std::numbers::pi)};
+          } else {
+            const double lower = sky_view_from_tangents(raised);
+            at(i, k) = SkyViewBounds{std::max(lower - kMargin, 0.0), upper + kMargin};
+          }
+          state[std::size_t(k)] = 1;
+        }
+        while (lo < hi && state[std::size_t(lo)] != 0) ++lo;
+        while (hi > lo && state[std::size_t(hi) - 1] != 0) --hi;
+        next_check = 2.0 * reach;
+      }
+      const int top =
+          pyramid_[std::size_t(tile.level)]
+                  [std::size_t(tile.tj) * std::size_t(pyramid_width_[std::size_t(tile.level)]) +
+                   std::size_t(tile.ti)];
+      int k_lo = std::max(tile.k_lo, lo);
+      int k_hi = std::min({top, tile.k_hi, hi});
+      if (k_hi <= k_lo) continue;
+      if (tile.level == 0) {
+        if (tile.ti == i && tile.tj == j) continue;
+        const std::size_t off = std::size_t(tile.tj - j + g.size.j - 1) * std::size_t(wi) +
+                                std::size_t(tile.ti - i + g.size.i - 1);
+        const double step = dz * offset_inverse_distance_[off];
+        double* t = tangents.data() + std::size_t(offset_sector_[off]) * std::size_t(nk);
+        for (int k = k_lo; k < k_hi; ++k) t[k] = std::max(t[k], double(top - k) * step);
+        continue;
+      }
+      if (!narrow_to_raisable_layers(tile.level, tile.ti, tile.tj, i, j, k_lo, k_hi, tangents)) {
+        continue;
+      }
+      const int level = tile.level - 1;
+      const int width = pyramid_width_[std::size_t(level)];
+      const int rows = int(pyramid_[std::size_t(level)].size()) / width;
+      for (int cj = 2 * tile.tj; cj < std::min(2 * tile.tj + 2, rows); ++cj) {
+        for (int ci = 2 * tile.ti; ci < std::min(2 * tile.ti + 2, width); ++ci) {
+          const std::int64_t ci0 = std::int64_t(ci) << level, cj0 = std::int64_t(cj) << level;
+          const std::int64_t ci1 = ci0 + (std::int64_t(1) << level) - 1;
+          const std::int64_t cj1 = cj0 + (std::int64_t(1) << level) - 1;
+          const double gx = double(i < ci0 ? ci0 - i : (i > ci1 ? i - ci1 : 0)) * g.resolution.x();
+          const double gy = double(j < cj0 ? cj0 - j : (j > cj1 ? j - cj1 : 0)) * g.resolution.y();
+          heap.push_back(Tile{gx * gx + gy * gy, level, ci, cj, k_lo, k_hi});
+          std::push_heap(heap.begin(), heap.end(), farther);
+        }
+      }
+    }
+    // What the walk did not decide it finished: those tangents are the field's, bit for bit
+    // (every column that could raise one of them was visited), and so is the angle.
+    for (int k = 0; k < nk; ++k) {
+      if (state[std::size_t(k)] == 1 || k < first_open || map_.occupied(g.id({i, j, k}))) {
+        continue;
+      }
+      for (int s = 0; s < kSectorCount; ++s) {
+        found[std::size_t(s)] = tangents[std::size_t(s) * std::size_t(nk) + std::size_t(k)];
+      }
+      const double sky = sky_view_from_tangents(found);
+      at(i, k) = SkyViewBounds{sky, sky};
     }
   }
 }

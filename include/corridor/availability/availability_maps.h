@@ -61,14 +61,38 @@ struct AvailabilityParams {
   std::uint8_t computed_modes = kAllNavigationModes;
 };
 
+// Bounds on the sky-view angle of a node (radians) that decide the GPS threshold t they were
+// computed for: lower <= angle <= upper, and either lower > t (GPS available) or upper <= t
+// (not available). Where the threshold alone could not decide, lower == upper == the angle
+// itself, the same bits as sky_view_angles(). The angle here is the field's double.
+struct SkyViewBounds {
+  double lower_rad = 0.0;
+  double upper_rad = 0.0;
+  bool exact() const { return lower_rad == upper_rad; }
+};
+
 // What the availability sweep knows at one free node when it asks each mode's rule.
+//
+// The sky view (issue 16): compute() does not find the exact angle of every node, which needs a
+// walk over the whole map from each column; it finds bounds that decide the GPS threshold
+// (`availability.gps_sky_view_deg`, converted as deg * pi / 180): the walk stops as soon as the
+// tangents found, or what the unvisited columns could still add to them, settle the node's side.
+// So `sky_view_rad > t` answers exactly as the exact angle would for that t, and `sky_view_rad`
+// is the exact angle only where the bounds meet. A rule with another threshold t2 reads the
+// interval: decided when t2 < sky_view_lower_rad or t2 >= sky_view_upper_rad, otherwise it needs
+// the exact angle (`sky_view_angle(map, position)`, O(columns), or sky_view_angles() up front in
+// the rule's factory).
 struct AvailabilityProbe {
   NodeIndex node;
   NodeId id = 0;
   Vec3 position = Vec3::Zero();
-  double sky_view_rad = 0.0;            // the sky-view angle (GPS)
+  // The GPS threshold's side of the sky view: the exact angle where the bounds meet, otherwise
+  // sky_view_lower_rad where GPS is available (> t) and sky_view_upper_rad where it is not (<= t).
+  double sky_view_rad = 0.0;
   bool flat_ground = false;             // the optical-flow footprint test
   std::uint32_t visible_landmarks = 0;  // landmarks in view and in line of sight
+  double sky_view_lower_rad = 0.0;      // the exact sky-view angle lies in [lower, upper]
+  double sky_view_upper_rad = 0.0;
 };
 
 // Where a navigation mode can be used: the availability hook of a registered mode
@@ -186,6 +210,10 @@ double sky_view_angle(const OccupancyMap& map, const Vec3& p);
 // compute() gives the GPS rule, bit for bit (8 bytes a node: for tests and reports, not held by
 // the maps). `threads` splits it by rows of columns.
 std::vector<double> sky_view_angles(const OccupancyMap& map, int threads = 1);
+// The bounds compute() hands the rules for GPS threshold `threshold_rad` (see SkyViewBounds),
+// indexed by NodeId ({0, 0} for occupied nodes): for tests and reports (16 bytes a node).
+std::vector<SkyViewBounds> sky_view_bounds(const OccupancyMap& map, double threshold_rad,
+                                           int threads = 1);
 // Whether the downward camera at node `n` sees flat ground by the optical-flow rule (a direct sum
 // over the footprint; compute() uses prefix sums). False for occupied or out-of-lattice nodes.
 bool optical_flow_available(const OccupancyMap& map, const NodeIndex& n,
