@@ -56,6 +56,19 @@ class SkyViewField {
   // (level, ti, tj) could raise a tangent of `tangents`; false when there are none.
   bool narrow_to_raisable_layers(int level, int ti, int tj, int i, int j, int& k_lo, int& k_hi,
                                  const std::vector<double>& tangents) const;
+  // Raises the tangents of layers [k_lo, k_hi) of node column (i, j) by obstacle column
+  // (ci, cj), another column whose top is above those layers.
+  void raise_by_column(int ci, int cj, int i, int j, int k_lo, int k_hi,
+                       std::vector<double>& tangents) const;
+  // Visits tile (level, ti, tj) from node column (i, j) for layers [k_lo, k_hi): a column raises
+  // the tangents, a larger tile narrows the layers to those its children may raise; true when
+  // its children are to be visited for the narrowed layers.
+  bool open_tile(int level, int ti, int tj, int i, int j, int& k_lo, int& k_hi,
+                 std::vector<double>& tangents) const;
+  // Calls visit(ci, cj, gap_i, gap_j) for each child (level - 1, ci, cj) of tile (level, ti, tj),
+  // with its gap to node column (i, j) in columns along i and j (0 where it spans the column).
+  template <class Visit>
+  void for_each_child(int level, int ti, int tj, int i, int j, Visit visit) const;
   const OccupancyMap& map_;
   std::vector<int> top_non_ground_;  // per column, -1 when none
   // pyramid_[L][tj * width_L + ti]: the highest top_non_ground_ of the tile of 2^L x 2^L

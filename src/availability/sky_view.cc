@@ -163,11 +163,53 @@ bool SkyViewField::narrow_to_raisable_layers(int level, int ti, int tj, int i, i
   return k_lo < k_hi;
 }
 
+void SkyViewField::raise_by_column(int ci, int cj, int i, int j, int k_lo, int k_hi,
+                                   std::vector<double>& tangents) const {
+  const LatticeGeometry& g = map_.geometry();
+  const std::size_t off = std::size_t(cj - j + g.size.j - 1) * std::size_t(2 * g.size.i - 1) +
+                          std::size_t(ci - i + g.size.i - 1);
+  const int top = top_non_ground_[g.column(ci, cj)];
+  const double step = g.resolution.z() * offset_inverse_distance_[off];
+  double* t = tangents.data() + std::size_t(offset_sector_[off]) * std::size_t(g.size.k);
+  for (int k = k_lo; k < k_hi; ++k) t[k] = std::max(t[k], double(top - k) * step);
+}
+
+template <class Visit>
+void SkyViewField::for_each_child(int level, int ti, int tj, int i, int j, Visit visit) const {
+  const int below = level - 1;
+  const int width = pyramid_width_[std::size_t(below)];
+  const int rows = int(pyramid_[std::size_t(below)].size()) / width;
+  for (int cj = 2 * tj; cj < std::min(2 * tj + 2, rows); ++cj) {
+    for (int ci = 2 * ti; ci < std::min(2 * ti + 2, width); ++ci) {
+      const std::int64_t ci0 = std::int64_t(ci) << below, cj0 = std::int64_t(cj) << below;
+      const std::int64_t ci1 = ci0 + (std::int64_t(1) << below) - 1;
+      const std::int64_t cj1 = cj0 + (std::int64_t(1) << below) - 1;
+      visit(ci, cj, i < ci0 ? ci0 - i : (i > ci1 ? i - ci1 : 0),
+            j < cj0 ? cj0 - j : (j > cj1 ? j - cj1 : 0));
+    }
+  }
+}
+
+bool SkyViewField::open_tile(int level, int ti, int tj, int i, int j, int& k_lo, int& k_hi,
+                             std::vector<double>& tangents) const {
+  // Only layers below a column's top see it above the horizon (elevation grows with height, so
+  // the column's top node is its highest elevation at any distance).
+  const int top =
+      pyramid_[std::size_t(level)]
+              [std::size_t(tj) * std::size_t(pyramid_width_[std::size_t(level)]) + std::size_t(ti)];
+  k_hi = std::min(top, k_hi);
+  if (k_hi <= k_lo) return false;
+  if (level == 0) {
+    // The own column is at or below the horizon.
+    if (ti != i || tj != j) raise_by_column(ti, tj, i, j, k_lo, k_hi, tangents);
+    return false;
+  }
+  return narrow_to_raisable_layers(level, ti, tj, i, j, k_lo, k_hi, tangents);
+}
+
 void SkyViewField::compute_row(int j, std::span<double> row, const StopCondition* stop) const {
   const LatticeGeometry& g = map_.geometry();
   const int nk = g.size.k;
-  const double dz = g.resolution.z();
-  const int wi = 2 * g.size.i - 1;
   const int top_level = int(pyramid_.size()) - 1;
   // tangents[s * nk + k]: layers contiguous, so that one obstacle column updates every layer of
   // a node column in a tight loop after a single look-up of its bearing and distance.
@@ -199,42 +241,17 @@ void SkyViewField::compute_row(int j, std::span<double> row, const StopCondition
     while (!stack.empty()) {
       const Tile tile = stack.back();
       stack.pop_back();
-      const int top =
-          pyramid_[std::size_t(tile.level)]
-                  [std::size_t(tile.tj) * std::size_t(pyramid_width_[std::size_t(tile.level)]) +
-                   std::size_t(tile.ti)];
-      // Only layers below a column's top see it above the horizon (elevation grows with
-      // height, so the column's top node is its highest elevation at any distance).
       int k_lo = tile.k_lo;
-      int k_hi = std::min(top, tile.k_hi);
-      if (k_hi <= k_lo) continue;
-      if (tile.level == 0) {
-        if (tile.ti == i && tile.tj == j) continue;  // the own column: at or below the horizon
-        const std::size_t off = std::size_t(tile.tj - j + g.size.j - 1) * std::size_t(wi) +
-                                std::size_t(tile.ti - i + g.size.i - 1);
-        const double step = dz * offset_inverse_distance_[off];
-        double* t = tangents.data() + std::size_t(offset_sector_[off]) * std::size_t(nk);
-        for (int k = k_lo; k < k_hi; ++k) t[k] = std::max(t[k], double(top - k) * step);
-        continue;
-      }
-      if (!narrow_to_raisable_layers(tile.level, tile.ti, tile.tj, i, j, k_lo, k_hi, tangents)) {
-        continue;
-      }
+      int k_hi = tile.k_hi;
+      if (!open_tile(tile.level, tile.ti, tile.tj, i, j, k_lo, k_hi, tangents)) continue;
       const int level = tile.level - 1;
-      const int width = pyramid_width_[std::size_t(level)];
-      const int rows = int(pyramid_[std::size_t(level)].size()) / width;
       std::array<std::pair<std::int64_t, Tile>, 4> children;
       int count = 0;
-      for (int cj = 2 * tile.tj; cj < std::min(2 * tile.tj + 2, rows); ++cj) {
-        for (int ci = 2 * tile.ti; ci < std::min(2 * tile.ti + 2, width); ++ci) {
-          const std::int64_t ci0 = std::int64_t(ci) << level, cj0 = std::int64_t(cj) << level;
-          const std::int64_t ci1 = ci0 + (std::int64_t(1) << level) - 1;
-          const std::int64_t cj1 = cj0 + (std::int64_t(1) << level) - 1;
-          const std::int64_t gx = i < ci0 ? ci0 - i : (i > ci1 ? i - ci1 : 0);
-          const std::int64_t gy = j < cj0 ? cj0 - j : (j > cj1 ? j - cj1 : 0);
-          children[std::size_t(count++)] = {gx * gx + gy * gy, Tile{level, ci, cj, k_lo, k_hi}};
-        }
-      }
+      for_each_child(
+          tile.level, tile.ti, tile.tj, i, j,
+          [&](int ci, int cj, std::int64_t gx, std::int64_t gy) {
+            children[std::size_t(count++)] = {gx * gx + gy * gy, Tile{level, ci, cj, k_lo, k_hi}};
+          });
       // Farthest first onto the stack (at most 4: an insertion sort by distance).
       for (int c = 1; c < count; ++c) {
         for (int d = c;
@@ -264,7 +281,6 @@ void SkyViewField::decide_row(int j, double threshold_rad, std::span<SkyViewBoun
   const LatticeGeometry& g = map_.geometry();
   const int nk = g.size.k;
   const double dz = g.resolution.z();
-  const int wi = 2 * g.size.i - 1;
   const int top_level = int(pyramid_.size()) - 1;
   // The roundings of an angle from tangents (a few ulps of pi) are far below this margin, so a
   // bound past the threshold by more than it puts the field's double on the same side.
@@ -340,39 +356,17 @@ void SkyViewField::decide_row(int j, double threshold_rad, std::span<SkyViewBoun
         while (hi > lo && state[std::size_t(hi) - 1] != 0) --hi;
         next_check = 2.0 * reach;
       }
-      const int top =
-          pyramid_[std::size_t(tile.level)]
-                  [std::size_t(tile.tj) * std::size_t(pyramid_width_[std::size_t(tile.level)]) +
-                   std::size_t(tile.ti)];
       int k_lo = std::max(tile.k_lo, lo);
-      int k_hi = std::min({top, tile.k_hi, hi});
-      if (k_hi <= k_lo) continue;
-      if (tile.level == 0) {
-        if (tile.ti == i && tile.tj == j) continue;
-        const std::size_t off = std::size_t(tile.tj - j + g.size.j - 1) * std::size_t(wi) +
-                                std::size_t(tile.ti - i + g.size.i - 1);
-        const double step = dz * offset_inverse_distance_[off];
-        double* t = tangents.data() + std::size_t(offset_sector_[off]) * std::size_t(nk);
-        for (int k = k_lo; k < k_hi; ++k) t[k] = std::max(t[k], double(top - k) * step);
-        continue;
-      }
-      if (!narrow_to_raisable_layers(tile.level, tile.ti, tile.tj, i, j, k_lo, k_hi, tangents)) {
-        continue;
-      }
+      int k_hi = std::min(tile.k_hi, hi);
+      if (!open_tile(tile.level, tile.ti, tile.tj, i, j, k_lo, k_hi, tangents)) continue;
       const int level = tile.level - 1;
-      const int width = pyramid_width_[std::size_t(level)];
-      const int rows = int(pyramid_[std::size_t(level)].size()) / width;
-      for (int cj = 2 * tile.tj; cj < std::min(2 * tile.tj + 2, rows); ++cj) {
-        for (int ci = 2 * tile.ti; ci < std::min(2 * tile.ti + 2, width); ++ci) {
-          const std::int64_t ci0 = std::int64_t(ci) << level, cj0 = std::int64_t(cj) << level;
-          const std::int64_t ci1 = ci0 + (std::int64_t(1) << level) - 1;
-          const std::int64_t cj1 = cj0 + (std::int64_t(1) << level) - 1;
-          const double gx = double(i < ci0 ? ci0 - i : (i > ci1 ? i - ci1 : 0)) * g.resolution.x();
-          const double gy = double(j < cj0 ? cj0 - j : (j > cj1 ? j - cj1 : 0)) * g.resolution.y();
-          heap.push_back(Tile{gx * gx + gy * gy, level, ci, cj, k_lo, k_hi});
-          std::push_heap(heap.begin(), heap.end(), farther);
-        }
-      }
+      for_each_child(tile.level, tile.ti, tile.tj, i, j,
+                     [&](int ci, int cj, std::int64_t gx, std::int64_t gy) {
+                       const double x = double(gx) * g.resolution.x();
+                       const double y = double(gy) * g.resolution.y();
+                       heap.push_back(Tile{x * x + y * y, level, ci, cj, k_lo, k_hi});
+                       std::push_heap(heap.begin(), heap.end(), farther);
+                     });
     }
     // What the walk did not decide it finished: those tangents are the field's, bit for bit
     // (every column that could raise one of them was visited), and so is the angle.

@@ -9,24 +9,13 @@
 #include <vector>
 
 #include "corridor/availability/availability_maps.h"
+#include "lattice_test_support.h"
 
 namespace corridor {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
 double deg(double d) { return d * kPi / 180.0; }
-
-LatticeGeometry make_geometry(Vec3 origin, Vec3 resolution, NodeIndex size) {
-  LatticeGeometry g;
-  g.origin = origin;
-  g.resolution = resolution;
-  g.size = size;
-  return g;
-}
-
-void set(OccupancyMap& map, int i, int j, int k, Label label) {
-  map.set_label(map.geometry().id({i, j, k}), label);
-}
 
 // --- Independent references ------------------------------------------------------------------
 
