@@ -9,6 +9,7 @@ function(corridor_add_benchmark name)
 endfunction()
 
 corridor_add_benchmark(safety_benchmark SOURCES safety_benchmark.cc DEPENDS corridor::safety)
+corridor_add_benchmark(availability_benchmark SOURCES availability_benchmark.cc DEPENDS corridor::availability)
 corridor_add_benchmark(edge_propagation_benchmark SOURCES edge_propagation_benchmark.cc DEPENDS corridor::guidance)
 corridor_add_benchmark(grid_astar_benchmark SOURCES grid_astar_benchmark.cc DEPENDS corridor::baseline)
 target_compile_definitions(grid_astar_benchmark PRIVATE CORRIDOR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
