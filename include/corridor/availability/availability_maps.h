@@ -80,8 +80,8 @@ struct SkyViewBounds {
 // So `sky_view_rad > t` answers exactly as the exact angle would for that t, and `sky_view_rad`
 // is the exact angle only where the bounds meet. A rule with another threshold t2 reads the
 // interval: decided when t2 < sky_view_lower_rad or t2 >= sky_view_upper_rad, otherwise it needs
-// the exact angle (`sky_view_angle(map, position)`, O(columns), or sky_view_angles() up front in
-// the rule's factory).
+// the exact angle (sky_view_angles() up front in the rule's factory, the same bits; or
+// `sky_view_angle(map, position)`, O(nodes) per call, within 1e-12 of it).
 struct AvailabilityProbe {
   NodeIndex node;
   NodeId id = 0;
