@@ -65,6 +65,11 @@ class SkyViewField {
   // its children are to be visited for the narrowed layers.
   bool open_tile(int level, int ti, int tj, int i, int j, int& k_lo, int& k_hi,
                  std::vector<double>& tangents) const;
+  // open_tile, then its children the same way, depth first (decide_row's small tiles).
+  void visit_at_once(int level, int ti, int tj, int i, int j, int k_lo, int k_hi,
+                     std::vector<double>& tangents) const;
+  // decide_row walks tiles of up to 2^kVisitedAtOnce columns a side at once, not by the heap.
+  static constexpr int kVisitedAtOnce = 3;
   // Calls visit(ci, cj, gap_i, gap_j) for each child (level - 1, ci, cj) of tile (level, ti, tj),
   // with its gap to node column (i, j) in columns along i and j (0 where it spans the column).
   template <class Visit>

@@ -276,6 +276,14 @@ void SkyViewField::compute_row(int j, std::span<double> row, const StopCondition
   }
 }
 
+void SkyViewField::visit_at_once(int level, int ti, int tj, int i, int j, int k_lo, int k_hi,
+                                 std::vector<double>& tangents) const {
+  if (!open_tile(level, ti, tj, i, j, k_lo, k_hi, tangents)) return;
+  for_each_child(level, ti, tj, i, j, [&](int ci, int cj, std::int64_t, std::int64_t) {
+    visit_at_once(level - 1, ci, cj, i, j, k_lo, k_hi, tangents);
+  });
+}
+
 void SkyViewField::decide_row(int j, double threshold_rad, std::span<SkyViewBounds> row,
                               const StopCondition* stop) const {
   const LatticeGeometry& g = map_.geometry();
@@ -354,7 +362,7 @@ void SkyViewField::decide_row(int j, double threshold_rad, std::span<SkyViewBoun
         }
         while (lo < hi && state[std::size_t(lo)] != 0) ++lo;
         while (hi > lo && state[std::size_t(hi) - 1] != 0) --hi;
-        next_check = 2.0 * reach;
+        next_check = 1.25 * reach;
       }
       int k_lo = std::max(tile.k_lo, lo);
       int k_hi = std::min(tile.k_hi, hi);
@@ -362,6 +370,13 @@ void SkyViewField::decide_row(int j, double threshold_rad, std::span<SkyViewBoun
       const int level = tile.level - 1;
       for_each_child(tile.level, tile.ti, tile.tj, i, j,
                      [&](int ci, int cj, std::int64_t gx, std::int64_t gy) {
+                       if (level <= kVisitedAtOnce) {
+                         // Small tiles are walked at once, depth first, rather than queued:
+                         // visiting a column early leaves the bound on the unvisited ones valid,
+                         // and saves the heap most of its entries.
+                         visit_at_once(level, ci, cj, i, j, k_lo, k_hi, tangents);
+                         return;
+                       }
                        const double x = double(gx) * g.resolution.x();
                        const double y = double(gy) * g.resolution.y();
                        heap.push_back(Tile{x * x + y * y, level, ci, cj, k_lo, k_hi});
