@@ -40,12 +40,40 @@ class SkyViewField {
   // row[k * size.i + i] (row: size.i * size.k values); occupied nodes get 0.
   // Ends early (the row's later nodes left as they were) when `stop` says so; polled per column.
   void compute_row(int j, std::span<double> row, const StopCondition* stop = nullptr) const;
+  // The GPS decision of every node of the columns (., j), into row[k * size.i + i]: bounds on
+  // the angle compute_row gives, that decide `angle > threshold_rad` the same way (either
+  // lower > threshold_rad or upper <= threshold_rad; lower == upper == that angle, bit for bit,
+  // where the walk had to finish). The walk goes nearest tile first and, at each doubling of
+  // its radius D, bounds what is left: a column at least D away rises at most (top - k) dz / D
+  // in any sector, so a layer is decided as soon as the planes' found tangents leave no sky
+  // above the threshold, or the found tangents raised to that bound still leave sky above it.
+  // Its radius follows the height of the buildings over the node, not the map's extent.
+  void decide_row(int j, double threshold_rad, std::span<SkyViewBounds> row,
+                  const StopCondition* stop = nullptr) const;
 
  private:
   // Narrows the layers [k_lo, k_hi) of node column (i, j) to those at which some column of tile
   // (level, ti, tj) could raise a tangent of `tangents`; false when there are none.
   bool narrow_to_raisable_layers(int level, int ti, int tj, int i, int j, int& k_lo, int& k_hi,
                                  const std::vector<double>& tangents) const;
+  // Raises the tangents of layers [k_lo, k_hi) of node column (i, j) by obstacle column
+  // (ci, cj), another column whose top is above those layers.
+  void raise_by_column(int ci, int cj, int i, int j, int k_lo, int k_hi,
+                       std::vector<double>& tangents) const;
+  // Visits tile (level, ti, tj) from node column (i, j) for layers [k_lo, k_hi): a column raises
+  // the tangents, a larger tile narrows the layers to those its children may raise; true when
+  // its children are to be visited for the narrowed layers.
+  bool open_tile(int level, int ti, int tj, int i, int j, int& k_lo, int& k_hi,
+                 std::vector<double>& tangents) const;
+  // open_tile, then its children the same way, depth first (decide_row's small tiles).
+  void visit_at_once(int level, int ti, int tj, int i, int j, int k_lo, int k_hi,
+                     std::vector<double>& tangents) const;
+  // decide_row walks tiles of up to 2^kVisitedAtOnce columns a side at once, not by the heap.
+  static constexpr int kVisitedAtOnce = 3;
+  // Calls visit(ci, cj, gap_i, gap_j) for each child (level - 1, ci, cj) of tile (level, ti, tj),
+  // with its gap to node column (i, j) in columns along i and j (0 where it spans the column).
+  template <class Visit>
+  void for_each_child(int level, int ti, int tj, int i, int j, Visit visit) const;
   const OccupancyMap& map_;
   std::vector<int> top_non_ground_;  // per column, -1 when none
   // pyramid_[L][tj * width_L + ti]: the highest top_non_ground_ of the tile of 2^L x 2^L
@@ -55,6 +83,7 @@ class SkyViewField {
   // Per horizontal offset (di, dj), di fastest: bearing sector and 1 / horizontal distance.
   std::vector<std::uint8_t> offset_sector_;
   std::vector<double> offset_inverse_distance_;
+  int highest_top_ = -1;  // the highest top_non_ground_ of the map
 };
 
 // Optical-flow availability with O(1) queries: 2D prefix sums of the top-node layer index k and

@@ -82,6 +82,7 @@ SkyViewField::SkyViewField(const OccupancyMap& map) : map_(map) {
     width = w;
     height = h;
   }
+  highest_top_ = pyramid_.back().front();
   const int wi = 2 * g.size.i - 1;
   const int wj = 2 * g.size.j - 1;
   offset_sector_.assign(std::size_t(wi) * std::size_t(wj), 0);
@@ -162,11 +163,53 @@ bool SkyViewField::narrow_to_raisable_layers(int level, int ti, int tj, int i, i
   return k_lo < k_hi;
 }
 
+void SkyViewField::raise_by_column(int ci, int cj, int i, int j, int k_lo, int k_hi,
+                                   std::vector<double>& tangents) const {
+  const LatticeGeometry& g = map_.geometry();
+  const std::size_t off = std::size_t(cj - j + g.size.j - 1) * std::size_t(2 * g.size.i - 1) +
+                          std::size_t(ci - i + g.size.i - 1);
+  const int top = top_non_ground_[g.column(ci, cj)];
+  const double step = g.resolution.z() * offset_inverse_distance_[off];
+  double* t = tangents.data() + std::size_t(offset_sector_[off]) * std::size_t(g.size.k);
+  for (int k = k_lo; k < k_hi; ++k) t[k] = std::max(t[k], double(top - k) * step);
+}
+
+template <class Visit>
+void SkyViewField::for_each_child(int level, int ti, int tj, int i, int j, Visit visit) const {
+  const int below = level - 1;
+  const int width = pyramid_width_[std::size_t(below)];
+  const int rows = int(pyramid_[std::size_t(below)].size()) / width;
+  for (int cj = 2 * tj; cj < std::min(2 * tj + 2, rows); ++cj) {
+    for (int ci = 2 * ti; ci < std::min(2 * ti + 2, width); ++ci) {
+      const std::int64_t ci0 = std::int64_t(ci) << below, cj0 = std::int64_t(cj) << below;
+      const std::int64_t ci1 = ci0 + (std::int64_t(1) << below) - 1;
+      const std::int64_t cj1 = cj0 + (std::int64_t(1) << below) - 1;
+      visit(ci, cj, i < ci0 ? ci0 - i : (i > ci1 ? i - ci1 : 0),
+            j < cj0 ? cj0 - j : (j > cj1 ? j - cj1 : 0));
+    }
+  }
+}
+
+bool SkyViewField::open_tile(int level, int ti, int tj, int i, int j, int& k_lo, int& k_hi,
+                             std::vector<double>& tangents) const {
+  // Only layers below a column's top see it above the horizon (elevation grows with height, so
+  // the column's top node is its highest elevation at any distance).
+  const int top =
+      pyramid_[std::size_t(level)]
+              [std::size_t(tj) * std::size_t(pyramid_width_[std::size_t(level)]) + std::size_t(ti)];
+  k_hi = std::min(top, k_hi);
+  if (k_hi <= k_lo) return false;
+  if (level == 0) {
+    // The own column is at or below the horizon.
+    if (ti != i || tj != j) raise_by_column(ti, tj, i, j, k_lo, k_hi, tangents);
+    return false;
+  }
+  return narrow_to_raisable_layers(level, ti, tj, i, j, k_lo, k_hi, tangents);
+}
+
 void SkyViewField::compute_row(int j, std::span<double> row, const StopCondition* stop) const {
   const LatticeGeometry& g = map_.geometry();
   const int nk = g.size.k;
-  const double dz = g.resolution.z();
-  const int wi = 2 * g.size.i - 1;
   const int top_level = int(pyramid_.size()) - 1;
   // tangents[s * nk + k]: layers contiguous, so that one obstacle column updates every layer of
   // a node column in a tight loop after a single look-up of its bearing and distance.
@@ -198,42 +241,17 @@ void SkyViewField::compute_row(int j, std::span<double> row, const StopCondition
     while (!stack.empty()) {
       const Tile tile = stack.back();
       stack.pop_back();
-      const int top =
-          pyramid_[std::size_t(tile.level)]
-                  [std::size_t(tile.tj) * std::size_t(pyramid_width_[std::size_t(tile.level)]) +
-                   std::size_t(tile.ti)];
-      // Only layers below a column's top see it above the horizon (elevation grows with
-      // height, so the column's top node is its highest elevation at any distance).
       int k_lo = tile.k_lo;
-      int k_hi = std::min(top, tile.k_hi);
-      if (k_hi <= k_lo) continue;
-      if (tile.level == 0) {
-        if (tile.ti == i && tile.tj == j) continue;  // the own column: at or below the horizon
-        const std::size_t off = std::size_t(tile.tj - j + g.size.j - 1) * std::size_t(wi) +
-                                std::size_t(tile.ti - i + g.size.i - 1);
-        const double step = dz * offset_inverse_distance_[off];
-        double* t = tangents.data() + std::size_t(offset_sector_[off]) * std::size_t(nk);
-        for (int k = k_lo; k < k_hi; ++k) t[k] = std::max(t[k], double(top - k) * step);
-        continue;
-      }
-      if (!narrow_to_raisable_layers(tile.level, tile.ti, tile.tj, i, j, k_lo, k_hi, tangents)) {
-        continue;
-      }
+      int k_hi = tile.k_hi;
+      if (!open_tile(tile.level, tile.ti, tile.tj, i, j, k_lo, k_hi, tangents)) continue;
       const int level = tile.level - 1;
-      const int width = pyramid_width_[std::size_t(level)];
-      const int rows = int(pyramid_[std::size_t(level)].size()) / width;
       std::array<std::pair<std::int64_t, Tile>, 4> children;
       int count = 0;
-      for (int cj = 2 * tile.tj; cj < std::min(2 * tile.tj + 2, rows); ++cj) {
-        for (int ci = 2 * tile.ti; ci < std::min(2 * tile.ti + 2, width); ++ci) {
-          const std::int64_t ci0 = std::int64_t(ci) << level, cj0 = std::int64_t(cj) << level;
-          const std::int64_t ci1 = ci0 + (std::int64_t(1) << level) - 1;
-          const std::int64_t cj1 = cj0 + (std::int64_t(1) << level) - 1;
-          const std::int64_t gx = i < ci0 ? ci0 - i : (i > ci1 ? i - ci1 : 0);
-          const std::int64_t gy = j < cj0 ? cj0 - j : (j > cj1 ? j - cj1 : 0);
-          children[std::size_t(count++)] = {gx * gx + gy * gy, Tile{level, ci, cj, k_lo, k_hi}};
-        }
-      }
+      for_each_child(
+          tile.level, tile.ti, tile.tj, i, j,
+          [&](int ci, int cj, std::int64_t gx, std::int64_t gy) {
+            children[std::size_t(count++)] = {gx * gx + gy * gy, Tile{level, ci, cj, k_lo, k_hi}};
+          });
       // Farthest first onto the stack (at most 4: an insertion sort by distance).
       for (int c = 1; c < count; ++c) {
         for (int d = c;
@@ -254,6 +272,128 @@ void SkyViewField::compute_row(int j, std::span<double> row, const StopCondition
         node_tangents[std::size_t(s)] = tangents[std::size_t(s) * std::size_t(nk) + std::size_t(k)];
       }
       sky = sky_view_from_tangents(node_tangents);
+    }
+  }
+}
+
+void SkyViewField::visit_at_once(int level, int ti, int tj, int i, int j, int k_lo, int k_hi,
+                                 std::vector<double>& tangents) const {
+  if (!open_tile(level, ti, tj, i, j, k_lo, k_hi, tangents)) return;
+  for_each_child(level, ti, tj, i, j, [&](int ci, int cj, std::int64_t, std::int64_t) {
+    visit_at_once(level - 1, ci, cj, i, j, k_lo, k_hi, tangents);
+  });
+}
+
+void SkyViewField::decide_row(int j, double threshold_rad, std::span<SkyViewBounds> row,
+                              const StopCondition* stop) const {
+  const LatticeGeometry& g = map_.geometry();
+  const int nk = g.size.k;
+  const double dz = g.resolution.z();
+  const int top_level = int(pyramid_.size()) - 1;
+  // The roundings of an angle from tangents (a few ulps of pi) are far below this margin, so a
+  // bound past the threshold by more than it puts the field's double on the same side.
+  constexpr double kMargin = 1e-9;
+  const double first_check = 2.0 * std::min(g.resolution.x(), g.resolution.y());
+  std::vector<double> tangents(std::size_t(kSectorCount) * std::size_t(nk));
+  // Per layer of the column: 0 still open, 1 decided (bounds written), 2 nothing to decide.
+  std::vector<std::uint8_t> state(static_cast<std::size_t>(nk));
+  std::array<double, kSectorCount> found;
+  std::array<double, kSectorCount> raised;
+  struct Tile {
+    double distance_sq;  // m^2, from the node column to the tile's nearest column
+    int level, ti, tj, k_lo, k_hi;
+  };
+  const auto farther = [](const Tile& a, const Tile& b) { return a.distance_sq > b.distance_sq; };
+  std::vector<Tile> heap;
+  const auto at = [&](int i, int k) -> SkyViewBounds& {
+    return row[std::size_t(k) * std::size_t(g.size.i) + std::size_t(i)];
+  };
+  for (int i = 0; i < g.size.i; ++i) {
+    if (stop_requested(stop, "availability maps (GPS sky view)")) return;
+    const int own_top = top_non_ground_[g.column(i, j)];
+    const int first_open = std::max(own_top + 1, 0);
+    // Layers under the own column's top, and occupied ones, have no sky; layers at or above the
+    // highest top of the map see no column above the horizon: both are known without a walk.
+    int lo = nk, hi = first_open;
+    for (int k = 0; k < nk; ++k) {
+      if (k < first_open || map_.occupied(g.id({i, j, k}))) {
+        at(i, k) = SkyViewBounds{0.0, 0.0};
+        state[std::size_t(k)] = 2;
+      } else if (k >= highest_top_) {
+        state[std::size_t(k)] = 2;  // exact: pi, written below from the zero tangents
+      } else {
+        state[std::size_t(k)] = 0;
+        lo = std::min(lo, k);
+        hi = k + 1;
+      }
+    }
+    std::fill(tangents.begin(), tangents.end(), 0.0);
+    heap.clear();
+    if (lo < hi) heap.push_back(Tile{0.0, top_level, 0, 0, lo, hi});
+    double next_check = first_check;
+    while (!heap.empty() && lo < hi) {
+      std::pop_heap(heap.begin(), heap.end(), farther);
+      const Tile tile = heap.back();
+      heap.pop_back();
+      if (tile.distance_sq >= next_check * next_check) {
+        // Every column not visited yet is at least `reach` away: at layer k it rises at most
+        // (highest_top_ - k) dz / reach over the horizon, in any sector (the roundings of the
+        // tangents are covered as in narrow_to_raisable_layers).
+        const double reach = std::sqrt(tile.distance_sq);
+        for (int k = lo; k < hi; ++k) {
+          if (state[std::size_t(k)] != 0) continue;
+          const double bound = double(highest_top_ - k) * dz / reach * (1.0 + 1e-12);
+          for (int s = 0; s < kSectorCount; ++s) {
+            found[std::size_t(s)] = tangents[std::size_t(s) * std::size_t(nk) + std::size_t(k)];
+            raised[std::size_t(s)] = std::max(found[std::size_t(s)], bound);
+          }
+          // The angle only falls as tangents grow: the found tangents give an upper bound, the
+          // raised ones a lower bound.
+          const double upper = sky_view_from_tangents(found);
+          if (upper > threshold_rad - kMargin) {
+            const double lower = sky_view_from_tangents(raised);
+            if (lower <= threshold_rad + kMargin) continue;  // not decided yet
+            at(i, k) = SkyViewBounds{lower - kMargin, std::min(upper + kMargin, std::numbers::pi)};
+          } else {
+            const double lower = sky_view_from_tangents(raised);
+            at(i, k) = SkyViewBounds{std::max(lower - kMargin, 0.0), upper + kMargin};
+          }
+          state[std::size_t(k)] = 1;
+        }
+        while (lo < hi && state[std::size_t(lo)] != 0) ++lo;
+        while (hi > lo && state[std::size_t(hi) - 1] != 0) --hi;
+        next_check = 1.25 * reach;
+      }
+      int k_lo = std::max(tile.k_lo, lo);
+      int k_hi = std::min(tile.k_hi, hi);
+      if (!open_tile(tile.level, tile.ti, tile.tj, i, j, k_lo, k_hi, tangents)) continue;
+      const int level = tile.level - 1;
+      for_each_child(tile.level, tile.ti, tile.tj, i, j,
+                     [&](int ci, int cj, std::int64_t gx, std::int64_t gy) {
+                       if (level <= kVisitedAtOnce) {
+                         // Small tiles are walked at once, depth first, rather than queued:
+                         // visiting a column early leaves the bound on the unvisited ones valid,
+                         // and saves the heap most of its entries.
+                         visit_at_once(level, ci, cj, i, j, k_lo, k_hi, tangents);
+                         return;
+                       }
+                       const double x = double(gx) * g.resolution.x();
+                       const double y = double(gy) * g.resolution.y();
+                       heap.push_back(Tile{x * x + y * y, level, ci, cj, k_lo, k_hi});
+                       std::push_heap(heap.begin(), heap.end(), farther);
+                     });
+    }
+    // What the walk did not decide it finished: those tangents are the field's, bit for bit
+    // (every column that could raise one of them was visited), and so is the angle.
+    for (int k = 0; k < nk; ++k) {
+      if (state[std::size_t(k)] == 1 || k < first_open || map_.occupied(g.id({i, j, k}))) {
+        continue;
+      }
+      for (int s = 0; s < kSectorCount; ++s) {
+        found[std::size_t(s)] = tangents[std::size_t(s) * std::size_t(nk) + std::size_t(k)];
+      }
+      const double sky = sky_view_from_tangents(found);
+      at(i, k) = SkyViewBounds{sky, sky};
     }
   }
 }
