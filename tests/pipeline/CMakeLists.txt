@@ -3,6 +3,11 @@ corridor_add_test(pipeline_test
   SOURCES session_options_test.cc
   DEPENDS corridor::pipeline)
 
+# Every scenario under scenarios/ loads and has posable endpoints.
+corridor_add_test(pipeline_shipped_scenarios_test
+  SOURCES shipped_scenarios_test.cc
+  DEPENDS corridor::pipeline corridor::io)
+
 corridor_add_test(pipeline_replan_test
   SOURCES replan_test.cc observation_test.cc
   DEPENDS corridor::pipeline corridor::io corridor::simulation)
