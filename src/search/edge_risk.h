@@ -28,11 +28,13 @@ class TracedEdgeRisk {
   // propagate or propagate_along with a trace; false: the edge cannot be flown, then nullopt),
   // so the caller's untraced belief keeps its bits. `previous` are the planes of the edge into
   // pa (nullptr for the first edge of a flight); the edge's own come back through `out`, or are
-  // given in `faces` (bound().planes(pa, pb), shared by the pairs of modes of a move).
+  // given in `faces` (bound().planes(pa, pb), shared by the pairs of modes of a move) with, in
+  // `entries`, their entry terms from bound().entry_bound for `from`'s E.
   template <class FlyTraced>
   std::optional<double> edge(const Vec3& pa, const Vec3& pb, const Belief<N>& from,
                              FlyTraced&& fly_traced, const EdgePlanes* previous,
-                             EdgePlanes* out = nullptr, const EdgePlanes* faces = nullptr) {
+                             EdgePlanes* out = nullptr, const EdgePlanes* faces = nullptr,
+                             const EdgeEntryTerms* entries = nullptr) {
     Belief<N> traced = from;
     trace_.clear();
     if (!fly_traced(traced, &trace_)) return std::nullopt;
@@ -41,7 +43,7 @@ class TracedEdgeRisk {
     for (const Belief<N>& sub : trace_) samples_.push_back(sub.E);
     if (trace_.empty()) samples_.push_back(samples_.front());  // a zero-length edge
     const double duration_s = (pb - pa).norm() / speed_;
-    return bound_.edge(pa, pb, duration_s, samples_, previous, out, faces);
+    return bound_.edge(pa, pb, duration_s, samples_, previous, out, faces, entries);
   }
 
  private:

@@ -16,7 +16,7 @@
 namespace corridor::internal {
 
 struct LatticeMove {
-  int di, dj, dk;
+  NodeIndex offset;  // kLatticeMoveOffsets[m]
   Vec3 delta_m;
   double length_m;
   double min_cost;
@@ -29,7 +29,7 @@ inline std::array<LatticeMove, kLatticeMoveCount> lattice_moves(const LatticeGeo
   for (std::size_t m = 0; m < kLatticeMoveCount; ++m) {
     const NodeIndex& d = kLatticeMoveOffsets[m];
     const Vec3 delta = move_displacement_m(g, d);
-    moves[m] = {d.i, d.j, d.k, delta, delta.norm(), cost.edge_cost(Vec3::Zero(), S, delta, S)};
+    moves[m] = {d, delta, delta.norm(), cost.edge_cost(Vec3::Zero(), S, delta, S)};
   }
   return moves;
 }
@@ -37,7 +37,7 @@ inline std::array<LatticeMove, kLatticeMoveCount> lattice_moves(const LatticeGeo
 // The node a move leads to, or nullopt outside the lattice.
 inline std::optional<NodeId> neighbour(const LatticeGeometry& g, const NodeIndex& a,
                                        const LatticeMove& move) {
-  const NodeIndex b = moved(a, {move.di, move.dj, move.dk});
+  const NodeIndex b = moved(a, move.offset);
   if (!g.contains(b)) return std::nullopt;
   return g.id(b);
 }

@@ -148,14 +148,15 @@ EdgePlanes CollisionRiskBound::planes(const Vec3& a, const Vec3& b) const {
 
 double CollisionRiskBound::edge(const Vec3& a, const Vec3& b, double duration_s,
                                 std::span<const Mat6> E, const EdgePlanes* previous,
-                                EdgePlanes* out, const EdgePlanes* faces) const {
+                                EdgePlanes* out, const EdgePlanes* faces,
+                                const EdgeEntryTerms* entries) const {
   // A lattice move is one track. A longer edge (a smoothed shortcut) is charged as consecutive
   // pieces no longer than a move, each with the faces near it: one plane read off the edge's
   // closest point would stand for every obstacle along a long edge (a wall's plane carried back
   // to the start, where E is widest; a second building not covered at all).
   const std::size_t n = E.size() >= 2 ? E.size() - 1 : 0;
   const auto pieces = std::size_t(std::ceil((b - a).norm() / max_piece_m_));
-  if (pieces <= 1 || n < 2) return track(a, b, duration_s, E, previous, out, faces);
+  if (pieces <= 1 || n < 2) return track(a, b, duration_s, E, previous, out, faces, entries);
   const std::size_t count = std::min(pieces, n);
   std::array<EdgePlanes, 2> piece_faces{};
   const EdgePlanes* before = previous;
@@ -167,7 +168,7 @@ double CollisionRiskBound::edge(const Vec3& a, const Vec3& b, double duration_s,
     const Vec3 pb = a + (double(j1) / double(n)) * (b - a);
     EdgePlanes& here = piece_faces[piece % 2];
     total += track(pa, pb, duration_s * double(j1 - j0) / double(n), E.subspan(j0, j1 - j0 + 1),
-                   before, &here, nullptr);
+                   before, &here, nullptr, nullptr);
     before = &here;
     j0 = j1;
   }
@@ -211,23 +212,30 @@ double CollisionRiskBound::entry_term(const RiskPlane& plane, double reach, cons
 }
 
 double CollisionRiskBound::entry_bound(const Vec3& a, const Vec3& b, const Mat6& E_at_a,
-                                       const EdgePlanes* previous, const EdgePlanes& faces) const {
+                                       const EdgePlanes* previous, const EdgePlanes& faces,
+                                       EdgeEntryTerms* terms) const {
   // edge() sums, per face, its entry term and then non-negative up-crossing terms; adding
   // non-negative numbers never lowers a floating-point sum, so the entry terms summed in the same
   // order are no larger than the edge's bound.
+  if (terms != nullptr) terms->known = false;
   if (std::ceil((b - a).norm() / max_piece_m_) > 1.0 || faces.ridge_fallback) return 0.0;
   double total = 0.0;
   for (int k = 0; k < faces.count; ++k) {
     const RiskPlane& plane = faces.planes[std::size_t(k)];
-    total += entry_term(plane, support(plane.normal), a, b, E_at_a, previous);
+    const double entry = entry_term(plane, support(plane.normal), a, b, E_at_a, previous);
+    if (terms != nullptr) terms->term[std::size_t(k)] = entry;
+    total += entry;
   }
+  if (terms != nullptr) terms->known = true;
   return total;
 }
 
 double CollisionRiskBound::track(const Vec3& a, const Vec3& b, double duration_s,
                                  std::span<const Mat6> E, const EdgePlanes* previous,
-                                 EdgePlanes* out, const EdgePlanes* faces) const {
+                                 EdgePlanes* out, const EdgePlanes* faces,
+                                 const EdgeEntryTerms* entries) const {
   const EdgePlanes here = faces != nullptr ? *faces : planes(a, b);
+  const bool entries_known = faces != nullptr && entries != nullptr && entries->known;
   if (out != nullptr) *out = here;
   if (E.size() < 2) return 1.0;
   const std::size_t n = E.size() - 1;
@@ -256,7 +264,8 @@ double CollisionRiskBound::track(const Vec3& a, const Vec3& b, double duration_s
                              nrm.dot(e.bottomRightCorner<3, 3>() * nrm),
                              nrm.dot(e.topRightCorner<3, 3>() * nrm));
     };
-    const double entry = entry_term(plane, reach, a, b, E[0], previous);
+    const double entry = entries_known ? entries->term[std::size_t(k)]
+                                       : entry_term(plane, reach, a, b, E[0], previous);
     total += entry;
     // Up-crossings within the edge: the rate's larger end value over each sub-step.
     double previous_rate = rate(0);

@@ -405,11 +405,12 @@ class SearchDriver {
           }
           // The entry terms are owed before any sub-step: an edge they already carry past the
           // limit is not flown (most traced edges end above it).
-          const double least =
-              parent.risk + risk_->bound().entry_bound(pa, pb, from.belief.E, previous, *faces);
+          EdgeEntryTerms entries;
+          const double least = parent.risk + risk_->bound().entry_bound(pa, pb, from.belief.E,
+                                                                        previous, *faces, &entries);
           if (!(least <= *options_.risk)) continue;
           candidate.risk = parent.risk + edge_risk(from, from_node, nb, nav, guid, reference, pa,
-                                                   pb, previous, *faces);
+                                                   pb, previous, *faces, entries);
           if (!(candidate.risk <= *options_.risk)) continue;
           if (store_.refuses(state, candidate)) continue;  // now with its own risk
         }
@@ -428,12 +429,9 @@ class SearchDriver {
     const std::int32_t parent = store_.label(label).parent;
     if (parent == kNoLabel) return nullptr;
     while (planes_into_.size() <= std::size_t(label)) planes_into_.emplace_back();
-    KnownPlanes& known = planes_into_[std::size_t(label)];
-    if (!known.found) {
-      known.planes = risk_->bound().planes(g_.position(store_.label(parent).node), position);
-      known.found = true;
-    }
-    return &known.planes;
+    std::optional<EdgePlanes>& known = planes_into_[std::size_t(label)];
+    if (!known) known = risk_->bound().planes(g_.position(store_.label(parent).node), position);
+    return &*known;
   }
 
   // The edge's collision bound from its traced sub-steps (a traced copy: the label's belief is
@@ -441,14 +439,14 @@ class SearchDriver {
   double edge_risk(const StoredBelief<N>& from, NodeId from_node, NodeId nb, NavigationMode nav,
                    GuidanceMode guid, const std::optional<GuidanceReference>& reference,
                    const Vec3& pa, const Vec3& pb, const EdgePlanes* previous,
-                   const EdgePlanes& faces) {
+                   const EdgePlanes& faces, const EdgeEntryTerms& entries) {
     return *risk_->edge(
         pa, pb, from.belief,
         [&](Belief<N>& traced, std::vector<Belief<N>>* sub_steps) {
           evaluator_.propagate_along(from_node, nb, nav, guid, reference, traced, sub_steps);
           return true;
         },
-        previous, nullptr, &faces);
+        previous, nullptr, &faces, &entries);
   }
 
   std::vector<PathStep> trace(std::int32_t label) const {
@@ -517,7 +515,7 @@ class SearchDriver {
   const LatticeGeometry& g_;
   EdgeEvaluator<N> evaluator_;
   const CostToGo& cost_to_go_;
-  std::array<LatticeMove, 26> moves_;
+  std::array<LatticeMove, kLatticeMoveCount> moves_;
   StaticClearance statics_;
   Mat3 S_;
   double weight_;
@@ -525,11 +523,7 @@ class SearchDriver {
   Store store_;
   OpenList open_;
   std::optional<TracedEdgeRisk<N>> risk_;  // with a risk limit (label sets only)
-  struct KnownPlanes {
-    EdgePlanes planes;
-    bool found = false;
-  };
-  PagedVector<KnownPlanes, 12> planes_into_;  // per label, with a risk limit
+  PagedVector<std::optional<EdgePlanes>, 12> planes_into_;  // per label, with a risk limit
   std::uint64_t generated_ = 0;
   std::uint64_t edges_evaluated_ = 0;
   std::uint64_t peak_bytes_ = 0;

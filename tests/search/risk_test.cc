@@ -195,7 +195,12 @@ TEST(Risk, PathEvaluationCarriesTheBoundOfEveryEdge) {
     // term makes the first edge's positive).
     const EdgePlanes faces = bound.planes(pa, pb);
     EXPECT_EQ(bound.edge(pa, pb, duration_s, E, before, nullptr, &faces), expected) << e;
-    const double least = bound.entry_bound(pa, pb, E.front(), before, faces);
+    EdgeEntryTerms terms;
+    const double least = bound.entry_bound(pa, pb, E.front(), before, faces, &terms);
+    EXPECT_EQ(bound.entry_bound(pa, pb, E.front(), before, faces), least) << e;
+    EXPECT_TRUE(terms.known) << e;
+    // The terms handed back to edge() change no bit of the bound either.
+    EXPECT_EQ(bound.edge(pa, pb, duration_s, E, before, nullptr, &faces, &terms), expected) << e;
     EXPECT_LE(least, expected) << "edge " << e;
     EXPECT_GE(least, 0.0) << "edge " << e;
     if (e == 1) {

@@ -67,6 +67,13 @@ struct EdgePlanes {
   double clearance_m = 0.0;     // lower bound of the distance field along the edge
 };
 
+// The entry terms of an edge's faces (one per plane of its EdgePlanes), as entry_bound() found
+// them before the edge was flown; edge() then uses them instead of computing them again.
+struct EdgeEntryTerms {
+  std::array<double, 2> term{};
+  bool known = false;  // false for an edge of several pieces or on the ball bound
+};
+
 class CollisionRiskBound {
  public:
   // Uses the context's distance field when its safety test is the DistanceFieldSafetyTest (the
@@ -87,20 +94,24 @@ class CollisionRiskBound {
   // at most a move's length, each a track with the faces near it; `out` is then the last
   // piece's. `faces`, when given, must be planes(a, b): the caller's copy (the faces of a lattice
   // move are the same for every pair of modes flown along it), used for an edge of one piece.
+  // `entries`, when given, must be entry_bound()'s terms for the same a, b, E[0], previous and
+  // faces: the same numbers, not computed twice.
   double edge(const Vec3& a, const Vec3& b, double duration_s, std::span<const Mat6> E,
               const EdgePlanes* previous, EdgePlanes* out = nullptr,
-              const EdgePlanes* faces = nullptr) const;
+              const EdgePlanes* faces = nullptr, const EdgeEntryTerms* entries = nullptr) const;
   // A lower bound of edge(a, b, duration_s, E, previous, nullptr, &faces) for every flight whose
   // first sample is E[0] = E_at_a (and E.size() >= 2): the faces' entry terms, known before the
   // edge is flown (0 for an edge of several pieces or on the ball bound). faces: planes(a, b).
+  // The terms themselves go to `terms` when given, for edge().
   double entry_bound(const Vec3& a, const Vec3& b, const Mat6& E_at_a, const EdgePlanes* previous,
-                     const EdgePlanes& faces) const;
+                     const EdgePlanes& faces, EdgeEntryTerms* terms = nullptr) const;
   double safety_radius_m() const { return s_max_; }
 
  private:
   // One track: the edge's faces (planes(a, b)), charged at its entry and for up-crossings.
   double track(const Vec3& a, const Vec3& b, double duration_s, std::span<const Mat6> E,
-               const EdgePlanes* previous, EdgePlanes* out, const EdgePlanes* faces) const;
+               const EdgePlanes* previous, EdgePlanes* out, const EdgePlanes* faces,
+               const EdgeEntryTerms* entries) const;
   // A face's entry term at a (the start of its track from a to b), E_at_a the covariance there.
   double entry_term(const RiskPlane& plane, double reach, const Vec3& a, const Vec3& b,
                     const Mat6& E_at_a, const EdgePlanes* previous) const;
