@@ -147,6 +147,7 @@ Result<BenchmarkResult> run_benchmark(const BenchmarkOptions& options,
                             "'s scenario does; their plans would overwrite each other (give "
                             "each scenario its own name)");
     }
+    const bool with_pareto = compared_with_pareto(options, file);
     SessionOptions session_options;
     session_options.stop = &stop;
     const PlanningSession session(std::move(*scenario), session_options);
@@ -223,7 +224,7 @@ Result<BenchmarkResult> run_benchmark(const BenchmarkOptions& options,
           }
         };
         write_and_tell(row.plan, "", row.plan_file);
-        if (compared_with_pareto(options, file)) {
+        if (with_pareto) {
           PlannerOptions pareto = run;
           pareto.search = SearchKind::kPareto;
           row.pareto = plan_counted(pareto);

@@ -29,6 +29,10 @@ const BenchmarkRow* find_row(const BenchmarkResult& result, const std::string& s
 
 bool found(const BenchmarkRow* row) { return row && row->plan.status == PlanStatus::kFound; }
 
+// Cost a is no higher than cost b, up to the last digits of the sums (relative 1e-9): the test of
+// every "costs at most" claim of the report.
+bool costs_at_most(double a, double b) { return a <= b * (1.0 + 1e-9); }
+
 std::vector<std::string> scenarios_in_order(const BenchmarkResult& result) {
   std::vector<std::string> names;
   for (const BenchmarkRow& row : result.rows) {
@@ -79,7 +83,7 @@ void nested_cost_findings(const BenchmarkResult& result, std::vector<Finding>& o
         } else {
           const PlanPath& p1 = smoothed ? t1->plan.smoothed : t1->plan.raw;
           const PlanPath& p4 = smoothed ? t4->plan.smoothed : t4->plan.raw;
-          f.holds = p4.cost_m3 <= p1.cost_m3 * (1.0 + 1e-9);
+          f.holds = costs_at_most(p4.cost_m3, p1.cost_m3);
           f.evidence = fixed(p4.cost_m3, 0) + " vs " + fixed(p1.cost_m3, 0) + " m^3 (" +
                        fixed(100.0 * (p4.cost_m3 / p1.cost_m3 - 1.0), 2) + " %)";
         }
@@ -157,7 +161,6 @@ bool pareto_found(const BenchmarkRow* row) {
 // The Pareto search's claims (docs/model.md 8a): the nesting of its raw costs over the mode sets,
 // and that it never costs more than the single-label search with the same modes.
 void pareto_findings(const BenchmarkResult& result, std::vector<Finding>& out) {
-  constexpr double kTolerance = 1e-9;
   for (const std::string& scenario : scenarios_in_order(result)) {
     for (ExecutionModelKind model : models_in(result)) {
       std::map<std::string, const BenchmarkRow*> rows;
@@ -186,7 +189,7 @@ void pareto_findings(const BenchmarkResult& result, std::vector<Finding>& out) {
           continue;
         }
         const double ca = a->second->pareto->raw.cost_m3, cb = b->second->pareto->raw.cost_m3;
-        const bool ok = ca <= cb * (1.0 + kTolerance);
+        const bool ok = costs_at_most(ca, cb);
         holds = holds && ok;
         evidence += (evidence.empty() ? "" : "; ") + pair + ": " + fixed(ca, 0) + " vs " +
                     fixed(cb, 0) + (ok ? "" : " (**broken**)");
@@ -216,7 +219,7 @@ void pareto_findings(const BenchmarkResult& result, std::vector<Finding>& out) {
           break;
         }
         const double change = row->pareto->raw.cost_m3 / row->plan.raw.cost_m3 - 1.0;
-        f.holds = f.holds && change <= kTolerance;
+        f.holds = f.holds && costs_at_most(row->pareto->raw.cost_m3, row->plan.raw.cost_m3);
         if (change > worst) {
           worst = change;
           worst_modes = modes;
